@@ -1,10 +1,14 @@
-// `hhv vibration ...`: driveline vibration (thesis chapter 4).
-//   modes   --model NAME|FILE [--mode M] [--gear N] [--mass KG] [--hpm-clutch-stiffness K] [--all-parts]
-//           natural frequencies (undamped and damped |λ|/2π), damping ratios, mode shapes
-//   frf     ... --input NODE [--f-min HZ --f-max HZ --points N]: receptance of every DOF
-//   calibrate --model phhv14-prior [--write FILE.toml]: fit the 14-DOF model to Table 4.3
-// Both print a table and a one-line summary, or JSON with --json (arrays `frequencies_Hz`,
-// `dof_names`, ...), and write HDF5 with -o FILE.h5.
+// The driveline-vibration commands (thesis chapter 4):
+//   modal    --model NAME|FILE [--mode M] [--gear N] [--mass KG] [--hpm-clutch-stiffness K]
+//            natural frequencies (undamped, rigid-body modes as 0; damped |λ|/2π), damping ratios, shapes
+//   frf      ... --input NODE [--f-min HZ --f-max HZ --points N]: receptance of every DOF
+//   response ... --excitation engine|hpm: steady response to the source's torque normalized to 1 N·m
+//            mean, over a speed range (Fig. 4.16)
+//   sensitivity ... --parameter hpm-clutch-stiffness|mass --values a,b,c: frequencies and FRFs (Fig. 4.17-4.18)
+//   calibrate-driveline --model phhv14-prior [--write FILE.toml]: fit the 14-DOF model to Table 4.3
+// Each prints a table and a one-line summary, or JSON with --json, and writes HDF5 with -o FILE.h5.
+// add_vibration_command() also registers `excitation` (cmd_excitation.cpp) and `quarter-car`
+// (cmd_quarter_car.cpp).
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -28,6 +32,10 @@
 #include "vibration/calibrate.hpp"
 #include "vibration/modal.hpp"
 #include "vibration/network.hpp"
+#include "vibration/response.hpp"
+#include "experiments/vibration_options.hpp"
+#include "core/format.hpp"
+#include "core/vehicle_config.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -35,42 +43,16 @@ namespace {
 using vibration::Network;
 using vibration::System;
 
-struct ModelOptions {
-  std::string model = "phhv6";
-  std::string mode;
-  std::optional<int> gear;
-  std::optional<double> mass_kg;
-  std::optional<double> hpm_clutch_stiffness;
-  bool all_parts = false;
+struct Output {
   std::string output;
   bool json = false;
-
   void add_to(CLI::App& c) {
-    c.add_option("--model", model, "driveline preset (phhv6, original6, phhv14, ...) or TOML file")->capture_default_str();
-    c.add_option("--mode", mode, "working mode of the network (phhv*: hybrid, hpm, engine; original6: engine, disengaged)");
-    c.add_option("--gear", gear, "AMT gear, 1..6");
-    c.add_option("--mass", mass_kg, "vehicle mass [kg] (J_v = M R_w^2)");
-    c.add_option("--hpm-clutch-stiffness", hpm_clutch_stiffness, "HPM clutch stiffness [N*m/rad] (Fig. 4.17)");
-    c.add_flag("--all-parts", all_parts, "keep parts not connected to the vehicle (e.g. a disengaged engine)");
     c.add_option("-o,--output", output, "write results to this HDF5 file");
     c.add_flag("--json", json, "print the summary as JSON");
   }
-
-  Network network() const {
-    Network n = vibration::load_driveline(model);
-    if (!mode.empty()) vibration::apply_mode(n, mode);
-    if (gear) vibration::set_gear(n, *gear);
-    if (mass_kg) vibration::set_vehicle_mass(n, *mass_kg);
-    if (hpm_clutch_stiffness) vibration::set_shaft_stiffness(n, "hpm_clutch_spring", *hpm_clutch_stiffness);
-    return n;
-  }
-
-  System system(const Network& n) const {
-    vibration::AssembleOptions o;
-    if (!all_parts && !n.vehicle_node.empty()) o.keep_part_with = n.vehicle_node;
-    return vibration::assemble(n, o);
-  }
 };
+
+double opt_or(const std::optional<double>& v, double fallback) { return v ? *v : fallback; }
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -89,8 +71,8 @@ void add_model_items(Summary& s, const Network& n, const System& sys) {
   s.add("dofs", sys.size());
 }
 
-void run_modes(const ModelOptions& opt) {
-  if (!opt.output.empty()) check_output_path(opt.output);
+void run_modes(const ModelOptions& opt, const Output& out) {
+  if (!out.output.empty()) check_output_path(out.output);
   const Network n = opt.network();
   const System sys = opt.system(n);
   const vibration::ModalResult m = vibration::modal_analysis(sys);
@@ -102,7 +84,7 @@ void run_modes(const ModelOptions& opt) {
     zeta.push_back(d.damping_ratio);
   }
 
-  Summary s("vibration modes");
+  Summary s("modal");
   add_model_items(s, n, sys);
   s.add("rigid_body_modes", m.rigid_modes);
   vibration::ModalResult const& mr = m;
@@ -110,7 +92,7 @@ void run_modes(const ModelOptions& opt) {
   s.add("highest_frequency_Hz", highest, "Hz");
   s.add("highest_damped_natural_frequency_Hz", damped_f.empty() ? 0.0 : damped_f.back(), "Hz");
 
-  if (opt.json) {
+  if (out.json) {
     nlohmann::ordered_json j = to_json(s);
     j["dof_names"] = sys.dof_names;
     j["frequencies_Hz"] = std::vector<double>(m.frequencies_Hz.data(), m.frequencies_Hz.data() + m.frequencies_Hz.size());
@@ -135,8 +117,8 @@ void run_modes(const ModelOptions& opt) {
     }
     print_summary(std::cout, s, false);
   }
-  if (!opt.output.empty()) {
-    ResultFile f(opt.output, command_line(), vibration::to_toml(n));
+  if (!out.output.empty()) {
+    ResultFile f(out.output, command_line(), vibration::to_toml(n));
     const std::size_t nd = static_cast<std::size_t>(sys.size());
     f.write_dataset("/modes/frequencies_Hz", std::span<const double>(m.frequencies_Hz.data(), nd), {nd}, "Hz");
     f.write_dataset("/modes/damped_natural_frequencies_Hz", damped_f, {damped_f.size()}, "Hz");
@@ -163,8 +145,8 @@ struct FrfOptions {
   int points = 500;
 };
 
-void run_frf(const ModelOptions& opt, const FrfOptions& fo) {
-  if (!opt.output.empty()) check_output_path(opt.output);
+void run_frf(const ModelOptions& opt, const FrfOptions& fo, const Output& out) {
+  if (!out.output.empty()) check_output_path(out.output);
   const Network n = opt.network();
   const System sys = opt.system(n);
   const int input = sys.dof_of(fo.input);
@@ -172,7 +154,7 @@ void run_frf(const ModelOptions& opt, const FrfOptions& fo) {
   const Eigen::MatrixXcd H = vibration::frf(sys, input, w);
   const double two_pi = 2.0 * std::numbers::pi;
 
-  Summary s("vibration frf");
+  Summary s("frf");
   add_model_items(s, n, sys);
   s.add("input", sys.dof_names[static_cast<std::size_t>(input)]);
   s.add("points", fo.points);
@@ -196,7 +178,7 @@ void run_frf(const ModelOptions& opt, const FrfOptions& fo) {
   s.add("resonance_peak_frequency_Hz", peak_f, "Hz");
   s.add("resonance_peak_receptance_rad_per_Nm", peak_amp, "rad/(N*m)");
 
-  if (opt.json) {
+  if (out.json) {
     nlohmann::ordered_json j = to_json(s);
     j["dof_names"] = sys.dof_names;
     std::vector<double> f(w.size());
@@ -216,8 +198,8 @@ void run_frf(const ModelOptions& opt, const FrfOptions& fo) {
       std::printf("%-22s %14.3f %18.6g\n", peak_f[d].first.c_str(), peak_f[d].second, peak_amp[d].second);
     print_summary(std::cout, s, false);
   }
-  if (!opt.output.empty()) {
-    ResultFile file(opt.output, command_line(), vibration::to_toml(n));
+  if (!out.output.empty()) {
+    ResultFile file(out.output, command_line(), vibration::to_toml(n));
     std::vector<double> f(w.size());
     for (std::size_t k = 0; k < w.size(); ++k) f[k] = w[k] / two_pi;
     file.write_dataset("/frf/frequencies_Hz", f, {f.size()}, "Hz");
@@ -250,7 +232,7 @@ void run_calibrate(const CalibrateOptions& o) {
   spec.restarts = o.restarts;
   const vibration::CalibrationResult r = vibration::calibrate(prior, spec);
   const std::vector<double> t = spec.targets_Hz;
-  Summary s("vibration calibrate");
+  Summary s("calibrate-driveline");
   s.add("model", prior.name).add("evaluations", static_cast<long long>(r.evaluations));
   s.add("prior_cost", r.prior_cost, "1").add("cost", r.cost, "1");
   double worst = 0.0;
@@ -277,7 +259,7 @@ void run_calibrate(const CalibrateOptions& o) {
     std::ofstream out(o.write);
     if (!out) throw InputError(o.write + ": cannot write");
     out << "# PHHV 14-DOF torsional model (thesis eq 4.1-4.16), calibrated to Table 4.3.\n"
-        << "# GENERATED by `hhv vibration calibrate --model " << o.model << " --write " << o.write << "`\n"
+        << "# GENERATED by `hhv calibrate-driveline --model " << o.model << " --write " << o.write << "`\n"
         << "# from " << prior.name << " (engineering priors; see that file and docs/vibration.md).\n"
         << "# Groups keep the lumped inertias of Table 4.4, so [reduction] gives phhv6 exactly.\n";
     Network n = r.network;
@@ -286,34 +268,268 @@ void run_calibrate(const CalibrateOptions& o) {
   }
 }
 
+struct ResponseOptions {
+  std::string excitation = "engine";
+  std::optional<double> speed_min_rpm, speed_max_rpm;
+  int points = 200;
+  double max_order = 0.0;  // 0: 12 (engine), 72 (HPM)
+};
+
+// Speed sweep of the steady response to the source's torque normalized to 1 N·m mean (Fig. 4.16).
+void run_response(const ModelOptions& opt, const ExcitationOptions& eo, const ResponseOptions& ro, const Output& out) {
+  if (!out.output.empty()) check_output_path(out.output);
+  HHV_THROW_UNLESS(ro.excitation == "engine" || ro.excitation == "hpm",
+                   "--excitation '" + ro.excitation + "' must be engine or hpm");
+  HHV_THROW_UNLESS(ro.points >= 2 && ro.points <= 100000, "--points must be in 2..100000");
+  const Network n = opt.network();
+  const System sys = opt.system(n);
+  const VehicleConfig v = load_vehicle(eo.vehicle);
+  const int input = sys.dof_of(ro.excitation);
+  const Eigen::VectorXd ratio = vibration::speed_ratios(sys, input);  // ω_dof / ω_source
+  const double to_rpm = 30.0 / std::numbers::pi;
+  // Default range: the engine's idle..max speed, reflected to the HPM by the speed ratio when the
+  // engine drives (eq 4.27: n_h = n_e i_h / i_g); in HPM driving, 10 rpm to the HPM's maximum.
+  double lo = 0.0, hi = 0.0;
+  int engine_dof = -1;
+  for (int d = 0; d < sys.size(); ++d)
+    for (const auto& m : sys.members[static_cast<std::size_t>(d)])
+      if (m == "engine") engine_dof = d;
+  if (ro.excitation == "engine" || engine_dof >= 0) {
+    const double s = ro.excitation == "engine" ? 1.0 : 1.0 / ratio(engine_dof);
+    lo = v.engine.idle_speed * to_rpm * s;
+    hi = v.engine.max_speed * to_rpm * s;
+  } else {
+    lo = 10.0;
+    hi = v.hpm.speed_max * to_rpm;
+  }
+  lo = opt_or(ro.speed_min_rpm, lo);
+  hi = opt_or(ro.speed_max_rpm, hi);
+  const std::vector<double> speeds = vibration::geometric_grid(lo, hi, ro.points);
+  const double max_order = ro.max_order > 0.0 ? ro.max_order : (ro.excitation == "engine" ? 12.0 : 72.0);
+  const std::size_t nd = static_cast<std::size_t>(sys.size()), ns = speeds.size();
+  std::vector<double> amp(nd * ns), ratio_max(ns);
+  std::string error;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < static_cast<int>(ns); ++k) {
+    try {
+      const double rpm = speeds[static_cast<std::size_t>(k)];
+      // The engine's excitation follows its own speed: for HPM excitation it is not needed.
+      const ExcitationSignal sig = compute_excitation(ro.excitation, rpm, eo, v, false);
+      const auto& sp = sig.spectrum;
+      std::vector<std::complex<double>> c;
+      for (std::size_t h = 0; h < sp.orders.size() && sp.orders[h] <= max_order + 1e-9; ++h)
+        c.push_back(sp.coefficients[h] / std::abs(sp.mean));  // 1 N·m mean torque
+      const double fundamental = rpm / to_rpm / sig.revolutions_per_period;
+      const std::vector<double> a = vibration::periodic_response_amplitude(sys, input, fundamental, c);
+      for (std::size_t d = 0; d < nd; ++d) amp[d * ns + static_cast<std::size_t>(k)] = a[d];
+      ratio_max[static_cast<std::size_t>(k)] = sp.max_harmonic_ratio();
+    } catch (const InputError& e) {
+#pragma omp critical(hhv_response_error)
+      if (error.empty()) error = e.what();
+    }
+  }
+  if (!error.empty()) throw InputError(error);
+
+  const int vdof = n.vehicle_node.empty() ? -1 : sys.dof_of(n.vehicle_node);
+  const vibration::Inertia* vin = n.find_inertia(n.vehicle_node);
+  std::vector<double> vkmh(ns, 0.0);
+  if (vdof >= 0 && vin != nullptr && vin->radius)
+    for (std::size_t k = 0; k < ns; ++k) vkmh[k] = speeds[k] / to_rpm * ratio(vdof) * *vin->radius * 3.6;
+
+  Summary s("response");
+  add_model_items(s, n, sys);
+  s.add("excitation", ro.excitation);
+  s.add("speed_min_rpm", lo, "rpm").add("speed_max_rpm", hi, "rpm").add("points", ro.points);
+  NamedValues peak, at;
+  for (std::size_t d = 0; d < nd; ++d) {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < ns; ++k)
+      if (amp[d * ns + k] > amp[d * ns + best]) best = k;
+    peak.emplace_back(sys.dof_names[d], amp[d * ns + best]);
+    at.emplace_back(sys.dof_names[d], speeds[best]);
+  }
+  s.add("peak_amplitude_rad_per_Nm", peak, "rad/(N*m)");
+  s.add("peak_at_speed_rpm", at, "rpm");
+  if (out.json) {
+    nlohmann::ordered_json j = to_json(s);
+    j["dof_names"] = sys.dof_names;
+    j["speeds_rpm"] = speeds;
+    j["vehicle_speed_km_per_h"] = vkmh;
+    nlohmann::ordered_json a = nlohmann::ordered_json::object();
+    for (std::size_t d = 0; d < nd; ++d)
+      a[sys.dof_names[d]] = std::vector<double>(amp.begin() + static_cast<long>(d * ns), amp.begin() + static_cast<long>((d + 1) * ns));
+    j["amplitude_rad_per_Nm"] = a;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("%-22s %18s %14s\n", "dof", "peak_rad_per_Nm", "at_rpm");
+    for (std::size_t d = 0; d < nd; ++d) std::printf("%-22s %18.6g %14.1f\n", peak[d].first.c_str(), peak[d].second, at[d].second);
+    print_summary(std::cout, s, false);
+  }
+  if (!out.output.empty()) {
+    ResultFile f(out.output, command_line(), vibration::to_toml(n));
+    f.write_series("source_speed_rpm", speeds, "rpm");
+    f.write_series("vehicle_speed_km_per_h", vkmh, "km/h");
+    f.write_series("excitation_max_harmonic_ratio", ratio_max, "1");
+    for (std::size_t d = 0; d < nd; ++d)
+      f.write_series("amplitude_" + sys.dof_names[d],
+                     std::span<const double>(amp.data() + d * ns, ns), "rad/(N*m)");
+    f.write_dataset("/response/amplitude", amp, {nd, ns}, "rad/(N*m)");
+    f.write_attribute("/response", "dof_names", join(sys.dof_names));
+    f.write_attribute("/response", "excitation", ro.excitation);
+    f.write_summary(s);
+    f.commit();
+  }
+}
+
+struct SensitivityOptions {
+  std::string parameter;
+  std::vector<double> values;
+};
+
+// Natural frequencies and FRFs for a list of values of one parameter (Fig. 4.17, 4.18).
+void run_sensitivity(const ModelOptions& base, const SensitivityOptions& so, const FrfOptions& fo, const Output& out) {
+  if (!out.output.empty()) check_output_path(out.output);
+  HHV_THROW_UNLESS(!so.values.empty(), "--values: give at least one value");
+  const bool stiffness = so.parameter == "hpm-clutch-stiffness";
+  const std::string units = stiffness ? "N*m/rad" : "kg";
+  const std::vector<double> w = vibration::frequency_grid_rad(fo.f_min, fo.f_max, fo.points);
+  const double two_pi = 2.0 * std::numbers::pi;
+  std::vector<std::vector<double>> undamped, damped;
+  std::vector<Eigen::MatrixXcd> H;
+  std::vector<std::string> dofs;
+  Network first;
+  for (std::size_t i = 0; i < so.values.size(); ++i) {
+    ModelOptions o = base;
+    if (stiffness) o.hpm_clutch_stiffness = so.values[i]; else o.mass_kg = so.values[i];
+    const Network n = o.network();
+    const System sys = o.system(n);
+    if (i == 0) {
+      first = n;
+      dofs = sys.dof_names;
+    }
+    const vibration::ModalResult m = vibration::modal_analysis(sys);
+    undamped.emplace_back(m.frequencies_Hz.data(), m.frequencies_Hz.data() + m.frequencies_Hz.size());
+    damped.push_back(vibration::damped_natural_frequencies_Hz(sys));
+    H.push_back(vibration::frf(sys, sys.dof_of(fo.input), w));
+  }
+  const std::size_t nv = so.values.size(), nd = dofs.size(), nf = w.size();
+  Summary s("sensitivity");
+  s.add("model", first.name).add("mode", first.mode.empty() ? std::string("as-file") : first.mode);
+  s.add("parameter", so.parameter).add("input", fo.input).add("values", static_cast<int>(nv));
+  NamedValues hpm_mode;  // the lowest flexible undamped frequency per value, for the one-line summary
+  for (std::size_t i = 0; i < nv; ++i) {
+    double f1 = 0.0;
+    for (double f : undamped[i]) if (f > 0.0) { f1 = f; break; }
+    hpm_mode.emplace_back(format_number(so.values[i]), f1);
+  }
+  s.add("first_flexible_frequency_Hz", hpm_mode, "Hz");
+  if (out.json) {
+    nlohmann::ordered_json j = to_json(s);
+    j["parameter_values"] = so.values;
+    j["dof_names"] = dofs;
+    j["frequencies_Hz"] = undamped;
+    j["damped_natural_frequencies_Hz"] = damped;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    for (std::size_t i = 0; i < nv; ++i) {
+      std::printf("%s = %-10s", so.parameter.c_str(), format_number(so.values[i]).c_str());
+      for (double f : damped[i]) std::printf(" %9.3f", f);
+      std::printf("  Hz (damped natural)\n");
+    }
+    print_summary(std::cout, s, false);
+  }
+  if (!out.output.empty()) {
+    ResultFile f(out.output, command_line(), vibration::to_toml(first));
+    f.write_dataset("/points/" + std::string(stiffness ? "hpm_clutch_stiffness_Nm_per_rad" : "vehicle_mass_kg"), so.values, {nv}, units);
+    std::vector<double> fu, fdm;
+    for (std::size_t i = 0; i < nv; ++i)
+      for (std::size_t k = 0; k < nd; ++k) {
+        fu.push_back(undamped[i][k]);
+        fdm.push_back(k < damped[i].size() ? damped[i][k] : std::nan(""));
+      }
+    f.write_dataset("/points/frequencies_Hz", fu, {nv, nd}, "Hz");
+    f.write_dataset("/points/damped_natural_frequencies_Hz", fdm, {nv, nd}, "Hz");
+    std::vector<double> fr(nf);
+    for (std::size_t k = 0; k < nf; ++k) fr[k] = w[k] / two_pi;
+    f.write_dataset("/frf/frequencies_Hz", fr, {nf}, "Hz");
+    for (std::size_t i = 0; i < nv; ++i) {
+      std::vector<double> a;
+      for (std::size_t d = 0; d < nd; ++d)
+        for (std::size_t k = 0; k < nf; ++k) a.push_back(std::abs(H[i](static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k))));
+      f.write_dataset("/points/" + std::to_string(i) + "/frf_amplitude", a, {nd, nf}, "rad/(N*m)");
+    }
+    f.write_attribute("/points", "dof_names", join(dofs));
+    f.write_attribute("/points", "parameter", so.parameter);
+    f.write_attribute("/points", "input", fo.input);
+    f.write_summary(s);
+    f.commit();
+  }
+}
+
 }  // namespace
 
 void add_vibration_command(CLI::App& app) {
-  auto* vib = app.add_subcommand("vibration", "Driveline vibration: torsional modes, FRFs (thesis chapter 4)");
-  vib->require_subcommand(1);
-
   auto mo = std::make_shared<ModelOptions>();
-  auto* modes = vib->add_subcommand("modes", "Natural frequencies, damping ratios and mode shapes of a driveline");
-  mo->add_to(*modes);
-  modes->callback([mo] { run_modes(*mo); });
+  auto mout = std::make_shared<Output>();
+  auto* modal = app.add_subcommand("modal", "Natural frequencies, damping ratios and mode shapes of a driveline (ch. 4)");
+  mo->add_to(*modal);
+  mout->add_to(*modal);
+  modal->callback([mo, mout] { run_modes(*mo, *mout); });
 
   auto fm = std::make_shared<ModelOptions>();
   auto fo = std::make_shared<FrfOptions>();
-  auto* frf = vib->add_subcommand("frf", "Frequency response H = (K - w^2 J + i w C)^-1 to a unit torque at a node");
+  auto fout = std::make_shared<Output>();
+  auto* frf = app.add_subcommand("frf", "Frequency response H = (K - w^2 J + i w C)^-1 to a unit torque at a node");
   fm->add_to(*frf);
   frf->add_option("--input", fo->input, "excited node (engine, hpm, or any node/DOF name)")->capture_default_str();
   frf->add_option("--f-min", fo->f_min, "lowest frequency [Hz]")->capture_default_str();
   frf->add_option("--f-max", fo->f_max, "highest frequency [Hz]")->capture_default_str();
   frf->add_option("--points", fo->points, "number of frequencies")->capture_default_str();
-  frf->callback([fm, fo] { run_frf(*fm, *fo); });
+  fout->add_to(*frf);
+  frf->callback([fm, fo, fout] { run_frf(*fm, *fo, *fout); });
 
   auto co = std::make_shared<CalibrateOptions>();
-  auto* cal = vib->add_subcommand("calibrate", "Calibrate the 14-DOF model to Table 4.3 (NLopt BOBYQA)");
+  auto* cal = app.add_subcommand("calibrate-driveline", "Calibrate the 14-DOF driveline to Table 4.3 (NLopt BOBYQA)");
   cal->add_option("--model", co->model, "uncalibrated 14-DOF network")->capture_default_str();
   cal->add_option("--write", co->write, "write the calibrated network as TOML here");
   cal->add_option("--restarts", co->restarts, "perturbed restarts after the start from the prior")->capture_default_str();
   cal->add_flag("--json", co->json, "print the summary as JSON");
   cal->callback([co] { run_calibrate(*co); });
+
+  auto rm = std::make_shared<ModelOptions>();
+  auto re = std::make_shared<ExcitationOptions>();
+  auto ro = std::make_shared<ResponseOptions>();
+  auto rout = std::make_shared<Output>();
+  auto* resp = app.add_subcommand("response", "Response to engine or HPM torque normalized to 1 N*m mean, over speed (Fig. 4.16)");
+  rm->add_to(*resp);
+  resp->add_option("--excitation", ro->excitation, "engine or hpm")->check(CLI::IsMember({"engine", "hpm"}))->capture_default_str();
+  resp->add_option("--speed-min-rpm", ro->speed_min_rpm, "lowest source speed [rpm] (default: engine idle, or its HPM equivalent)");
+  resp->add_option("--speed-max-rpm", ro->speed_max_rpm, "highest source speed [rpm]");
+  resp->add_option("--points", ro->points, "speeds, geometrically spaced")->capture_default_str();
+  resp->add_option("--max-order", ro->max_order, "highest excitation order used (default 12 engine, 72 HPM)");
+  re->add_to(*resp);
+  rout->add_to(*resp);
+  resp->callback([rm, re, ro, rout] { run_response(*rm, *re, *ro, *rout); });
+
+  auto sm = std::make_shared<ModelOptions>();
+  auto so = std::make_shared<SensitivityOptions>();
+  auto sf = std::make_shared<FrfOptions>();
+  sf->input = "hpm";
+  auto sout = std::make_shared<Output>();
+  auto* sens = app.add_subcommand("sensitivity", "Natural frequencies and FRFs over HPM clutch stiffness or vehicle mass (Fig. 4.17-4.18)");
+  sm->add_to(*sens);
+  sens->add_option("--parameter", so->parameter, "hpm-clutch-stiffness or mass")
+      ->check(CLI::IsMember({"hpm-clutch-stiffness", "mass"}))->required();
+  sens->add_option("--values", so->values, "parameter values, e.g. 3300,7000,10700")->delimiter(',')->required();
+  sens->add_option("--input", sf->input, "excited node")->capture_default_str();
+  sens->add_option("--f-min", sf->f_min, "lowest frequency [Hz]")->capture_default_str();
+  sens->add_option("--f-max", sf->f_max, "highest frequency [Hz]")->capture_default_str();
+  sens->add_option("--points", sf->points, "number of frequencies")->capture_default_str();
+  sout->add_to(*sens);
+  sens->callback([sm, so, sf, sout] { run_sensitivity(*sm, *so, *sf, *sout); });
+
+  add_excitation_commands(app);
+  add_quarter_car_commands(app);
 }
 
 }  // namespace hhv::cli
