@@ -258,8 +258,8 @@ class DpSolver {
     if (opt_.store_policy) policy_.assign(N_ * ns_, -1);
     if (opt_.boundary == BoundaryMethod::kLine) {
       lines_.assign(N_ + 1, detail::Line{});
-      reach_max_.assign(ns_, 0.0);
-      reach_min_.assign(ns_, 0.0);
+      reach_max_.assign(2 * ns_, 0.0);  // by step parity: see backward()
+      reach_min_.assign(2 * ns_, 0.0);
     }
     if constexpr (HasScratch<P>) {
       scratch_slab_ = p_.scratch_size(S_);
@@ -371,7 +371,10 @@ class DpSolver {
   }
 
   void ensure_threads(int nt) {
-    while (bufs_.size() < static_cast<std::size_t>(std::max(nt, 1))) bufs_.push_back(make_buffer(S_, scratch_slab_));
+    while (bufs_.size() < static_cast<std::size_t>(std::max(nt, 1))) {
+      bufs_.push_back(make_buffer(S_, scratch_slab_));
+      if (use_lines()) line_bufs_.push_back(make_buffer(1, scratch_point_));
+    }
   }
 
   SlabView slab(Buffer& b, std::size_t S, std::size_t stride) const {
@@ -393,6 +396,7 @@ class DpSolver {
               b.scratch.capacity() + b.jn.capacity()) * sizeof(double) + b.arg.capacity() * sizeof(std::int32_t);
     };
     for (const Buffer& b : bufs_) m += buf(b);
+    for (const Buffer& b : line_bufs_) m += buf(b);
     m += buf(point_);
     const DpTrajectory& tr = result_.trajectory;
     m += (tr.state.capacity() + tr.control_value.capacity() + tr.stage_cost.capacity() + tr.signals.capacity()) * 8 +
@@ -403,13 +407,13 @@ class DpSolver {
 
   bool use_lines() const { return opt_.boundary == BoundaryMethod::kLine; }
 
-  // Calls fn(interp) with the fastest interpolator of J_k.
+  // Calls fn(interp) with the fastest interpolator of J_k (its boundary line L with kLine).
   template <class T, class Fn>
-  decltype(auto) with_interp(const T* J, std::size_t k, Fn&& fn) const {
+  decltype(auto) with_interp(const T* J, const detail::Line& L, Fn&& fn) const {
     const StateGrid& sg = p_.state_grid();
     if (use_lines()) {
       const Axis& a = sg.axis(0);
-      return fn(detail::LineInterp<T>{J, &a, lines_[k], kSnap * a.step()});
+      return fn(detail::LineInterp<T>{J, &a, L, kSnap * a.step()});
     }
     if (D_ == 1 && sg.all_uniform()) {
       const Axis& a = sg.axis(0);
@@ -425,7 +429,7 @@ class DpSolver {
 
   template <class T>
   double interp_value(const T* J, std::size_t k, const std::array<double*, kMaxStateDims>& rows) const {
-    return with_interp(J + k * ns_, k, [&](const auto& in) { return in(rows, 0); });
+    return with_interp(J + k * ns_, use_lines() ? lines_[k] : detail::Line{}, [&](const auto& in) { return in(rows, 0); });
   }
 
   template <class T>
@@ -474,25 +478,38 @@ class DpSolver {
     }
   }
 
-  // One parallel region for the whole pass and one barrier per step: the master prepares step
-  // k-1's cache (double-buffered) while the others finish step k. Boundary lines need a serial
-  // section (and a second barrier) per step.
+  // One parallel region for the whole pass and one barrier per step (J_k must be complete before
+  // any node of step k−1 interpolates it). The master prepares step k−1's cache while the others
+  // start step k: caches rotate over three slots, because a thread may still be computing step
+  // k+1's boundary line with its cache while the master fills step k−1's. With boundary lines,
+  // every thread computes step k's line itself after the barrier from the shared reach arrays
+  // (double-buffered by step parity: the next step's blocks overwrite the other half) instead of
+  // one thread computing it behind a second barrier: the work is ~1 % of a step, a barrier costs a
+  // whole time slice whenever a core is busy with something else, and every thread derives the
+  // same line from the same data, so the result stays independent of the thread count.
   template <class T>
   void backward(T* J, int nt) {
     terminal(J + N_ * ns_);
     const StateGrid& sg = p_.state_grid();
-    p_.prepare_step(N_ - 1, caches_[(N_ - 1) & 1]);
+    p_.prepare_step(N_ - 1, caches_[(N_ - 1) % 3]);
+    std::uint64_t line_evaluations = 0;
 #pragma omp parallel num_threads(nt)
     {
-      Buffer& b = bufs_[static_cast<std::size_t>(omp_get_thread_num())];
+      const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
+      Buffer& b = bufs_[tid];
+      detail::Line L1 = use_lines() ? lines_[N_] : detail::Line{};  // line of step k+1
+      std::uint64_t evals = 0;
       for (std::size_t kk = N_; kk-- > 0;) {
         const std::size_t k = kk;
-        const typename P::StepCache& cache = caches_[k & 1];
+        const typename P::StepCache& cache = caches_[k % 3];
+#pragma omp master
+        if (k > 0) p_.prepare_step(k - 1, caches_[(k - 1) % 3]);
         T* Jk = J + k * ns_;
         const T* Jn = J + (k + 1) * ns_;
-        const detail::Line L1 = use_lines() ? lines_[k + 1] : detail::Line{};
+        double* rmax = use_lines() ? reach_max_.data() + (k & 1) * ns_ : nullptr;
+        double* rmin = use_lines() ? reach_min_.data() + (k & 1) * ns_ : nullptr;
         const double tol = kSnap * sg.axis(0).step();
-        with_interp(Jn, k + 1, [&](const auto& interp) {
+        with_interp(Jn, L1, [&](const auto& interp) {
 #pragma omp for schedule(dynamic, 1) nowait
           for (std::size_t blk = 0; blk < nblocks_; ++blk) {
             const std::size_t s0 = blk * S_;
@@ -503,8 +520,8 @@ class DpSolver {
             for (std::size_t d = 0; d < D_; ++d) v.x[d] = sg.node_coordinates(d) + s0;
             p_.evaluate(k, cache, v);
             if (use_lines())
-              detail::minimize_slab<true>(v, interp, b.best.data(), b.arg.data(), reach_max_.data() + s0,
-                                          reach_min_.data() + s0, L1.lo, L1.hi, tol, shared_, b.jn.data());
+              detail::minimize_slab<true>(v, interp, b.best.data(), b.arg.data(), rmax + s0, rmin + s0, L1.lo, L1.hi,
+                                          tol, shared_, b.jn.data());
             else
               detail::minimize_slab<false>(v, interp, b.best.data(), b.arg.data(), nullptr, nullptr, 0, 0, 0,
                                            shared_, b.jn.data());
@@ -512,18 +529,15 @@ class DpSolver {
             if (opt_.store_policy) std::copy(b.arg.begin(), b.arg.begin() + S, policy_.begin() + k * ns_ + s0);
           }
         });
-#pragma omp master
-        if (k > 0 && !use_lines()) p_.prepare_step(k - 1, caches_[(k - 1) & 1]);
 #pragma omp barrier
         if (use_lines()) {
-#pragma omp single
-          {
-            compute_line(J, k, cache);
-            if (k > 0) p_.prepare_step(k - 1, caches_[(k - 1) & 1]);
-          }
+          L1 = compute_line(J, k, cache, L1, rmax, rmin, line_bufs_[tid], evals);
+          if (tid == 0) lines_[k] = L1;
         }
       }
+      if (tid == 0) line_evaluations = evals;
     }
+    result_.evaluations += line_evaluations;
     result_.evaluations += static_cast<std::uint64_t>(N_) * ns_ * nc_;
     // Infeasible nodes per step, counted after the pass (cheap next to it, and thread-independent).
     std::size_t first_all_inf = N_ + 1;  // largest step with every node infeasible
@@ -546,82 +560,74 @@ class DpSolver {
     first_all_inf_ = first_all_inf;
   }
 
-  // Evaluates every control at one off-grid point with J_{k+1}; returns the minimum and argmin.
+  // Evaluates every control at one off-grid point with J_{k+1} (line L1 with kLine) in buffer pb;
+  // returns the minimum and argmin, and with rmax/rmin the reach of the point.
   template <class T>
   double point_min(const T* J, std::size_t k, const typename P::StepCache& cache, const double* x,
-                   std::int32_t& arg, double* rmax = nullptr, double* rmin = nullptr) {
-    SlabView v = slab(point_, 1, 1);
+                   const detail::Line& L1, Buffer& pb, std::uint64_t& evals, std::int32_t& arg,
+                   double* rmax = nullptr, double* rmin = nullptr) const {
+    SlabView v = slab(pb, 1, 1);
     for (std::size_t d = 0; d < D_; ++d) v.x[d] = x + d;
     p_.evaluate(k, cache, v);
-    result_.evaluations += nc_;
+    evals += nc_;
     const T* Jn = J + (k + 1) * ns_;
-    return with_interp(Jn, k + 1, [&](const auto& interp) {
+    return with_interp(Jn, L1, [&](const auto& interp) {
       if (rmax != nullptr) {
-        const detail::Line& L1 = lines_[k + 1];
-        detail::minimize_slab<true>(v, interp, point_.best.data(), point_.arg.data(), rmax, rmin, L1.lo, L1.hi,
-                                    kSnap * p_.state_grid().axis(0).step(), shared_, point_.jn.data());
+        detail::minimize_slab<true>(v, interp, pb.best.data(), pb.arg.data(), rmax, rmin, L1.lo, L1.hi,
+                                    kSnap * p_.state_grid().axis(0).step(), shared_, pb.jn.data());
       } else {
-        detail::minimize_slab<false>(v, interp, point_.best.data(), point_.arg.data(), nullptr, nullptr, 0, 0, 0,
-                                     shared_, point_.jn.data());
+        detail::minimize_slab<false>(v, interp, pb.best.data(), pb.arg.data(), nullptr, nullptr, 0, 0, 0,
+                                     shared_, pb.jn.data());
       }
-      arg = point_.arg[0];
-      return point_.best[0];
+      arg = pb.arg[0];
+      return pb.best[0];
     });
   }
 
-  // Boundary lines of step k from those of k+1 and the reach of every node (1-D).
+  // Boundary line of step k from L1, that of step k+1, and the reach of every node (1-D; reach
+  // arrays of step k). Const: every thread of the backward pass calls it (see backward()).
   template <class T>
-  void compute_line(const T* J, std::size_t k, const typename P::StepCache& cache) {
+  detail::Line compute_line(const T* J, std::size_t k, const typename P::StepCache& cache, const detail::Line& L1,
+                            const double* reach_max, const double* reach_min, Buffer& pb,
+                            std::uint64_t& evals) const {
     const Axis& a = p_.state_grid().axis(0);
-    const detail::Line& L1 = lines_[k + 1];
-    detail::Line& L = lines_[k];
     const double tol = kSnap * a.step();
     const std::size_t n = a.size();
-    L = detail::Line{};
+    detail::Line L;
     L.lo = kInf;
     L.hi = -kInf;
-    if (!(L1.lo <= L1.hi)) {
-      L.first = 1;
-      L.last = 0;
-      return;
-    }
+    L.first = 1;
+    L.last = 0;  // no node inside until set_line_nodes()
+    if (!(L1.lo <= L1.hi)) return L;
     // reach_max(x) >= lo1 (lower line) and reach_min(x) <= hi1 (upper line), both with x's
     // controls feasible and landing inside [lo1, hi1].
     auto reach = [&](double x, bool upper) {
       double rmax, rmin;
       std::int32_t arg;
-      point_min(J, k, cache, &x, arg, &rmax, &rmin);
-      return upper ? hi1_minus(rmin, L1.hi) : rmax - L1.lo;  // >= -tol means "can reach"
+      point_min(J, k, cache, &x, L1, pb, evals, arg, &rmax, &rmin);
+      return upper ? L1.hi - rmin : rmax - L1.lo;  // >= -tol means "can reach"
     };
     std::size_t i = 0;
-    while (i < n && !(reach_max_[i] - L1.lo >= -tol && reach_max_[i] <= L1.hi + tol)) ++i;
-    if (i == n) {
-      L.first = 1;
-      L.last = 0;
-      return;
-    }
-    L.lo = i == 0 ? a[0] : refine(a[i - 1], a[i], reach_max_[i - 1] - L1.lo, reach_max_[i] - L1.lo, tol,
-                                  [&](double x) { return reach(x, false); }, false);
+    while (i < n && !(reach_max[i] - L1.lo >= -tol && reach_max[i] <= L1.hi + tol)) ++i;
+    if (i == n) return L;
+    const double lo = i == 0 ? a[0]
+                             : refine(a[i - 1], a[i], reach_max[i - 1] - L1.lo, reach_max[i] - L1.lo, tol,
+                                      [&](double x) { return reach(x, false); }, false);
     std::size_t j = n;
-    while (j > 0 && !(L1.hi - reach_min_[j - 1] >= -tol && reach_min_[j - 1] >= L1.lo - tol)) --j;
-    L.hi = j == n ? a[n - 1]
-                  : refine(a[j - 1], a[j], L1.hi - reach_min_[j - 1], L1.hi - reach_min_[j], tol,
-                           [&](double x) { return reach(x, true); }, true);
-    if (!(L.lo <= L.hi)) {
-      L.lo = kInf;
-      L.hi = -kInf;
-      L.first = 1;
-      L.last = 0;
-      return;
-    }
+    while (j > 0 && !(L1.hi - reach_min[j - 1] >= -tol && reach_min[j - 1] >= L1.lo - tol)) --j;
+    const double hi = j == n ? a[n - 1]
+                             : refine(a[j - 1], a[j], L1.hi - reach_min[j - 1], L1.hi - reach_min[j], tol,
+                                      [&](double x) { return reach(x, true); }, true);
+    if (!(lo <= hi)) return L;
+    L.lo = lo;
+    L.hi = hi;
     std::int32_t arg;
-    double xl = L.lo, xh = L.hi;
-    L.jlo = point_min(J, k, cache, &xl, arg);
-    L.jhi = point_min(J, k, cache, &xh, arg);
+    double xl = lo, xh = hi;
+    L.jlo = point_min(J, k, cache, &xl, L1, pb, evals, arg);
+    L.jhi = point_min(J, k, cache, &xh, L1, pb, evals, arg);
     set_line_nodes(L);
+    return L;
   }
-
-  static double hi1_minus(double rmin, double hi1) { return hi1 - rmin; }
 
   // Root of h on [a, b], h >= -tol meaning "inside": for the lower line a is outside (h(a) < 0)
   // and b inside; for the upper line a inside and b outside. Illinois false position, bisection
@@ -672,7 +678,8 @@ class DpSolver {
     for (std::size_t k = 0; k < N_; ++k) {
       p_.prepare_step(k, caches_[0]);
       std::int32_t arg = -1;
-      point_min(J, k, caches_[0], x.data(), arg);
+      point_min(J, k, caches_[0], x.data(), use_lines() ? lines_[k + 1] : detail::Line{}, point_, result_.evaluations,
+                arg);
       if (arg < 0) {
         set_infeasible(k);
         return;
@@ -725,10 +732,11 @@ class DpSolver {
   std::vector<std::int32_t> policy_;
   std::vector<detail::Line> lines_;
   std::vector<double> reach_max_, reach_min_;
-  std::vector<Buffer> bufs_;
+  std::vector<Buffer> bufs_;       // per thread: slabs
+  std::vector<Buffer> line_bufs_;  // per thread: boundary-line points (kLine)
   Buffer point_;
   std::array<double, kMaxStateDims> x0_{};
-  typename P::StepCache caches_[2]{};
+  typename P::StepCache caches_[3]{};  // backward: step k in slot k % 3
   DpResult result_;
 };
 
