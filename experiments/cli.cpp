@@ -39,6 +39,7 @@ int run(int argc, char** argv) {
   add_maps_command(app);
   add_vibration_command(app);
   add_dp_example_command(app);
+  add_sweep_command(app);
 
   try {
     app.parse(argc, argv);
