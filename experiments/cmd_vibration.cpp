@@ -298,6 +298,8 @@ void run_response(const ModelOptions& opt, const ExcitationOptions& eo, const Re
     const double s = ro.excitation == "engine" ? 1.0 : 1.0 / ratio(engine_dof);
     lo = v.engine.idle_speed * to_rpm * s;
     hi = v.engine.max_speed * to_rpm * s;
+    if (ro.excitation == "hpm") hi = std::min(hi, v.hpm.speed_max * to_rpm);  // the HPM's own limit
+    if (hi <= lo) hi = 1.01 * lo;
   } else {
     lo = 10.0;
     hi = v.hpm.speed_max * to_rpm;
