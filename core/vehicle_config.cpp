@@ -47,6 +47,14 @@ void bind(V& v, ClutchParams& p) {
 }
 
 template <class V>
+void bind(V& v, BrakingParams& p) {
+  v.numbers("braking.load_points_kg", p.load_points, 1.0, config::between(500.0, 60000.0));
+  v.numbers("braking.cg_to_front_axle_m", p.cg_to_front_axle, 1.0, positive());
+  v.numbers("braking.cg_height_m", p.cg_height, 1.0, config::between(0.2, 3.0));
+  v.numbers("braking.front_brake_share", p.front_brake_share, 1.0, config::between(0.05, 0.95));
+}
+
+template <class V>
 void bind(V& v, EngineParams& p) {
   using units::kRpmToRadPerS;
   std::string source = p.map_source == EngineMapSource::Physics ? "physics" : "csv";
@@ -128,6 +136,7 @@ void bind(V& v, VehicleConfig& c) {
   bind(v, c.vehicle);
   bind(v, c.driveline);
   bind(v, c.clutch);
+  bind(v, c.braking);
   bind(v, c.engine);
   if (c.has_hydraulics()) {
     bind(v, c.hpm);
@@ -179,6 +188,7 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
   }
   // The models' own cross-key rules (e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa).
   try {
+    config.braking.validate(config.vehicle.wheelbase);
     config.engine.validate();
     if (config.has_hydraulics()) {
       config.hpm.validate();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/accumulator.hpp"
+#include "core/braking.hpp"
 #include "core/engine.hpp"
 #include "core/hpm.hpp"
 #include "core/vehicle.hpp"
@@ -24,6 +25,7 @@ struct VehicleConfig {
   DrivelineParams driveline;
   ClutchParams clutch;
   EngineParams engine;
+  BrakingParams braking;  // [braking]: CG and brake proportioning per load (§3.3.2)
   // The hydraulic drive; ignored (and refused in the file) for VehicleKind::Original.
   HpmParams hpm;
   AccumulatorParams hpa;

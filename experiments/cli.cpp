@@ -39,6 +39,8 @@ int run(int argc, char** argv) {
   add_maps_command(app);
   add_vibration_command(app);
   add_dp_example_command(app);
+  add_simulate_command(app);
+  add_compare_command(app);
   add_sweep_command(app);
 
   try {

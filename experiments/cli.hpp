@@ -22,6 +22,8 @@ void add_dp_command(CLI::App& app);  // experiments/cmd_dp.cpp
 void add_maps_command(CLI::App& app);  // experiments/cmd_maps.cpp
 void add_vibration_command(CLI::App& app);  // experiments/cmd_vibration.cpp
 void add_dp_example_command(CLI::App& app);  // experiments/cmd_dp_example.cpp
+void add_simulate_command(CLI::App& app);  // experiments/cmd_simulate.cpp
+void add_compare_command(CLI::App& app);  // experiments/cmd_compare.cpp
 void add_sweep_command(CLI::App& app);  // experiments/cmd_sweep.cpp
 void add_optimize_command(CLI::App& app);  // experiments/cmd_optimize.cpp
 

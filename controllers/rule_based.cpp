@@ -1,0 +1,111 @@
+#include "controllers/rule_based.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace hhv::ctl {
+
+RuleBasedStrategy::RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking)
+    : schedule_(std::move(schedule)), rule_(braking) {
+  rule_.validate();
+}
+
+void RuleBasedStrategy::reset(const Plant& plant) {
+  HHV_THROW_UNLESS(schedule_.gears() == plant.gears(), "shift schedule " + schedule_.name() + " has " +
+                                                           std::to_string(schedule_.gears()) + " gears, the vehicle " +
+                                                           std::to_string(plant.gears()));
+  wheel_radius_ = plant.vehicle().vehicle.wheel_radius;
+  beta_ = plant.braking().beta;
+  gear_ = 1;
+  forced_ = 0;
+}
+
+int RuleBasedStrategy::feasible_gear(const Plant& plant, const StepDemand& d, double p, double x, int g) const {
+  const int n = static_cast<int>(plant.gears());
+  if (plant.point(d.k, p, x, g).feasible) return g;
+  for (int c = g - 1; c >= 1; --c)
+    if (plant.point(d.k, p, x, c).feasible) return c;
+  for (int c = g + 1; c <= n; ++c)
+    if (plant.point(d.k, p, x, c).feasible) return c;
+  return 0;
+}
+
+Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, double p) {
+  alloc_ = BrakeAllocation{};
+  braking_ = false;
+  forced_now_ = false;
+  if (d.standstill) {
+    pedal_ = 0.0;
+    gear_ = schedule_.next_gear(gear_, 0.0, 0.0);
+    return {0.0, gear_};
+  }
+  pedal_ = plant.pedal(d, gear_);
+  int g = schedule_.next_gear(gear_, d.speed, pedal_);
+  const std::size_t gi = static_cast<std::size_t>(g - 1);
+  double x = 0.0;
+  if (d.torque_open[gi] > 0.0 || d.torque_closed[gi] > 0.0) {  // traction
+    if (plant.has_hydraulics() && d.hpm_engaged) {
+      const double xmax = plant.max_motor_displacement(d, p);
+      bool sat = true;
+      // a hair above the demand so that the plant's "HPM covers it" test holds despite rounding
+      const double want = d.torque_open[gi] * (1.0 + 1e-9) + 1e-6;
+      const double xneed = plant.displacement_for_wheel_torque(d, p, want, &sat);
+      if (!sat && xneed > 0.0 && xneed <= xmax) {
+        const dp::OperatingPoint o = plant.point(d.k, p, xneed, g);
+        x = (o.feasible && !o.engine_coupled) ? xneed : xmax;
+      } else {
+        x = xmax;
+      }
+    }
+  } else {  // braking: engine declutched
+    braking_ = true;
+    const double fb = -d.torque_open[gi] / wheel_radius_;
+    alloc_ = allocate_braking(rule_, plant.braking(), fb);
+    if (plant.has_hydraulics() && d.hpm_engaged && alloc_.regen > 0.0) {
+      const double want = -alloc_.regen * wheel_radius_ * (1.0 - 1e-9);
+      const double xt = plant.displacement_for_wheel_torque(d, p, want);
+      x = std::min(0.0, std::max(xt, plant.max_pump_displacement(d, p)));
+    }
+  }
+  const int gf = feasible_gear(plant, d, p, x, g);
+  if (gf == 0) return {x, g};  // nothing works: the simulator reports the step
+  if (gf != g) {
+    forced_now_ = true;
+    ++forced_;
+  }
+  gear_ = gf;
+  return {x, gf};
+}
+
+void RuleBasedStrategy::observe(const dp::OperatingPoint& o) {
+  regen_actual_ = braking_ ? std::max(0.0, -o.hpm_wheel_torque / wheel_radius_) : 0.0;
+  shortfall_ = braking_ ? std::max(0.0, alloc_.regen - regen_actual_) : 0.0;
+}
+
+std::vector<std::string> RuleBasedStrategy::signal_names() const {
+  return {"pedal",          "braking_intensity",    "brake_force_demand_N", "brake_front_mech_N",
+          "brake_rear_mech_N", "regen_force_demand_N", "regen_force_N",       "brake_segment",
+          "rear_lock_limited", "gear_forced"};
+}
+
+std::vector<std::string> RuleBasedStrategy::signal_units() const {
+  return {"1", "1", "N", "N", "N", "N", "N", "1", "1", "1"};
+}
+
+void RuleBasedStrategy::signals(std::span<double> out) const {
+  const double v[] = {pedal_,
+                      alloc_.z,
+                      alloc_.total,
+                      alloc_.front + beta_ * shortfall_,
+                      alloc_.rear_mech + (1.0 - beta_) * shortfall_,
+                      alloc_.regen,
+                      regen_actual_,
+                      static_cast<double>(static_cast<int>(alloc_.segment)),
+                      alloc_.rear_lock_limited ? 1.0 : 0.0,
+                      forced_now_ ? 1.0 : 0.0};
+  for (std::size_t i = 0; i < out.size() && i < std::size(v); ++i) out[i] = v[i];
+}
+
+}  // namespace hhv::ctl

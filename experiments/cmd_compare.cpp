@@ -1,0 +1,237 @@
+// `hhv compare --cycle X [--mass KG | --mass-sweep LO:HI:N] [-o FILE.h5] [--json]`: the Table 3.1
+// analogue — the original truck and the PHHV, each by DP and by the rule-based EMS on the same
+// plant (experiments/ems_study.hpp), their fuel, the PHHV's reduction and the rule-vs-DP gaps;
+// with --mass-sweep the same per mass (Fig. 3.19). Fuel of PHHV runs is corrected to the initial
+// pressure by eq (3.17). Fractions, not percent, in JSON and HDF5.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "core/error.hpp"
+#include "core/table.hpp"
+#include "core/units.hpp"
+#include "experiments/cli.hpp"
+#include "experiments/ems_study.hpp"
+#include "experiments/options.hpp"
+#include "experiments/report.hpp"
+
+namespace hhv::cli {
+namespace {
+
+struct CompareCommand {
+  VehicleOptions vehicle;
+  CycleOptions cycle;
+  OutputOptions output;
+  EmsOptions ems;
+  std::string original = "original";
+  std::string mass_sweep;
+  std::optional<double> p0_MPa;
+};
+
+struct Point {
+  Summary summary{"compare"};
+  double mass = 0;
+  double original_dp = 0, original_rule = 0, phhv_dp = 0, phhv_rule = 0;  // g
+  double reduction_dp = 0, reduction_rule = 0, gap_phhv = 0, gap_original = 0;
+  double phhv_rule_raw = 0, phhv_rule_p_final = 0, phhv_dp_same_end = 0, recovery_rate = 0;
+  bool lower_bound = true;
+};
+
+struct Outputs {  // kept for -o of a single comparison
+  std::unique_ptr<EmsCase> orig, phhv;
+  EvaluatedRun orig_dp, orig_rule, phhv_dp, phhv_rule;
+  std::unique_ptr<ctl::ShiftSchedule> orig_schedule, phhv_schedule;
+};
+
+Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::optional<double> mass, Outputs* keep) {
+  VehicleOptions hv = cmd.vehicle, ov;
+  if (mass) hv.mass_kg = mass;
+  const VehicleConfig hybrid = hv.load();
+  ov.vehicle = cmd.original;
+  ov.mass_kg = hybrid.vehicle.mass;
+  ov.data_dir = cmd.vehicle.data_dir;
+  const VehicleConfig original = ov.load();
+  auto co = std::make_unique<EmsCase>(original, cycle, cmd.ems);
+  auto ch = std::make_unique<EmsCase>(hybrid, cycle, cmd.ems);
+  HHV_THROW_UNLESS(ch->problem.has_hydraulics(), "--vehicle " + cmd.vehicle.vehicle + " has no hydraulic drive");
+  HHV_THROW_UNLESS(!co->problem.has_hydraulics(), "--original " + cmd.original + " must be a vehicle of kind 'original'");
+  EvaluatedRun odp = solve_dp(*co, cmd.ems);
+  const ctl::ShiftSchedule os = make_schedule(*co, cmd.ems, &odp);
+  EvaluatedRun orule = simulate_rule(*co, cmd.ems, os);
+  EvaluatedRun hdp = solve_dp(*ch, cmd.ems);
+  const ctl::ShiftSchedule hs = make_schedule(*ch, cmd.ems, &hdp);
+  EvaluatedRun hrule = simulate_rule(*ch, cmd.ems, hs);
+  const double pend = hrule.metrics.p_final;
+  const EvaluatedRun same = solve_dp(*ch, cmd.ems, pend, pend + cmd.ems.final_tolerance);
+
+  Point p;
+  p.mass = hybrid.vehicle.mass;
+  p.original_dp = odp.metrics.fuel * 1e3;
+  p.original_rule = orule.metrics.fuel * 1e3;
+  p.phhv_dp = hdp.metrics.fuel_corrected * 1e3;
+  p.phhv_rule = hrule.metrics.fuel_corrected * 1e3;
+  p.reduction_dp = 1.0 - p.phhv_dp / p.original_dp;
+  p.reduction_rule = 1.0 - p.phhv_rule / p.original_rule;
+  p.gap_phhv = p.phhv_rule / p.phhv_dp - 1.0;
+  p.gap_original = p.original_rule / p.original_dp - 1.0;
+  p.phhv_rule_raw = hrule.metrics.fuel * 1e3;
+  p.phhv_rule_p_final = pend / 1e6;
+  p.phhv_dp_same_end = same.metrics.fuel * 1e3;
+  p.recovery_rate = hrule.metrics.recovery_rate;
+  p.lower_bound = p.phhv_dp_same_end <= p.phhv_rule_raw && p.original_dp <= p.original_rule;
+  Summary& s = p.summary;
+  s.add("cycle", cycle.name()).add("mass_kg", p.mass, "kg");
+  s.add("original_dp_g", p.original_dp, "g").add("original_rule_g", p.original_rule, "g");
+  s.add("phhv_dp_g", p.phhv_dp, "g").add("phhv_rule_g", p.phhv_rule, "g");
+  s.add("reduction_dp", p.reduction_dp, "1").add("reduction_rule", p.reduction_rule, "1");
+  s.add("gap_phhv", p.gap_phhv, "1").add("gap_original", p.gap_original, "1");
+  s.add("phhv_dp_raw_g", hdp.metrics.fuel * 1e3, "g").add("phhv_dp_p_final_MPa", hdp.metrics.p_final / 1e6, "MPa");
+  s.add("phhv_rule_raw_g", p.phhv_rule_raw, "g").add("phhv_rule_p_final_MPa", p.phhv_rule_p_final, "MPa");
+  s.add("phhv_rule_equivalent_fuel_g", hrule.metrics.equivalent_fuel * 1e3, "g");
+  s.add("phhv_rule_hpm_mean_efficiency", hrule.metrics.hpm_mean_efficiency, "1");
+  s.add("phhv_rule_engine_mean_bsfc_g_per_kWh", hrule.metrics.engine_mean_bsfc / units::kGramPerKWhToKgPerJ, "g/kWh");
+  s.add("phhv_dp_same_end_g", p.phhv_dp_same_end, "g");
+  s.add("phhv_dp_same_end_p_final_MPa", same.metrics.p_final / 1e6, "MPa");
+  s.add("lower_bound_holds", p.lower_bound);
+  s.add("braking_energy_kWh", units::J_to_kWh(hrule.metrics.braking_energy), "kWh");
+  s.add("recovered_energy_kWh", units::J_to_kWh(hrule.metrics.recovered_energy), "kWh");
+  s.add("recovery_rate", p.recovery_rate, "1");
+  s.add("hpm_eff_above_075_share", hrule.metrics.hpm_eff_above_075_share, "1");
+  s.add("shift_count_phhv_rule", static_cast<long long>(hrule.metrics.shift_count));
+  s.add("shift_count_original_rule", static_cast<long long>(orule.metrics.shift_count));
+  s.add("capped_steps", static_cast<long long>(hrule.metrics.capped_steps));
+  s.add("schedule", hs.name());
+  s.add("dp_seconds", odp.solve_seconds + hdp.solve_seconds + same.solve_seconds, "s");
+  if (keep) {
+    keep->orig = std::move(co);
+    keep->phhv = std::move(ch);
+    keep->orig_dp = std::move(odp);
+    keep->orig_rule = std::move(orule);
+    keep->phhv_dp = std::move(hdp);
+    keep->phhv_rule = std::move(hrule);
+    keep->orig_schedule = std::make_unique<ctl::ShiftSchedule>(os);
+    keep->phhv_schedule = std::make_unique<ctl::ShiftSchedule>(hs);
+  }
+  return p;
+}
+
+void print_table(const Point& p) {
+  std::cout.flush();
+  std::printf("\n%-16s %10s %10s %12s\n", "fuel [g]", "original", "PHHV", "reduction_%");
+  std::printf("%-16s %10.1f %10.1f %12.2f\n", "DP", p.original_dp, p.phhv_dp, 100.0 * p.reduction_dp);
+  std::printf("%-16s %10.1f %10.1f %12.2f\n", "rule-based", p.original_rule, p.phhv_rule, 100.0 * p.reduction_rule);
+  std::printf("%-16s %10.2f %10.2f\n", "rule vs DP [%]", 100.0 * p.gap_original, 100.0 * p.gap_phhv);
+  std::printf("PHHV rule-based: %.1f g before the eq (3.17) correction, HPA end pressure %.2f MPa; DP to the same end "
+              "pressure %.1f g (lower bound %s); braking recovery %.1f %%\n",
+              p.phhv_rule_raw, p.phhv_rule_p_final, p.phhv_dp_same_end, p.lower_bound ? "holds" : "VIOLATED",
+              100.0 * p.recovery_rate);
+  std::fflush(stdout);
+}
+
+std::vector<double> parse_sweep(const std::string& s) {
+  double lo = 0, hi = 0;
+  int n = 0;
+  char tail = 0;
+  HHV_THROW_UNLESS(std::sscanf(s.c_str(), "%lf:%lf:%d%c", &lo, &hi, &n, &tail) == 3 && std::isfinite(lo) &&
+                       std::isfinite(hi) && lo > 0 && hi >= lo && n >= 1 && n <= 1000,
+                   "--mass-sweep = " + s + " must be LO:HI:N with 0 < LO <= HI and 1 <= N <= 1000 (e.g. 3300:10700:9)");
+  return n == 1 ? std::vector<double>{lo} : linspace(lo, hi, static_cast<std::size_t>(n));
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app) {
+  auto* cc = app.add_subcommand("compare", "Original vs PHHV, DP vs rule-based EMS on the same plant (Table 3.1, Fig. 3.19)");
+  auto cmd = std::make_shared<CompareCommand>();
+  cmd->vehicle.add_to(*cc);
+  cmd->cycle.add_to(*cc);
+  cmd->output.add_to(*cc);
+  cc->add_option("--original", cmd->original, "the vehicle without hydraulics (preset or file, same mass)")
+      ->capture_default_str();
+  cc->add_option("--mass-sweep", cmd->mass_sweep, "LO:HI:N masses [kg] (Fig. 3.19), e.g. 3300:10700:9");
+  cc->add_option("--schedule", cmd->ems.schedule, "shift schedule of the rule-based runs: economic, dynamic, dp or a CSV")
+      ->capture_default_str();
+  cc->add_option("--hysteresis-kmh", cmd->ems.hysteresis_kmh, "upshift - downshift speed offset [km/h]")
+      ->capture_default_str();
+  cc->add_option("--p0-MPa", cmd->p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
+  cc->add_flag("--cap-demand", cmd->ems.cap_demand,
+               "lower the acceleration of steps beyond the engine's capability (both vehicles, as hhv dp)");
+  cc->add_option("--grid-pressure", cmd->ems.grid_pressure, "DP pressure grid")->capture_default_str();
+  cc->add_option("--grid-displacement", cmd->ems.grid_displacement, "DP displacement grid")->capture_default_str();
+  cc->add_option("--threads", cmd->ems.threads, "OpenMP threads of the DP (0 = OpenMP default)")->capture_default_str();
+  cc->callback([cmd] {
+    if (!cmd->output.output.empty()) check_output_path(cmd->output.output);
+    if (cmd->p0_MPa) cmd->ems.p0 = units::MPa_to_Pa(*cmd->p0_MPa);
+    HHV_THROW_UNLESS(cmd->mass_sweep.empty() || !cmd->vehicle.mass_kg, "give --mass or --mass-sweep, not both");
+    const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
+    if (cmd->mass_sweep.empty()) {
+      cmd->ems.progress = true;
+      Outputs keep;
+      const Point p = compare_at(*cmd, cycle, std::nullopt, cmd->output.output.empty() ? nullptr : &keep);
+      if (!cmd->output.output.empty()) {
+        ResultFile f(cmd->output.output, command_line(), to_toml(keep.phhv->vehicle));
+        write_run(f, *keep.orig, keep.orig_dp.run, cycle, "/original/dp");
+        write_run(f, *keep.orig, keep.orig_rule.run, cycle, "/original/rule");
+        write_run(f, *keep.phhv, keep.phhv_dp.run, cycle, "/phhv/dp");
+        write_run(f, *keep.phhv, keep.phhv_rule.run, cycle, "/phhv/rule");
+        write_schedule(f, *keep.orig_schedule, "/original/schedule");
+        write_schedule(f, *keep.phhv_schedule, "/phhv/schedule");
+        write_braking_curves(f, *keep.phhv, "/phhv/braking_rule");
+        f.write_attribute("/original", "config_toml", to_toml(keep.orig->vehicle));
+        f.write_summary(p.summary);
+        f.commit();
+      }
+      print_summary(std::cout, p.summary, cmd->output.json);
+      if (!cmd->output.json) print_table(p);
+      return;
+    }
+    const std::vector<double> masses = parse_sweep(cmd->mass_sweep);
+    std::vector<Point> pts;
+    for (std::size_t i = 0; i < masses.size(); ++i) {
+      std::fprintf(stderr, "hhv compare: %s at %.0f kg (%zu/%zu)\n", cycle.name().c_str(), masses[i], i + 1, masses.size());
+      pts.push_back(compare_at(*cmd, cycle, masses[i], nullptr));
+    }
+    const char* keys[] = {"mass_kg", "original_dp_g", "original_rule_g", "phhv_dp_g", "phhv_rule_g", "reduction_dp",
+                          "reduction_rule", "gap_phhv", "gap_original", "recovery_rate"};
+    const auto values = [](const Point& p) {
+      return std::vector<double>{p.mass,         p.original_dp,    p.original_rule, p.phhv_dp,      p.phhv_rule,
+                                 p.reduction_dp, p.reduction_rule, p.gap_phhv,      p.gap_original, p.recovery_rate};
+    };
+    Summary s("compare");
+    s.add("cycle", cycle.name()).add("points", static_cast<long long>(pts.size()));
+    bool all = true;
+    for (const auto& p : pts) all = all && p.lower_bound;
+    s.add("lower_bound_holds", all);
+    if (!cmd->output.output.empty()) {
+      ResultFile f(cmd->output.output, command_line(), to_toml(cmd->vehicle.load()));
+      for (std::size_t c = 0; c < std::size(keys); ++c) {
+        std::vector<double> col;
+        for (const auto& p : pts) col.push_back(values(p)[c]);
+        const std::string k = keys[c];
+        const std::string u = k == "mass_kg" ? "kg" : (k.size() > 2 && k.substr(k.size() - 2) == "_g" ? "g" : "1");
+        f.write_dataset("/points/" + k, col, {col.size()}, u);
+      }
+      f.write_summary(s);
+      f.commit();
+    }
+    if (cmd->output.json) {
+      nlohmann::ordered_json j = to_json(s);
+      j["points"] = nlohmann::ordered_json::array();
+      for (const auto& p : pts) j["points"].push_back(to_json(p.summary));
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::printf("%-9s %12s %12s %10s %10s %8s %8s %8s %8s\n", "mass_kg", "orig_dp_g", "orig_rule_g", "phhv_dp_g",
+                "phhv_rule_g", "red_dp%", "red_rul%", "gap_h%", "gap_o%");
+    for (const auto& p : pts)
+      std::printf("%-9.0f %12.1f %12.1f %10.1f %10.1f %8.2f %8.2f %8.2f %8.2f\n", p.mass, p.original_dp, p.original_rule,
+                  p.phhv_dp, p.phhv_rule, 100 * p.reduction_dp, 100 * p.reduction_rule, 100 * p.gap_phhv,
+                  100 * p.gap_original);
+    std::printf("lower bound (DP <= rule on the same plant) %s at every mass\n", all ? "holds" : "VIOLATED");
+  });
+}
+
+}  // namespace hhv::cli

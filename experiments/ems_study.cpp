@@ -1,0 +1,262 @@
+#include "experiments/ems_study.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "core/units.hpp"
+#include "dp/solver.hpp"
+
+namespace hhv::cli {
+namespace {
+
+dp::VehicleProblemOptions problem_options(const EmsOptions& o) {
+  dp::VehicleProblemOptions po;
+  po.pressure_points = o.grid_pressure;
+  po.displacement_points = o.grid_displacement;
+  po.cap_demand = o.cap_demand;
+  po.validate();
+  return po;
+}
+
+struct Bar {
+  bool on = false;
+  std::size_t total = 1;
+  int last = -1;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  void operator()(std::size_t calls) {
+    if (!on || std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.0) return;
+    const int pct = static_cast<int>(100.0 * static_cast<double>(calls) / static_cast<double>(total));
+    if (pct == last) return;
+    last = pct;
+    std::fprintf(stderr, "\rhhv: dp %3d%%", pct);
+    std::fflush(stderr);
+  }
+  void finish() const {
+    if (on && last >= 0) std::fprintf(stderr, "\r            \r");
+  }
+};
+
+}  // namespace
+
+EmsCase::EmsCase(const VehicleConfig& v, const DriveCycle& cycle, const EmsOptions& o)
+    : vehicle(v), problem(v, cycle, problem_options(o)), plant(problem) {
+  if (problem.has_hydraulics()) {
+    p0 = o.p0.value_or(v.hpa.pressure_initial);
+    HHV_THROW_UNLESS(p0 >= plant.pressure_min() && p0 <= plant.pressure_max(),
+                     "--p0-MPa = " + format_number(p0 / 1e6) + " lies outside [" +
+                         format_number(plant.pressure_min() / 1e6) + ", " + format_number(plant.pressure_max() / 1e6) +
+                         "] MPa");
+  }
+}
+
+EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> lo, std::optional<double> hi) {
+  dp::VehicleProblem& pb = c.problem;
+  if (auto why = pb.capability_check())
+    throw InfeasibleError("vehicle " + c.vehicle.name + " cannot follow the cycle: " + *why);
+  dp::DpOptions opt;
+  opt.threads = o.threads;
+  if (pb.has_hydraulics()) {
+    // the window holds at least one grid node (a coarse grid's spacing may exceed the tolerance)
+    const auto& ax = pb.state_grid().axis(0);
+    const double h = 1.01 * (ax.hi() - ax.lo()) / static_cast<double>(ax.size() - 1);
+    double wlo = lo.value_or(c.p0);
+    double whi = std::max(hi.value_or(wlo + o.final_tolerance), wlo + h);
+    if (whi > ax.hi()) {
+      whi = ax.hi();
+      wlo = std::min(wlo, whi - h);
+    }
+    opt.boundary = dp::BoundaryMethod::kLine;
+    opt.final_state.window_lo = {std::min(wlo, whi)};
+    opt.final_state.window_hi = {whi};
+  }
+  Bar bar;
+  bar.on = o.progress && isatty(2) != 0;
+  bar.total = 2 * pb.num_steps();
+  pb.reset_progress();
+  pb.set_progress([&bar](std::size_t k) { bar(k); });
+  dp::DpSolver<dp::VehicleProblem> solver(pb, opt);
+  const std::vector<double> x0{pb.has_hydraulics() ? c.p0 : 0.0};
+  const dp::DpResult& r = solver.solve(x0);
+  bar.finish();
+  pb.set_progress({});
+  if (!r.ok())
+    throw InfeasibleError("vehicle " + c.vehicle.name + ": " +
+                          pb.describe_step(std::min(r.infeasible_step, pb.num_steps() - 1)) + ": " + r.message);
+  EvaluatedRun e;
+  e.run = ctl::run_from_dp(c.plant, r.trajectory);
+  e.metrics = ctl::evaluate_run(c.plant, e.run);
+  e.solve_seconds = r.backward_seconds + r.forward_seconds;
+  return e;
+}
+
+std::vector<ctl::GearSample> gear_samples(const ctl::Plant& plant, const ctl::Run& run) {
+  std::vector<ctl::GearSample> s;
+  for (std::size_t k = 0; k < run.points.size(); ++k) {
+    const dp::OperatingPoint& o = run.points[k];
+    if (!o.engine_coupled || o.engine_torque <= 0.0 || o.mode == dp::DriveMode::Standstill) continue;
+    const ctl::StepDemand d = plant.demand(k);
+    ctl::GearSample q{o.speed, plant.pedal(d, o.gear), d.dt, o.gear, {}};
+    for (int g = 1; g <= static_cast<int>(plant.gears()); ++g) {
+      const dp::OperatingPoint a = plant.point(k, run.pressure[k], o.hpm_displacement, g);
+      q.fuel_by_gear.push_back(a.feasible ? a.cost : ctl::kInf);
+    }
+    s.push_back(std::move(q));
+  }
+  return s;
+}
+
+ctl::ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const EvaluatedRun* dp_run) {
+  ctl::ScheduleOptions so;
+  HHV_THROW_UNLESS(std::isfinite(o.hysteresis_kmh) && o.hysteresis_kmh >= 0,
+                   "--hysteresis-kmh = " + format_number(o.hysteresis_kmh) + " must be >= 0");
+  so.hysteresis = units::kmh_to_mps(o.hysteresis_kmh);
+  if (o.schedule == "economic") return ctl::economic_schedule(c.plant, so);
+  if (o.schedule == "dynamic") return ctl::dynamic_schedule(c.plant, so);
+  if (o.schedule == "dp") {
+    if (dp_run) return ctl::schedule_from_samples(c.plant, gear_samples(c.plant, dp_run->run), so);
+    const EvaluatedRun r = solve_dp(c, o);
+    return ctl::schedule_from_samples(c.plant, gear_samples(c.plant, r.run), so);
+  }
+  HHV_THROW_UNLESS(std::filesystem::exists(o.schedule),
+                   "--schedule = " + o.schedule + ": not economic, dynamic, dp or an existing CSV file");
+  return ctl::ShiftSchedule::read_csv(o.schedule);
+}
+
+EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ctl::ShiftSchedule& schedule) {
+  ctl::RuleBasedStrategy strategy(schedule);
+  ctl::SimOptions so;
+  if (c.problem.has_hydraulics()) so.initial_pressure = c.p0;
+  (void)o;
+  EvaluatedRun e;
+  const auto t0 = std::chrono::steady_clock::now();
+  e.run = ctl::simulate(c.plant, strategy, so);
+  e.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  e.metrics = ctl::evaluate_run(c.plant, e.run);
+  return e;
+}
+
+void add_run_summary(Summary& s, const EmsCase& c, const EvaluatedRun& r, const DriveCycle& cycle) {
+  const ctl::RunMetrics& m = r.metrics;
+  const bool hyd = c.problem.has_hydraulics();
+  const double km = cycle.statistics().distance_m / 1e3;
+  s.add("fuel_g", m.fuel * 1e3, "g");
+  s.add("fuel_corrected_g", m.fuel_corrected * 1e3, "g");
+  s.add("fuel_L_per_100km", km > 0 ? m.fuel_corrected / 0.835 / km * 100.0 : 0.0, "L/100km");
+  if (hyd) {
+    s.add("p_initial_MPa", m.p_initial / 1e6, "MPa").add("p_final_MPa", m.p_final / 1e6, "MPa");
+    s.add("hpa_energy_change_kWh", units::J_to_kWh(m.hpa_energy_change), "kWh");
+    s.add("equivalent_fuel_g", m.equivalent_fuel * 1e3, "g");
+    s.add("hpm_mean_efficiency", m.hpm_mean_efficiency, "1");
+    s.add("hpm_eff_above_075_share", m.hpm_eff_above_075_share, "1");
+  }
+  s.add("engine_energy_kWh", units::J_to_kWh(m.engine_energy), "kWh");
+  s.add("engine_mean_bsfc_g_per_kWh", m.engine_mean_bsfc / units::kGramPerKWhToKgPerJ, "g/kWh");
+  s.add("braking_energy_kWh", units::J_to_kWh(m.braking_energy), "kWh");
+  s.add("recovered_energy_kWh", units::J_to_kWh(m.recovered_energy), "kWh");
+  s.add("recovery_rate", m.recovery_rate, "1");
+  s.add("mechanical_brake_energy_kWh", units::J_to_kWh(m.mechanical_brake_energy), "kWh");
+  s.add("shift_count", static_cast<long long>(m.shift_count));
+  s.add("capped_steps", static_cast<long long>(m.capped_steps));
+  NamedValues modes, gears;
+  for (int i = 0; i < dp::kDriveModeCount; ++i)
+    modes.emplace_back(dp::to_string(static_cast<dp::DriveMode>(i)), m.mode_share[static_cast<std::size_t>(i)]);
+  for (std::size_t g = 0; g < m.gear_share.size(); ++g) gears.emplace_back(std::to_string(g + 1), m.gear_share[g]);
+  s.add("mode_share", modes, "1").add("gear_share", gears, "1");
+  const ctl::EnergyBalance& b = m.balance;
+  s.add("energy_balance_kWh",
+        NamedValues{{"engine", units::J_to_kWh(b.engine)},
+                    {"hydraulic", units::J_to_kWh(b.hydraulic)},
+                    {"wheel", units::J_to_kWh(b.wheel)},
+                    {"brakes", units::J_to_kWh(b.brakes)},
+                    {"mesh_losses", units::J_to_kWh(b.mesh_losses)},
+                    {"slip_losses", units::J_to_kWh(b.slip_losses)},
+                    {"hpm_losses", units::J_to_kWh(b.hpm_losses)},
+                    {"residual", units::J_to_kWh(b.residual)},
+                    {"stored_change", units::J_to_kWh(b.stored_change)},
+                    {"hpa_step_defect", units::J_to_kWh(b.hpa_step_defect)}},
+        "kWh");
+  s.add("seconds", r.solve_seconds, "s");
+}
+
+void write_run(ResultFile& f, const EmsCase& c, const ctl::Run& run, const DriveCycle& cycle, const std::string& prefix) {
+  const std::size_t n = run.points.size();
+  const auto names = c.problem.signal_names();
+  const auto unit = c.problem.signal_units();
+  const std::size_t ns = names.size(), ne = run.extra_names.size();
+  std::vector<double> rows(n * ns);
+  for (std::size_t k = 0; k < n; ++k) ctl::plant_signals(c.problem, run.points[k], std::span<double>(rows.data() + k * ns, ns));
+  const auto series = [&](const std::string& name, const std::vector<double>& v, const std::string& u) {
+    if (prefix.empty())
+      f.write_series(name, v, u);
+    else
+      f.write_dataset(prefix + "/series/" + name, v, {v.size()}, u);
+  };
+  std::vector<double> col(n);
+  for (std::size_t k = 0; k < n; ++k) col[k] = cycle.time_s()[k];
+  series("time_s", col, "s");
+  for (std::size_t i = 0; i < ns; ++i) {
+    for (std::size_t k = 0; k < n; ++k) col[k] = rows[k * ns + i];
+    series(names[i], col, unit[i]);
+  }
+  for (std::size_t i = 0; i < ne; ++i) {
+    for (std::size_t k = 0; k < n; ++k) col[k] = run.extra[k * ne + i];
+    series(run.extra_names[i], col, run.extra_units[i]);
+  }
+  if (c.problem.has_hydraulics()) {
+    std::vector<double> p(run.pressure.size());
+    for (std::size_t k = 0; k < p.size(); ++k) p[k] = run.pressure[k] / 1e6;
+    f.write_dataset((prefix.empty() ? "" : prefix) + "/trajectory/pressure_MPa", p, {p.size()}, "MPa");
+  }
+  std::vector<double> es, et;  // engine operating points (Fig. 3.12)
+  for (const auto& o : run.points)
+    if (o.engine_coupled && o.engine_torque > 0.0) {
+      es.push_back(units::rad_per_s_to_rpm(o.engine_speed));
+      et.push_back(o.engine_torque);
+    }
+  f.write_dataset((prefix.empty() ? "" : prefix) + "/engine_points/speed_rpm", es, {es.size()}, "rpm");
+  f.write_dataset((prefix.empty() ? "" : prefix) + "/engine_points/torque_Nm", et, {et.size()}, "N*m");
+  std::string modes;
+  for (int m = 0; m < dp::kDriveModeCount; ++m)
+    modes += std::to_string(m) + "=" + dp::to_string(static_cast<dp::DriveMode>(m)) + (m + 1 < dp::kDriveModeCount ? "," : "");
+  f.write_attribute(prefix.empty() ? "/series" : prefix + "/series", "mode_codes", modes);
+}
+
+void write_schedule(ResultFile& f, const ctl::ShiftSchedule& s, const std::string& group) {
+  const auto names = s.column_names();
+  const auto cols = s.columns_kmh();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::string n = names[i];
+    f.write_dataset(group + "/" + n, cols[i], {cols[i].size()}, i == 0 ? "1" : "km/h");
+  }
+  f.write_attribute(group, "name", s.name());
+}
+
+void write_braking_curves(ResultFile& f, const EmsCase& c, const std::string& group) {
+  const ctl::BrakingCurves b = ctl::braking_curves(ctl::RegenBrakingRule{}, c.plant.braking());
+  const auto w = [&](const char* n, const std::vector<double>& v, const char* u) {
+    f.write_dataset(group + "/" + n, v, {v.size()}, u);
+  };
+  w("braking_intensity", b.z, "1");
+  w("front_mech_N", b.front, "N");
+  w("rear_mech_N", b.rear_mech, "N");
+  w("regen_N", b.regen, "N");
+  w("regen_ratio", b.regen_ratio, "1");
+  w("i_curve_front_N", b.ideal_front, "N");
+  w("i_curve_rear_N", b.ideal_rear, "N");
+  w("beta_line_front_N", b.beta_front, "N");
+  w("beta_line_rear_N", b.beta_rear, "N");
+  w("rear_lock_line_front_N", b.lock_front, "N");
+  w("rear_lock_line_rear_N", b.lock_rear, "N");
+  const BrakingGeometry& g = c.plant.braking();
+  f.write_attribute(group, "geometry", "L_a = " + format_number(g.la) + " m, L_b = " + format_number(g.lb) +
+                                           " m, H_g = " + format_number(g.hg) + " m, beta = " + format_number(g.beta) +
+                                           ", mass = " + format_number(g.mass) + " kg");
+}
+
+}  // namespace hhv::cli

@@ -1,0 +1,201 @@
+// The forward simulator and the rule-based EMS (controllers/simulator.hpp, rule_based.hpp; thesis
+// §3.3–3.5) on the DP's plant: the plant's demands and signals agree with the DP problem's own,
+// the energy balance closes, the torque-allocation rules hold step by step, eq (3.17) with the
+// thesis's numbers, and DP is a lower bound of the rule-based fuel on the same plant.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "controllers/rule_based.hpp"
+#include "controllers/simulator.hpp"
+#include "core/drive_cycle.hpp"
+#include "core/units.hpp"
+#include "core/vehicle_config.hpp"
+#include "dp/solver.hpp"
+
+namespace hhv::ctl {
+namespace {
+
+VehicleConfig vehicle(const char* name, double mass = 7000) {
+  return load_vehicle(name, {"vehicle.mass_kg=" + std::to_string(mass)}, HHV_SOURCE_DIR "/data");
+}
+
+dp::VehicleProblemOptions coarse(std::size_t np = 61, std::size_t nd = 21) {
+  dp::VehicleProblemOptions o;
+  o.cap_demand = true;  // the NEDC's 120 km/h is beyond this 7000 kg truck
+  o.pressure_points = np;
+  o.displacement_points = nd;
+  return o;
+}
+
+// A DP trajectory on the problem: PHHV end window [lo, lo + 0.2 MPa].
+dp::DpTrajectory solve(const dp::VehicleProblem& pb, double p0, double lo) {
+  dp::DpOptions o;
+  if (pb.has_hydraulics()) {
+    o.boundary = dp::BoundaryMethod::kLine;
+    o.final_state.window_lo = {lo};
+    o.final_state.window_hi = {std::min(lo + 0.2e6, pb.state_grid().axis(0).hi())};
+  }
+  dp::DpSolver<dp::VehicleProblem> s(pb, o);
+  const dp::DpResult& r = s.solve(std::vector<double>{p0});
+  EXPECT_TRUE(r.ok()) << r.message;
+  return r.trajectory;
+}
+
+TEST(Plant, DemandsAndSignalsAreTheDpProblemsOwn) {
+  const DriveCycle ece = ece15_cycle();
+  const dp::VehicleProblem pb(vehicle("phhv"), ece, coarse(24, 11));
+  const Plant plant(pb);
+  const auto names = pb.signal_names();
+  std::vector<double> mine(names.size()), theirs(names.size());
+  dp::VehicleProblem::StepCache cache;
+  int checked = 0;
+  for (std::size_t k = 0; k < pb.num_steps(); k += 7) {
+    const StepDemand d = plant.demand(k);
+    pb.prepare_step(k, cache);
+    for (std::size_t ci = 0; ci < pb.control_grid().size(); ci += 3) {
+      const double x = pb.control_grid().values(0)[pb.control_grid().index(0, ci)];
+      const int g = static_cast<int>(pb.control_grid().index(1, ci)) + 1;
+      const dp::OperatingPoint o = plant.point(k, 25e6, x, g);
+      if (!o.feasible) continue;
+      const double expect = o.engine_coupled ? d.torque_closed[g - 1] : d.torque_open[g - 1];
+      EXPECT_NEAR(o.wheel_torque, expect, 1e-9 * (1 + std::abs(expect))) << k << " " << g;
+      plant_signals(pb, o, mine);
+      pb.signals(k, cache, std::vector<double>{25e6}, ci, theirs);
+      for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(mine[i], theirs[i]) << names[i];
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Plant, DisplacementLimitsKeepThePressureInItsRange) {
+  const dp::VehicleProblem pb(vehicle("phhv"), ece15_cycle(), coarse());
+  const Plant plant(pb);
+  const StepDemand d = plant.demand(20);  // 15 km/h
+  ASSERT_TRUE(d.hpm_engaged);
+  const double xm = plant.max_motor_displacement(d, 17.05e6);
+  EXPECT_GT(xm, 0.0);
+  EXPECT_LT(xm, 1.0);
+  EXPECT_NEAR(plant.pressure_after(d, 17.05e6, xm), plant.pressure_min(), 1e-3);
+  const double xp = plant.max_pump_displacement(d, 39.9e6);
+  EXPECT_LT(xp, 0.0);
+  EXPECT_GT(xp, -1.0);
+  EXPECT_NEAR(plant.pressure_after(d, 39.9e6, xp), plant.pressure_max(), 1e-3);
+  // displacement for a torque: the plant then gives that torque
+  const double x = plant.displacement_for_wheel_torque(d, 25e6, 2000.0);
+  EXPECT_NEAR(plant.hpm_wheel_torque(d, 25e6, x), 2000.0, 1e-6);
+}
+
+TEST(EquivalentFuel, ThesisNumbersEq317) {
+  // §3.4: 30 → 36.42 MPa stores 0.0553 kWh; × η_HPM 0.77 × 232.9 g/kWh = 9.9 g
+  const Accumulator hpa(vehicle("phhv").hpa);
+  const double e = hpa.energy_between(30e6, 36.42e6);
+  EXPECT_NEAR(units::J_to_kWh(e), 0.0553, 0.0001);
+  const double g = 1e3 * equivalent_fuel(e, 0.77, 232.9 * units::kGramPerKWhToKgPerJ);
+  EXPECT_NEAR(g, 9.9, 0.05);
+  EXPECT_NEAR(581.7 - g, 571.8, 0.05);  // Table 3.1's rule-based PHHV
+}
+
+class RuleOnEce : public ::testing::Test {
+ protected:
+  static ShiftSchedule schedule(const Plant& p) { return economic_schedule(p); }
+};
+
+TEST_F(RuleOnEce, EnergyBalanceClosesForBothVehicles) {
+  for (const char* name : {"phhv", "original"}) {
+    const dp::VehicleProblem pb(vehicle(name), nedc_cycle(), coarse());
+    const Plant plant(pb);
+    RuleBasedStrategy s(schedule(plant));
+    const ctl::Run r = simulate(plant, s);
+    const RunMetrics m = evaluate_run(plant, r);
+    const EnergyBalance& b = m.balance;
+    EXPECT_LT(std::abs(b.residual), 1e-3 * b.scale) << name << " residual " << b.residual << " of " << b.scale;
+    EXPECT_GT(b.engine, 0.0);
+    EXPECT_GT(b.mesh_losses, 0.0);
+    // wheel work = kinetic energy at the end (0) + road load + rotating inertia: positive
+    EXPECT_GT(b.wheel, 0.0);
+    if (pb.has_hydraulics()) {
+      EXPECT_GT(b.hpm_losses, 0.0);
+      // the plant's Δp·q·Δt at the start-of-step pressure vs the exact change of stored energy
+      double thru = 0;
+      for (const auto& o : r.points) thru += std::abs(o.pressure_difference * o.hpm_flow);
+      EXPECT_LT(std::abs(b.hpa_step_defect), 0.03 * thru) << b.hpa_step_defect << " of " << thru;
+    } else {
+      EXPECT_EQ(b.hydraulic, 0.0);
+    }
+  }
+}
+
+TEST_F(RuleOnEce, TorqueAllocationRulesHoldStepByStep) {
+  const dp::VehicleProblem pb(vehicle("phhv"), nedc_cycle(), coarse());
+  const Plant plant(pb);
+  RuleBasedStrategy s(schedule(plant));
+  const ctl::Run r = simulate(plant, s);
+  int hpm_only = 0, hybrid = 0, regen = 0;
+  for (std::size_t k = 0; k < r.points.size(); ++k) {
+    const dp::OperatingPoint& o = r.points[k];
+    const StepDemand d = plant.demand(k);
+    EXPECT_NE(o.mode, dp::DriveMode::EngineCharging) << k;  // no engine charging
+    if (o.mode == dp::DriveMode::HpmOnly) ++hpm_only;
+    if (o.mode == dp::DriveMode::RegenerativeBraking) ++regen;
+    if (o.engine_coupled && o.engine_torque > 0 && d.hpm_engaged) {
+      // the engine helps only when the HPM at its largest allowed displacement cannot do it alone
+      const double xmax = plant.max_motor_displacement(d, r.pressure[k]);
+      EXPECT_NEAR(o.hpm_displacement, xmax, 1e-12) << k;
+      if (xmax > 0) ++hybrid;
+      EXPECT_GT(d.torque_open[o.gear - 1], plant.hpm_wheel_torque(d, r.pressure[k], xmax) - 1e-6) << k;
+    }
+    if (o.wheel_torque < 0) {
+      EXPECT_LE(o.hpm_displacement, 0.0) << k;  // braking never motors
+    }
+    EXPECT_GE(r.pressure[k + 1], plant.pressure_min());
+    EXPECT_LE(r.pressure[k + 1], plant.pressure_max());
+  }
+  EXPECT_GT(hpm_only, 100);
+  EXPECT_GT(hybrid, 5);
+  EXPECT_GT(regen, 100);
+  const RunMetrics m = evaluate_run(plant, r);
+  EXPECT_GT(m.recovery_rate, 0.3);
+  EXPECT_LT(m.recovery_rate, 1.0);
+  EXPECT_GT(m.hpm_eff_above_075_share, 0.0);
+  EXPECT_NEAR(m.fuel_corrected, m.fuel - m.equivalent_fuel, 1e-15);
+}
+
+TEST_F(RuleOnEce, DpIsALowerBoundOnTheSamePlant) {
+  const DriveCycle ece = ece15_cycle();
+  for (const char* name : {"phhv", "original"}) {
+    const dp::VehicleProblem pb(vehicle(name), ece, coarse(121, 41));
+    const Plant plant(pb);
+    RuleBasedStrategy s(schedule(plant));
+    const ctl::Run r = simulate(plant, s);
+    const RunMetrics rule = evaluate_run(plant, r);
+    const double p0 = pb.has_hydraulics() ? 30e6 : 0.0;
+    // the DP to (at least) the rule's end pressure
+    const RunMetrics dp = evaluate_run(plant, run_from_dp(plant, solve(pb, p0, rule.p_final)));
+    EXPECT_LE(dp.fuel, rule.fuel) << name;
+    EXPECT_GE(dp.p_final, rule.p_final - 1.0) << name;
+    EXPECT_GT(dp.fuel, 0.5 * rule.fuel) << name;  // and not absurdly lower
+  }
+}
+
+TEST(Simulator, InfeasibleChoiceNamesTheStep) {
+  struct Stuck final : Strategy {
+    std::string name() const override { return "stuck"; }
+    void reset(const Plant&) override {}
+    Control decide(const Plant&, const StepDemand&, double) override { return {0.0, 6}; }  // launch in 6th
+  } stuck;
+  const dp::VehicleProblem pb(vehicle("original"), ece15_cycle(), coarse());
+  const Plant plant(pb);
+  try {
+    simulate(plant, stuck);
+    FAIL() << "expected InfeasibleError";
+  } catch (const InfeasibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("strategy stuck"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace hhv::ctl
