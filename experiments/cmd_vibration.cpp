@@ -222,11 +222,13 @@ void run_frf(const ModelOptions& opt, const FrfOptions& fo, const Output& out) {
 struct CalibrateOptions {
   std::string model = "phhv14-prior";
   std::string write;
+  std::string output;
   int restarts = 12;
   bool json = false;
 };
 
 void run_calibrate(const CalibrateOptions& o) {
+  if (!o.output.empty()) check_output_path(o.output);
   const Network prior = vibration::load_driveline(o.model);
   vibration::CalibrationSpec spec = vibration::phhv14_spec(prior);
   spec.restarts = o.restarts;
@@ -254,6 +256,14 @@ void run_calibrate(const CalibrateOptions& o) {
                   100.0 * (r.frequencies_Hz[k] / tk - 1.0));
     }
     print_summary(std::cout, s, false);
+  }
+  if (!o.output.empty()) {
+    ResultFile f(o.output, command_line(), vibration::to_toml(r.network));
+    f.write_dataset("/calibration/targets_Hz", t, {t.size()}, "Hz");  // NaN: not in the text
+    f.write_dataset("/calibration/prior_frequencies_Hz", r.prior_frequencies_Hz, {r.prior_frequencies_Hz.size()}, "Hz");
+    f.write_dataset("/calibration/frequencies_Hz", r.frequencies_Hz, {r.frequencies_Hz.size()}, "Hz");
+    f.write_summary(s);
+    f.commit();
   }
   if (!o.write.empty()) {
     std::ofstream out(o.write);
@@ -495,6 +505,7 @@ void add_vibration_command(CLI::App& app) {
   cal->add_option("--model", co->model, "uncalibrated 14-DOF network")->capture_default_str();
   cal->add_option("--write", co->write, "write the calibrated network as TOML here");
   cal->add_option("--restarts", co->restarts, "perturbed restarts after the start from the prior")->capture_default_str();
+  cal->add_option("-o,--output", co->output, "write the frequencies to this HDF5 file");
   cal->add_flag("--json", co->json, "print the summary as JSON");
   cal->callback([co] { run_calibrate(*co); });
 

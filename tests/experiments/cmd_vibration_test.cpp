@@ -44,7 +44,9 @@ TEST(FrfCommand, JsonHasAnAmplitudeSeriesPerDof) {
 }
 
 TEST(CalibrateDrivelineCommand, IsReachableAndImprovesOnThePrior) {
-  const auto j = json_of("calibrate-driveline --restarts 0");
+  test::TempDir dir;
+  const auto j = json_of("calibrate-driveline --restarts 0 -o " + test::quoted(dir.path() / "c.h5"));
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "c.h5"));
   EXPECT_LT(j["cost"].get<double>(), j["prior_cost"].get<double>());
   EXPECT_EQ(j["frequencies_Hz"].size(), 13u);
 }
