@@ -177,9 +177,9 @@ EngineTorque engine_torque(const EngineExcitationParams& p, const EngineModel& e
   const double rpm = speed * 30.0 / kPi;
   HHV_THROW_UNLESS(std::isfinite(speed) && speed >= engine.idle_speed() * (1.0 - 1e-9) &&
                        speed <= engine.max_speed() * (1.0 + 1e-9),
-                   "engine speed " + format_number(rpm) + " rpm must be within the engine's idle .. max speed (" +
-                       format_number(engine.idle_speed() * 30.0 / kPi) + " .. " +
-                       format_number(engine.max_speed() * 30.0 / kPi) + " rpm)");
+                   "engine speed " + format_number(rpm, 6) + " rpm must be within the engine's idle .. max speed (" +
+                       format_number(engine.idle_speed() * 30.0 / kPi, 6) + " .. " +
+                       format_number(engine.max_speed() * 30.0 / kPi, 6) + " rpm)");
   HHV_THROW_UNLESS(std::isfinite(load) && load >= 0.0 && load <= 1.0, "load " + format_number(load) + " must be in [0, 1]");
   const double brake = load * engine.max_torque(speed);
   const double friction = motored_fmep(ep, speed) * p.swept_volume() * p.cylinders / (4.0 * kPi);
