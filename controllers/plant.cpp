@@ -78,14 +78,15 @@ double Plant::pressure_after(const StepDemand& d, double p, double x) const {
   return problem_.hpa().pressure_after_oil_flow(p, -h.flow_from_hpa * d.dt);
 }
 
-double Plant::max_motor_displacement(const StepDemand& d, double p) const {
+double Plant::max_motor_displacement(const StepDemand& d, double p, double floor) const {
   if (!d.hpm_engaged) return 0.0;
-  if (pressure_after(d, p, 1.0) >= p_min_) return 1.0;
+  const double pf = std::max(floor, p_min_);
+  if (pressure_after(d, p, 1.0) >= pf) return 1.0;
   double lo = 0.0, hi = 1.0;  // p_next decreases with x
-  if (!(pressure_after(d, p, 1e-9) >= p_min_)) return 0.0;
+  if (!(pressure_after(d, p, 1e-9) >= pf)) return 0.0;
   for (int i = 0; i < 60; ++i) {
     const double m = 0.5 * (lo + hi);
-    (pressure_after(d, p, m) >= p_min_ ? lo : hi) = m;
+    (pressure_after(d, p, m) >= pf ? lo : hi) = m;
   }
   return lo;
 }

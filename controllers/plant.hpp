@@ -61,8 +61,8 @@ class Plant {
 
   /// Pa, HPA pressure after step k at displacement x (exact accumulator, as operating_point).
   double pressure_after(const StepDemand& d, double pressure, double x) const;
-  /// Largest x ∈ [0, 1] whose step keeps the pressure ≥ pressure_min() (0 if none).
-  double max_motor_displacement(const StepDemand& d, double pressure) const;
+  /// Largest x ∈ [0, 1] whose step keeps the pressure ≥ floor (default pressure_min(); 0 if none).
+  double max_motor_displacement(const StepDemand& d, double pressure, double floor = -1.0) const;
   /// Most negative x ∈ [−1, 0] whose step keeps the pressure ≤ pressure_max() (0 if none).
   double max_pump_displacement(const StepDemand& d, double pressure) const;
   /// HPM wheel torque at displacement x (through the HPM gear and final drive).

@@ -7,9 +7,10 @@
 
 namespace hhv::ctl {
 
-RuleBasedStrategy::RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking)
-    : schedule_(std::move(schedule)), rule_(braking) {
+RuleBasedStrategy::RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking, double pressure_reserve)
+    : schedule_(std::move(schedule)), rule_(braking), reserve_(pressure_reserve) {
   rule_.validate();
+  HHV_THROW_UNLESS(std::isfinite(reserve_) && reserve_ >= 0, "HPA pressure reserve must be >= 0");
 }
 
 void RuleBasedStrategy::reset(const Plant& plant) {
@@ -47,7 +48,7 @@ Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, doubl
   double x = 0.0;
   if (d.torque_open[gi] > 0.0 || d.torque_closed[gi] > 0.0) {  // traction
     if (plant.has_hydraulics() && d.hpm_engaged) {
-      const double xmax = plant.max_motor_displacement(d, p);
+      const double xmax = plant.max_motor_displacement(d, p, plant.pressure_min() + reserve_);
       bool sat = true;
       // a hair above the demand so that the plant's "HPM covers it" test holds despite rounding
       const double want = d.torque_open[gi] * (1.0 + 1e-9) + 1e-6;
@@ -69,7 +70,19 @@ Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, doubl
       x = std::min(0.0, std::max(xt, plant.max_pump_displacement(d, p)));
     }
   }
-  const int gf = feasible_gear(plant, d, p, x, g);
+  int gf = feasible_gear(plant, d, p, x, g);
+  if (gf == 0 && !braking_ && plant.has_hydraulics() && d.hpm_engaged) {
+    // beyond engine + HPM within the reserve: the least displacement that makes it feasible
+    double lo = x, hi = plant.max_motor_displacement(d, p);
+    if (hi > lo && feasible_gear(plant, d, p, hi, g) != 0) {
+      for (int i = 0; i < 50; ++i) {
+        const double m = 0.5 * (lo + hi);
+        (feasible_gear(plant, d, p, m, g) != 0 ? hi : lo) = m;
+      }
+      x = hi;
+      gf = feasible_gear(plant, d, p, x, g);
+    }
+  }
   if (gf == 0) return {x, g};  // nothing works: the simulator reports the step
   if (gf != g) {
     forced_now_ = true;

@@ -7,10 +7,14 @@
 //             cannot run it (engine overspeed, or a demand above engine + HPM at full load) the
 //             nearest lower gear that can (kickdown), else the nearest higher one.
 //   traction  (wheel demand > 0) HPM alone, engine declutched and stopped, when the HPM can give
-//             the demand at P and its speed within the displacement that keeps P ≥ P_min;
+//             the demand at P and its speed within the displacement that keeps P ≥ P_min + reserve;
 //             otherwise engine + HPM, the HPM at the largest such displacement (full, unless the
-//             HPA is nearly empty) and the engine the rest; engine alone at P_min or with the HPM
-//             clutch open (above the HPM's maximum speed). The engine never charges the HPA.
+//             HPA is nearly empty) and the engine the rest; engine alone when the HPA is down to
+//             its reserve or with the HPM clutch open (above the HPM's maximum speed). The engine
+//             never charges the HPA. The reserve (1 MPa above P_min, our choice; 0.5 MPa ran out
+//             on the UDDS) is for steps the engine alone cannot follow (a capped demand at full
+//             load, where even the idle HPM's drag is too much): there the HPM gives the least
+//             displacement that makes the step feasible, down to P_min.
 //   braking   (wheel demand ≤ 0) braking force F_b = −T_w/R_w with the engine declutched; the
 //             rule splits it (z = F_b/G; the thesis defines z by the deceleration and takes
 //             F_b = z G, neglecting road load and rotating inertia — here z is the intensity of the
@@ -29,7 +33,7 @@ namespace hhv::ctl {
 
 class RuleBasedStrategy final : public Strategy {
  public:
-  RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking = {});
+  RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking = {}, double pressure_reserve = 1.0e6);
 
   std::string name() const override { return "rule"; }
   void reset(const Plant& plant) override;
@@ -50,6 +54,7 @@ class RuleBasedStrategy final : public Strategy {
 
   ShiftSchedule schedule_;
   RegenBrakingRule rule_;
+  double reserve_ = 1.0e6;  // Pa above P_min kept for steps the engine alone cannot follow
   double wheel_radius_ = 1, beta_ = 0.5;
   int gear_ = 1;
   int forced_ = 0;

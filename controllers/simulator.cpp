@@ -79,9 +79,12 @@ Run simulate(const Plant& plant, Strategy& strategy, const SimOptions& opt) {
       throw InfeasibleError(pb.describe_step(k) + ": strategy " + strategy.name() +
                             fmt(" chose displacement %g, gear %g (out of range)", c.displacement, c.gear));
     const dp::OperatingPoint o = plant.point(k, p, c.displacement, c.gear);
-    if (!o.feasible)
+    if (!o.feasible) {
+      char at[64] = "";
+      if (hyd) std::snprintf(at, sizeof at, " at %.2f MPa", p / 1e6);
       throw InfeasibleError(pb.describe_step(k) + ": strategy " + strategy.name() +
-                            fmt(" chose displacement %.4f, gear %.0f: ", c.displacement, c.gear) + o.reason);
+                            fmt(" chose displacement %.4f, gear %.0f", c.displacement, c.gear) + at + ": " + o.reason);
+    }
     double pn = hyd ? o.pressure_next : 0.0;
     if (hyd) {
       const double tol = 1e-9 * plant.pressure_max();
@@ -173,6 +176,7 @@ RunMetrics evaluate_run(const Plant& plant, const Run& run) {
     }
     if (o.wheel_torque < 0.0 && o.mode != dp::DriveMode::Standstill) {
       m.braking_energy += -pw;
+      if (o.hpm_engaged) m.braking_energy_hpm_range += -pw;
       if (hyd) m.recovered_energy += std::max(0.0, pb.hpa().energy(run.pressure[k + 1]) - pb.hpa().energy(run.pressure[k]));
     }
   }
@@ -195,6 +199,8 @@ RunMetrics evaluate_run(const Plant& plant, const Run& run) {
     m.hpm_eff_above_075_share = m.hpm_working_time > 0 ? t_eta075 / m.hpm_working_time : 0.0;
     m.equivalent_fuel = equivalent_fuel(m.hpa_energy_change, m.hpm_mean_efficiency, m.engine_mean_bsfc);
     m.recovery_rate = m.braking_energy > 0 ? m.recovered_energy / m.braking_energy : 0.0;
+    m.recovery_rate_hpm_range =
+        m.braking_energy_hpm_range > 0 ? m.recovered_energy / m.braking_energy_hpm_range : 0.0;
   }
   m.fuel_corrected = m.fuel - m.equivalent_fuel;
   return m;

@@ -110,6 +110,10 @@ struct RunMetrics {
   double braking_energy = 0;     ///< J at the wheels over the braking steps
   double recovered_energy = 0;   ///< J into the HPA over the braking steps
   double recovery_rate = 0;      ///< recovered / braking
+  /// J, the braking energy of the steps the HPM can brake at all (its clutch closed, below its
+  /// maximum speed), and recovered / that: what the rule and the HPM make of the reachable part.
+  double braking_energy_hpm_range = 0;
+  double recovery_rate_hpm_range = 0;
   double mechanical_brake_energy = 0;  ///< J
   int shift_count = 0;
   int capped_steps = 0;

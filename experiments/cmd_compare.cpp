@@ -29,6 +29,7 @@ struct CompareCommand {
   std::string original = "original";
   std::string mass_sweep;
   std::optional<double> p0_MPa;
+  double reserve_MPa = 1.0;
 };
 
 struct Point {
@@ -99,6 +100,8 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   s.add("braking_energy_kWh", units::J_to_kWh(hrule.metrics.braking_energy), "kWh");
   s.add("recovered_energy_kWh", units::J_to_kWh(hrule.metrics.recovered_energy), "kWh");
   s.add("recovery_rate", p.recovery_rate, "1");
+  s.add("braking_energy_hpm_range_kWh", units::J_to_kWh(hrule.metrics.braking_energy_hpm_range), "kWh");
+  s.add("recovery_rate_hpm_range", hrule.metrics.recovery_rate_hpm_range, "1");
   s.add("hpm_eff_above_075_share", hrule.metrics.hpm_eff_above_075_share, "1");
   s.add("shift_count_phhv_rule", static_cast<long long>(hrule.metrics.shift_count));
   s.add("shift_count_original_rule", static_cast<long long>(orule.metrics.shift_count));
@@ -156,6 +159,9 @@ void add_compare_command(CLI::App& app) {
       ->capture_default_str();
   cc->add_option("--hysteresis-kmh", cmd->ems.hysteresis_kmh, "upshift - downshift speed offset [km/h]")
       ->capture_default_str();
+  cc->add_option("--pressure-reserve-MPa", cmd->reserve_MPa,
+                 "HPA pressure above its minimum the rule keeps for steps the engine alone cannot follow [MPa]")
+      ->capture_default_str();
   cc->add_option("--p0-MPa", cmd->p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
   cc->add_flag("--cap-demand", cmd->ems.cap_demand,
                "lower the acceleration of steps beyond the engine's capability (both vehicles, as hhv dp)");
@@ -165,6 +171,7 @@ void add_compare_command(CLI::App& app) {
   cc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);
     if (cmd->p0_MPa) cmd->ems.p0 = units::MPa_to_Pa(*cmd->p0_MPa);
+    cmd->ems.pressure_reserve = units::MPa_to_Pa(cmd->reserve_MPa);
     HHV_THROW_UNLESS(cmd->mass_sweep.empty() || !cmd->vehicle.mass_kg, "give --mass or --mass-sweep, not both");
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
     if (cmd->mass_sweep.empty()) {

@@ -25,6 +25,7 @@ struct SimulateCommand {
   EmsOptions ems;
   std::string strategy = "rule";
   std::optional<double> p0_MPa;
+  double reserve_MPa = 1.0;
   std::string schedule_out;
 };
 
@@ -43,6 +44,9 @@ void add_simulate_command(CLI::App& app) {
   sc->add_option("--schedule-out", cmd->schedule_out, "write the shift schedule used to this CSV file");
   sc->add_option("--hysteresis-kmh", cmd->ems.hysteresis_kmh, "upshift - downshift speed offset [km/h]")
       ->capture_default_str();
+  sc->add_option("--pressure-reserve-MPa", cmd->reserve_MPa,
+                 "HPA pressure above its minimum the rule keeps for steps the engine alone cannot follow [MPa]")
+      ->capture_default_str();
   sc->add_option("--p0-MPa", cmd->p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
   sc->add_flag("--cap-demand", cmd->ems.cap_demand,
                "lower the acceleration of steps beyond the engine's capability (as hhv dp --cap-demand)");
@@ -53,6 +57,7 @@ void add_simulate_command(CLI::App& app) {
   sc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);
     if (cmd->p0_MPa) cmd->ems.p0 = units::MPa_to_Pa(*cmd->p0_MPa);
+    cmd->ems.pressure_reserve = units::MPa_to_Pa(cmd->reserve_MPa);
     cmd->ems.progress = true;
     const VehicleConfig vehicle = cmd->vehicle.load();
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);

@@ -129,10 +129,11 @@ ctl::ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const Evaluate
 }
 
 EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ctl::ShiftSchedule& schedule) {
-  ctl::RuleBasedStrategy strategy(schedule);
+  HHV_THROW_UNLESS(std::isfinite(o.pressure_reserve) && o.pressure_reserve >= 0,
+                   "--pressure-reserve-MPa must be >= 0");
+  ctl::RuleBasedStrategy strategy(schedule, ctl::RegenBrakingRule{}, o.pressure_reserve);
   ctl::SimOptions so;
   if (c.problem.has_hydraulics()) so.initial_pressure = c.p0;
-  (void)o;
   EvaluatedRun e;
   const auto t0 = std::chrono::steady_clock::now();
   e.run = ctl::simulate(c.plant, strategy, so);
@@ -160,6 +161,10 @@ void add_run_summary(Summary& s, const EmsCase& c, const EvaluatedRun& r, const 
   s.add("braking_energy_kWh", units::J_to_kWh(m.braking_energy), "kWh");
   s.add("recovered_energy_kWh", units::J_to_kWh(m.recovered_energy), "kWh");
   s.add("recovery_rate", m.recovery_rate, "1");
+  if (hyd) {
+    s.add("braking_energy_hpm_range_kWh", units::J_to_kWh(m.braking_energy_hpm_range), "kWh");
+    s.add("recovery_rate_hpm_range", m.recovery_rate_hpm_range, "1");
+  }
   s.add("mechanical_brake_energy_kWh", units::J_to_kWh(m.mechanical_brake_energy), "kWh");
   s.add("shift_count", static_cast<long long>(m.shift_count));
   s.add("capped_steps", static_cast<long long>(m.capped_steps));

@@ -32,6 +32,7 @@ struct EmsOptions {
   double final_tolerance = 0.2e6;       ///< Pa, DP end window [p0, p0 + this]
   std::string schedule = "dp";          ///< economic | dynamic | dp | a CSV file
   double hysteresis_kmh = 3.0;
+  double pressure_reserve = 1.0e6;      ///< Pa above P_min the rule keeps (RuleBasedStrategy)
   bool progress = false;                ///< DP progress bar on stderr (when it is a terminal)
 };
 

@@ -141,8 +141,9 @@ TEST_F(RuleOnEce, TorqueAllocationRulesHoldStepByStep) {
     if (o.mode == dp::DriveMode::HpmOnly) ++hpm_only;
     if (o.mode == dp::DriveMode::RegenerativeBraking) ++regen;
     if (o.engine_coupled && o.engine_torque > 0 && d.hpm_engaged) {
-      // the engine helps only when the HPM at its largest allowed displacement cannot do it alone
-      const double xmax = plant.max_motor_displacement(d, r.pressure[k]);
+      // the engine helps only when the HPM at its largest allowed displacement (the HPA kept
+      // 1 MPa above its minimum) cannot do it alone
+      const double xmax = plant.max_motor_displacement(d, r.pressure[k], plant.pressure_min() + 1.0e6);
       EXPECT_NEAR(o.hpm_displacement, xmax, 1e-12) << k;
       if (xmax > 0) ++hybrid;
       EXPECT_GT(d.torque_open[o.gear - 1], plant.hpm_wheel_torque(d, r.pressure[k], xmax) - 1e-6) << k;
