@@ -1,5 +1,6 @@
 #include "design/mpi_context.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -8,6 +9,10 @@
 #ifdef HHV_HAVE_MPI
 #include <mpi.h>
 #endif
+
+// Every call goes through the PMPI_ profiling names: Ipopt pulls in sequential MUMPS, whose
+// libmumps_common_seq/libdmumps_seq export stub MPI_* functions (MPI_Comm_rank always 0, ...)
+// that the dynamic linker may bind instead of OpenMPI's; PMPI_* exist only in libmpi.
 
 namespace hhv::design {
 namespace {
@@ -35,10 +40,11 @@ MpiContext::MpiContext() {
   if (!launched_by_mpirun()) return;
 #ifdef HHV_HAVE_MPI
   int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  PMPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   active_ = true;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  PMPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  PMPI_Comm_size(MPI_COMM_WORLD, &size_);
+  if (std::getenv("HHV_MPI_DEBUG")) std::fprintf(stderr, "mpi: rank %d of %d\n", rank_, size_);
   local_size_ = std::max(1, env_int("OMPI_COMM_WORLD_LOCAL_SIZE", env_int("MPI_LOCALNRANKS", 1)));
 #else
   const int n = env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1));
@@ -49,7 +55,7 @@ MpiContext::MpiContext() {
 
 MpiContext::~MpiContext() {
 #ifdef HHV_HAVE_MPI
-  if (active_) MPI_Finalize();
+  if (active_) PMPI_Finalize();
 #endif
 }
 
@@ -57,9 +63,9 @@ void MpiContext::broadcast(std::vector<double>& v) const {
 #ifdef HHV_HAVE_MPI
   if (!active_) return;
   long long n = static_cast<long long>(v.size());
-  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  PMPI_Bcast(&n, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
   v.resize(static_cast<std::size_t>(n));
-  if (n > 0) MPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  if (n > 0) PMPI_Bcast(v.data(), static_cast<int>(n), MPI_DOUBLE, 0, MPI_COMM_WORLD);
 #else
   (void)v;
 #endif
@@ -67,7 +73,7 @@ void MpiContext::broadcast(std::vector<double>& v) const {
 
 void MpiContext::send_to_root(const std::vector<double>& v) const {
 #ifdef HHV_HAVE_MPI
-  if (active_) MPI_Send(v.data(), static_cast<int>(v.size()), MPI_DOUBLE, 0, 1, MPI_COMM_WORLD);
+  if (active_) PMPI_Send(v.data(), static_cast<int>(v.size()), MPI_DOUBLE, 0, 1, MPI_COMM_WORLD);
 #else
   (void)v;
 #endif
@@ -78,12 +84,12 @@ bool MpiContext::try_receive(std::vector<double>& v) const {
   if (!active_) return false;
   int flag = 0;
   MPI_Status st;
-  MPI_Iprobe(MPI_ANY_SOURCE, 1, MPI_COMM_WORLD, &flag, &st);
+  PMPI_Iprobe(MPI_ANY_SOURCE, 1, MPI_COMM_WORLD, &flag, &st);
   if (!flag) return false;
   int count = 0;
-  MPI_Get_count(&st, MPI_DOUBLE, &count);
+  PMPI_Get_count(&st, MPI_DOUBLE, &count);
   v.resize(static_cast<std::size_t>(count));
-  MPI_Recv(v.data(), count, MPI_DOUBLE, st.MPI_SOURCE, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  PMPI_Recv(v.data(), count, MPI_DOUBLE, st.MPI_SOURCE, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
   return true;
 #else
   (void)v;
@@ -93,13 +99,13 @@ bool MpiContext::try_receive(std::vector<double>& v) const {
 
 void MpiContext::barrier() const {
 #ifdef HHV_HAVE_MPI
-  if (active_) MPI_Barrier(MPI_COMM_WORLD);
+  if (active_) PMPI_Barrier(MPI_COMM_WORLD);
 #endif
 }
 
 void MpiContext::abort(int code) const {
 #ifdef HHV_HAVE_MPI
-  if (active_) MPI_Abort(MPI_COMM_WORLD, code);
+  if (active_) PMPI_Abort(MPI_COMM_WORLD, code);
 #endif
   std::_Exit(code);
 }

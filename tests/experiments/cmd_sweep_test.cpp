@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -155,6 +157,55 @@ TEST(CmdSweep, BadStudyFilesExit2NamingFileAndKey) {
     EXPECT_EQ(test::line_count(r.err), 1) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out));
   }
+}
+
+// `mpirun -np 2 hhv sweep …` (root or not: OpenMPI refuses root without the two variables).
+test::CommandResult run_mpi(const std::string& args) {
+  test::TempDir dir;
+  const auto out = dir.path() / "stdout", err = dir.path() / "stderr";
+  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+                          "timeout 300 mpirun -np 2 --oversubscribe '" + std::string(HHV_BINARY) + "' " + args +
+                          " </dev/null >" + quoted(out) + " 2>" + quoted(err);
+  const int status = std::system(cmd.c_str());
+  test::CommandResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream o(out), e(err);
+  r.out.assign(std::istreambuf_iterator<char>(o), {});
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
+}
+
+TEST(CmdSweep, TwoMpiRanksGiveTheThreadedTableAndResumeAfterAKill) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "sanitizer build: OpenMPI's MPI_Init allocations are reported as leaks (LeakSanitizer)";
+#endif
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed (openmpi-bin)";
+  test::TempDir dir;
+  const auto threaded = dir.path() / "threaded.h5", mpi = dir.path() / "mpi.h5";
+  ASSERT_EQ(run_hhv("sweep " + quoted(smoke()) + " -o " + quoted(threaded) + " --quiet").exit_code, 0);
+  const auto r = run_mpi("sweep " + quoted(smoke()) + " -o " + quoted(mpi) + " --json");
+  if (r.err.find("built without MPI") != std::string::npos) GTEST_SKIP() << "hhv built without MPI";
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("on 2 rank(s)"));
+  const auto j = nlohmann::json::parse(r.out);  // rank 0 alone prints the summary
+  EXPECT_EQ(j["ranks"], 2);
+  EXPECT_EQ(j["points_computed"], 6);
+  expect_same_table(design::read_point_table(threaded), design::read_point_table(mpi));
+
+  // Rank 0 killed after 2 points (mpirun then ends rank 1); the same command resumes.
+  const auto part = dir.path() / "part.h5";
+  const auto k = run_mpi("sweep " + quoted(smoke()) + " -o " + quoted(part) + " --abort-after 2 --quiet");
+  EXPECT_NE(k.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(part));
+  ASSERT_TRUE(std::filesystem::exists(part.string() + ".checkpoint"));
+  const int kept = lines_in(part.string() + ".checkpoint") - 1;
+  EXPECT_GE(kept, 2);
+  const auto again = run_mpi("sweep " + quoted(smoke()) + " -o " + quoted(part) + " --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto ja = nlohmann::json::parse(again.out);
+  EXPECT_EQ(ja["points_resumed"], kept);
+  EXPECT_EQ(ja["points_computed"], 6 - kept);
+  expect_same_table(design::read_point_table(threaded), design::read_point_table(part));
 }
 
 }  // namespace
