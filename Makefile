@@ -20,7 +20,7 @@ build: deps $(BUILD)/CMakeCache.txt
 
 demo: build
 	@mkdir -p results
-	./$(BUILD)/hhv dp --vehicle phhv --compare-with original --cycle nedc --mass 7000 --cap-demand -o results/demo.h5
+	./$(BUILD)/hhv compare --cycle nedc --mass 7000 --cap-demand -o results/demo.h5
 
 test: build
 	ctest --test-dir $(BUILD) $(CTEST_FLAGS)
