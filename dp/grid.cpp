@@ -13,7 +13,12 @@ Axis Axis::uniform(double lo, double hi, std::size_t n) {
   Axis a;
   a.points_.resize(n);
   const double dx = (hi - lo) / static_cast<double>(n - 1);
-  for (std::size_t i = 0; i < n; ++i) a.points_[i] = lo + dx * static_cast<double>(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = lo + dx * static_cast<double>(i);
+    // A node meant to be 0 (a symmetric control range: the HPM's closed valve) is exactly 0 whatever
+    // the rounding of lo + i·dx (it is 2e-17 when the compiler contracts it into an FMA).
+    a.points_[i] = std::abs(x) <= kSnap * dx ? 0.0 : x;
+  }
   a.points_.back() = hi;
   a.uniform_ = true;
   a.step_ = dx;

@@ -58,7 +58,7 @@ class Axis {
   }
 
   /// Fast path for uniform axes, written for the hot loop (no member access).
-  static bool locate_uniform(double x, double lo, double inv_dx, std::size_t n, std::size_t& i,
+  [[gnu::always_inline]] static bool locate_uniform(double x, double lo, double inv_dx, std::size_t n, std::size_t& i,
                              double& f) {
     double t = (x - lo) * inv_dx;
     const double last = static_cast<double>(n - 1);
@@ -90,7 +90,7 @@ class Axis {
 };
 
 /// Linear interpolation with the +inf rule: a zero-weight end is not touched.
-inline double lerp_inf(double a, double b, double f) {
+[[gnu::always_inline]] inline double lerp_inf(double a, double b, double f) {
   if (f == 0.0) return a;
   if (f == 1.0) return b;
   if (!(a < kInf && b < kInf)) return kInf;

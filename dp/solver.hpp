@@ -154,7 +154,7 @@ struct LineInterp {
   const Axis* axis;
   Line line;
   double tol;
-  double at(double x) const {
+  [[gnu::always_inline]] double at(double x) const {
     if (!(x >= line.lo - tol && x <= line.hi + tol)) return kInf;
     if (line.first > line.last) {
       const double w = line.hi - line.lo;
@@ -174,7 +174,10 @@ struct LineInterp {
     }
     std::size_t i = 0;
     double f = 0.0;
-    axis->locate(x, i, f);
+    if (axis->is_uniform())
+      Axis::locate_uniform(x, axis->lo(), axis->inv_step(), axis->size(), i, f);
+    else
+      axis->locate(x, i, f);
     return lerp_inf(J[i], J[i + 1], f);
   }
   double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const { return at(nx[0][idx]); }
@@ -182,7 +185,13 @@ struct LineInterp {
 
 /// Minimum over controls for every point of a slab. With Reach, also the highest next state
 /// reachable without exceeding hi1 and the lowest one not below lo1 (feasible stage only), for the
-/// boundary lines.
+/// boundary lines. Ties go to the lowest combination index c.
+///
+/// With shared > 0 the next state of combination c = m + shared·r depends on m only, so
+/// min_c (g_c + J(x'_m)) = min_m (min_r g_{m + shared·r} + J(x'_m)): the stage costs are first
+/// reduced over r (a branch-free min that vectorizes), then J is interpolated once per m where some
+/// r is feasible. Adding the same J(x'_m) is monotone in floating point, so the minimum is bitwise
+/// the one of the plain loop; ties go to the lowest m, then the lowest r. jn: 2·S doubles.
 template <bool Reach, class Interp>
 inline void minimize_slab(const SlabView& v, const Interp& interp, double* best, std::int32_t* arg,
                           double* rmax, double* rmin, double lo1, double hi1, double tol,
@@ -196,30 +205,49 @@ inline void minimize_slab(const SlabView& v, const Interp& interp, double* best,
       rmin[s] = kInf;
     }
   }
-  if (shared > 0) {
-    // Next state shared by combinations c and c % shared: interpolate once per shared row.
-    for (std::size_t m = 0; m < shared; ++m)
-      for (std::size_t s = 0; s < S; ++s) jn[m * S + s] = interp(v.next, m * v.stride + s);
+  // Folds candidate (stage cost g, next-state row index, combination c) into point s.
+  auto fold = [&](std::size_t s, double g, std::size_t nrow_s, std::int32_t c) {
+    if constexpr (Reach) {
+      const double nx = v.next[0][nrow_s];
+      if (nx <= hi1 + tol) rmax[s] = std::max(rmax[s], nx);
+      if (nx >= lo1 - tol) rmin[s] = std::min(rmin[s], nx);
+    }
+    const double val = g + interp(v.next, nrow_s);
+    if (val < best[s]) {
+      best[s] = val;
+      arg[s] = c;
+    }
+  };
+  if (shared == 0) {
+    for (std::size_t c = 0; c < v.num_controls; ++c) {
+      const double* cost = v.cost + c * v.stride;
+      for (std::size_t s = 0; s < S; ++s)
+        if (cost[s] < kInf) fold(s, cost[s], c * v.stride + s, static_cast<std::int32_t>(c));  // skips +inf, NaN
+    }
+    return;
   }
-  for (std::size_t c = 0; c < v.num_controls; ++c) {
-    const std::size_t row = c * v.stride;
-    const std::size_t nrow = shared > 0 ? (c % shared) * v.stride : row;
-    const double* cost = v.cost + row;
-    const double* jrow = shared > 0 ? jn + (c % shared) * S : nullptr;
+  double* gmin = jn;       // min over r of the stage cost, per point
+  double* gidx = jn + S;   // its combination index (a double, so the loop has one element type)
+  const std::size_t R = v.num_controls / shared;
+  for (std::size_t m = 0; m < shared; ++m) {
     for (std::size_t s = 0; s < S; ++s) {
-      const double g = cost[s];
-      if (!(g < kInf)) continue;  // +inf or NaN: infeasible
-      if constexpr (Reach) {
-        const double nx = v.next[0][nrow + s];
-        if (nx <= hi1 + tol) rmax[s] = std::max(rmax[s], nx);
-        if (nx >= lo1 - tol) rmin[s] = std::min(rmin[s], nx);
-      }
-      const double val = g + (shared > 0 ? jrow[s] : interp(v.next, row + s));
-      if (val < best[s]) {
-        best[s] = val;
-        arg[s] = static_cast<std::int32_t>(c);
+      gmin[s] = kInf;
+      gidx[s] = -1.0;
+    }
+    for (std::size_t r = 0; r < R; ++r) {
+      const std::size_t c = m + shared * r;
+      const double* cost = v.cost + c * v.stride;
+      const double ci = static_cast<double>(c);
+#pragma omp simd
+      for (std::size_t s = 0; s < S; ++s) {
+        const double g = cost[s], gm = gmin[s], gi = gidx[s];
+        const bool lower = g < gm;  // false for NaN: never chosen
+        gmin[s] = lower ? g : gm;
+        gidx[s] = lower ? ci : gi;
       }
     }
+    for (std::size_t s = 0; s < S; ++s)
+      if (gmin[s] < kInf) fold(s, gmin[s], m * v.stride + s, static_cast<std::int32_t>(gidx[s]));
   }
 }
 
@@ -366,7 +394,7 @@ class DpSolver {
     b.rmin.assign(S, 0.0);
     b.scratch.assign(scratch, 0.0);
     b.arg.assign(S, 0);
-    b.jn.assign(shared_ * S, 0.0);
+    b.jn.assign(shared_ > 0 ? 2 * S : 0, 0.0);
     return b;
   }
 

@@ -256,7 +256,7 @@ void add_dp_command(CLI::App& app) {
   dp->add_option("--p-min-MPa", cmd->pmin_MPa, "lower end of the pressure grid [MPa] (default hpa.pressure_min_MPa)");
   dp->add_option("--p-max-MPa", cmd->pmax_MPa, "upper end of the pressure grid [MPa] (default hpa.pressure_max_MPa)");
   dp->add_option("--grid-pressure", cmd->grid_pressure, "pressure grid points")->capture_default_str();
-  dp->add_option("--grid-displacement", cmd->grid_displacement, "HPM displacement grid points on [-1, 1]")
+  dp->add_option("--grid-displacement", cmd->grid_displacement, "HPM displacement grid points on [-1, 1] (odd: the grid holds x = 0)")
       ->capture_default_str();
   dp->add_option("--threads", cmd->threads, "OpenMP threads (0 = OpenMP default)")->capture_default_str();
   dp->add_option("--final-tolerance-MPa", cmd->final_tolerance_MPa,

@@ -66,6 +66,9 @@ VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& c
                                                      fmt("%g", p_hi_ / 1e6) + " MPa");
     grid_ = StateGrid({Axis::uniform(p_lo_, p_hi_, opt.pressure_points)});
     nd_ = opt.displacement_points;
+    // Standstill and an open HPM clutch allow x = 0 only: the grid must hold it.
+    HHV_THROW_UNLESS(nd_ % 2 == 1, "--grid-displacement = " + std::to_string(nd_) +
+                                       " must be odd, so that the grid holds x = 0 (HPM valve closed)");
     controls_ = ControlGrid({Axis::uniform(-1.0, 1.0, nd_).points(), gears}, {"hpm_displacement", "gear"});
   } else {
     grid_ = StateGrid({Axis::uniform(0.0, 1.0, 2)});  // dummy: the original vehicle has no state

@@ -239,6 +239,12 @@ TEST(VehicleProblem, RejectsBadGridsAndFlagsAnImpossibleCycle) {
   const DriveCycle ece = ece15_cycle();
   EXPECT_THROW(VehicleProblem(vehicle("phhv"), ece, coarse(1, 11)), InputError);
   EXPECT_THROW(VehicleProblem(vehicle("phhv"), ece, coarse(11, 1)), InputError);
+  try {  // an even displacement grid has no x = 0, which standstill needs
+    VehicleProblem(vehicle("phhv"), ece, coarse(11, 10));
+    ADD_FAILURE() << "no error for an even displacement grid";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--grid-displacement = 10 must be odd"), std::string::npos) << e.what();
+  }
   VehicleProblemOptions o;
   o.pressure_min = 40e6;
   o.pressure_max = 17e6;

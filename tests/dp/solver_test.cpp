@@ -34,6 +34,19 @@ TEST(DpGrid, UniformAxisLocatesAndSnaps) {
   EXPECT_FALSE(a.locate(std::nan(""), i, f));
 }
 
+// The middle node of a symmetric axis is exactly 0 (the HPM's closed valve, tested with x == 0),
+// also where lo + i·dx rounds to 2e-17 (an FMA-contracting build: -march=native).
+TEST(DpGrid, SymmetricUniformAxisHoldsAnExactZero) {
+  for (std::size_t n : {3u, 11u, 21u, 101u, 201u, 1001u}) {
+    const Axis a = Axis::uniform(-1.0, 1.0, n);
+    EXPECT_EQ(a[(n - 1) / 2], 0.0) << n;
+    EXPECT_EQ(a[0], -1.0);
+    EXPECT_EQ(a[n - 1], 1.0);
+  }
+  const Axis b = Axis::uniform(-2.5, 5.0, 4);  // -2.5, 0, 2.5, 5
+  EXPECT_EQ(b[1], 0.0);
+}
+
 TEST(DpGrid, RectilinearAxisLocates) {
   const Axis a = Axis::from_points({0.0, 1.0, 3.0, 7.0});
   EXPECT_FALSE(a.is_uniform());
