@@ -187,6 +187,8 @@ void add_compare_command(CLI::App& app) {
         write_schedule(f, *keep.orig_schedule, "/original/schedule");
         write_schedule(f, *keep.phhv_schedule, "/phhv/schedule");
         write_braking_curves(f, *keep.phhv, "/phhv/braking_rule");
+        write_gear_distribution(f, *keep.orig, keep.orig_dp.run, "/original/dp/gear_distribution");
+        write_gear_distribution(f, *keep.phhv, keep.phhv_dp.run, "/phhv/dp/gear_distribution");
         f.write_attribute("/original", "config_toml", to_toml(keep.orig->vehicle));
         f.write_summary(p.summary);
         f.commit();

@@ -242,6 +242,18 @@ void write_schedule(ResultFile& f, const ctl::ShiftSchedule& s, const std::strin
   f.write_attribute(group, "name", s.name());
 }
 
+void write_gear_distribution(ResultFile& f, const EmsCase& c, const ctl::Run& run, const std::string& group) {
+  std::vector<double> v, a, g;
+  for (const ctl::GearSample& q : gear_samples(c.plant, run)) {
+    v.push_back(units::mps_to_kmh(q.speed));
+    a.push_back(q.pedal);
+    g.push_back(static_cast<double>(q.gear));
+  }
+  f.write_dataset(group + "/speed_kmh", v, {v.size()}, "km/h");
+  f.write_dataset(group + "/pedal", a, {a.size()}, "1");
+  f.write_dataset(group + "/gear", g, {g.size()}, "1");
+}
+
 void write_braking_curves(ResultFile& f, const EmsCase& c, const std::string& group) {
   const ctl::BrakingCurves b = ctl::braking_curves(ctl::RegenBrakingRule{}, c.plant.braking());
   const auto w = [&](const char* n, const std::vector<double>& v, const char* u) {

@@ -66,6 +66,8 @@ void add_run_summary(Summary& s, const EmsCase& c, const EvaluatedRun& r, const 
 /// /<prefix>/series/* (time_s, the DP signals, the strategy's extras); prefix "" writes /series.
 void write_run(ResultFile& f, const EmsCase& c, const ctl::Run& run, const DriveCycle& cycle, const std::string& prefix);
 void write_schedule(ResultFile& f, const ctl::ShiftSchedule& s, const std::string& group);
+/// The gear distribution of a run (Fig. 3.8): speed_kmh, pedal, gear of its engine-driving steps.
+void write_gear_distribution(ResultFile& f, const EmsCase& c, const ctl::Run& run, const std::string& group);
 /// Fig. 3.3–3.4 curves of the case's braking geometry under `group`.
 void write_braking_curves(ResultFile& f, const EmsCase& c, const std::string& group);
 

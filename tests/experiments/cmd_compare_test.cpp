@@ -110,7 +110,8 @@ TEST(CmdCompare, Table31KeysAndDpBelowRuleOnTheSamePlant) {
   EXPECT_GT(j["reduction_dp"].get<double>(), 0.05);  // fractions, not percent
   EXPECT_LT(j["reduction_dp"].get<double>(), 0.6);
   for (const char* p : {"/original/dp/series/gear", "/original/rule/series/gear", "/phhv/dp/series/pressure_MPa",
-                        "/phhv/rule/series/regen_force_N", "/phhv/schedule/up_1_2_kmh", "/phhv/braking_rule/regen_N"})
+                        "/phhv/rule/series/regen_force_N", "/phhv/schedule/up_1_2_kmh", "/phhv/braking_rule/regen_N",
+                        "/phhv/dp/gear_distribution/pedal", "/original/dp/gear_distribution/gear"})
     EXPECT_TRUE(has_object(out, p)) << p;
 }
 
