@@ -43,6 +43,8 @@ struct DpCommand {
   bool save_cost_to_go = false;
   bool cap_demand = false;
   std::string engine_stop;  // "", "start-stop" or "idle"; "" = the vehicle kind's default
+  bool gear_state = false;
+  double shift_penalty_g = 0.5;
   std::string compare_with;
 };
 
@@ -85,13 +87,17 @@ Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& 
   if (cmd.pmin_MPa) po.pressure_min = units::MPa_to_Pa(*cmd.pmin_MPa);
   if (cmd.pmax_MPa) po.pressure_max = units::MPa_to_Pa(*cmd.pmax_MPa);
   po.cap_demand = cmd.cap_demand;
+  po.gear_state = cmd.gear_state;
+  po.shift_penalty = cmd.shift_penalty_g * 1e-3;
   if (!cmd.engine_stop.empty()) {
     po.engine_stop = cmd.engine_stop == "idle" ? dp::EngineStopPolicy::Idle : dp::EngineStopPolicy::StartStop;
   }
   po.validate();
   dp::VehicleProblem problem(vehicle, cycle, po);
   const bool hyd = problem.has_hydraulics();
-  const double p0 = hyd ? (cmd.p0_MPa ? units::MPa_to_Pa(*cmd.p0_MPa) : vehicle.hpa.pressure_initial) : 0.0;
+  // x_0: the initial pressure; the gear state starts in 1st (a launch); the dummy state at 0.
+  const double p0 = hyd ? (cmd.p0_MPa ? units::MPa_to_Pa(*cmd.p0_MPa) : vehicle.hpa.pressure_initial)
+                        : (problem.gear_state() ? 1.0 : 0.0);
   if (hyd) {
     const auto& ax = problem.state_grid().axis(0);
     HHV_THROW_UNLESS(p0 >= ax.lo() && p0 <= ax.hi(), "--p0-MPa = " + std::to_string(p0 / 1e6) +
@@ -120,7 +126,8 @@ Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& 
   if (!r.ok())
     throw InfeasibleError("vehicle " + vehicle.name + " cannot follow " + cycle.name() + ": " +
                           problem.describe_step(std::min(r.infeasible_step, problem.num_steps() - 1)) + ": " +
-                          r.message + " (the HPA cannot supply the energy the engine lacks)");
+                          r.message +
+                          (hyd ? " (the HPA cannot supply the energy the engine lacks)" : ""));
   const dp::DpTrajectory& tr = r.trajectory;
   Run run;
   run.vehicle = vehicle.name;
@@ -138,17 +145,23 @@ Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& 
                     i_we = col("engine_speed_rpm"), i_brake = col("brake_torque_Nm"),
                     i_th = col("hpm_torque_Nm"), i_wh = col("hpm_speed_rpm"), i_speed = col("speed_kmh");
   const auto& steps = problem.steps();
+  long long shifts = 0;  // gear changes between moving steps (standstill keeps the last gear)
+  int last_gear = 0;
   double fuel_kg = 0, t_total = 0, t_moving = 0, e_engine = 0, e_brake = 0, e_hpm_out = 0, e_hpm_in = 0;
   std::vector<double> mode_t(dp::kDriveModeCount, 0.0), gear_t(vehicle.driveline.gear_count(), 0.0);
   for (std::size_t k = 0; k < tr.steps; ++k) {
     const double* s = tr.signals.data() + k * ns;
     const double dt = steps[k].dt_s;
-    fuel_kg += tr.stage_cost[k];
+    // The stage cost less the shift penalty it includes (--gear-state: the state is the gear).
+    fuel_kg += tr.stage_cost[k] - (problem.gear_state() && tr.x(k + 1) != tr.x(k) ? po.shift_penalty : 0.0);
     t_total += dt;
     mode_t[static_cast<std::size_t>(s[i_mode])] += dt;
     if (static_cast<int>(s[i_mode]) != static_cast<int>(dp::DriveMode::Standstill)) {
       gear_t[static_cast<std::size_t>(s[i_gear]) - 1] += dt;
       t_moving += dt;
+      const int g = static_cast<int>(s[i_gear]);
+      shifts += last_gear != 0 && g != last_gear;
+      last_gear = g;
     }
     const double w_e = units::rpm_to_rad_per_s(s[i_we]), w_h = units::rpm_to_rad_per_s(s[i_wh]);
     if (s[i_te] > 0) e_engine += s[i_te] * w_e * dt;
@@ -182,7 +195,8 @@ Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& 
     modes.emplace_back(dp::to_string(static_cast<dp::DriveMode>(m)), t_total > 0 ? mode_t[m] / t_total : 0.0);
   for (std::size_t g = 0; g < gear_t.size(); ++g)
     gears.emplace_back(std::to_string(g + 1), t_moving > 0 ? gear_t[g] / t_moving : 0.0);
-  sm.add("mode_share", modes, "1").add("gear_share", gears, "1");
+  sm.add("mode_share", modes, "1").add("gear_share", gears, "1").add("shift_count", shifts);
+  if (problem.gear_state()) sm.add("shift_penalty_g", cmd.shift_penalty_g, "g");
   sm.add("engine_energy_kWh", units::J_to_kWh(e_engine), "kWh");
   sm.add("engine_mean_bsfc_g_per_kWh", e_engine > 0 ? run.fuel_g / units::J_to_kWh(e_engine) : 0.0, "g/kWh");
   sm.add("hpm_shaft_energy_out_kWh", units::J_to_kWh(e_hpm_out), "kWh");
@@ -267,6 +281,10 @@ void add_dp_command(CLI::App& app) {
                  "engine while declutched and at standstill: start-stop (off) or idle; default start-stop for "
                  "the PHHV, idle for the original vehicle")
       ->check(CLI::IsMember({"start-stop", "idle"}));
+  dp->add_flag("--gear-state", cmd->gear_state,
+               "original vehicle: the engaged gear is a DP state and each gear change costs --shift-penalty-g");
+  dp->add_option("--shift-penalty-g", cmd->shift_penalty_g, "fuel-equivalent cost of one gear change [g] (--gear-state)")
+      ->capture_default_str();
   dp->add_flag("--save-cost-to-go", cmd->save_cost_to_go, "store the cost-to-go J_k(P) in the result file");
   dp->add_option("--compare-with", cmd->compare_with,
                  "also solve this vehicle (preset or file, same --mass) and print a fuel table");

@@ -38,6 +38,8 @@ void VehicleProblemOptions::validate() const {
   HHV_THROW_UNLESS(displacement_points >= 2,
                    "--grid-displacement = " + std::to_string(displacement_points) + " must be >= 2");
   HHV_THROW_UNLESS(pressure_table_points >= 16, "pressure_table_points must be >= 16");
+  HHV_THROW_UNLESS(std::isfinite(shift_penalty) && shift_penalty >= 0,
+                   "--shift-penalty-g = " + fmt("%g", shift_penalty * 1e3) + " must be finite and >= 0");
   if (pressure_min && pressure_max)
     HHV_THROW_UNLESS(*pressure_min < *pressure_max, "P_min = " + fmt("%g", *pressure_min / 1e6) +
                                                         " MPa must be < P_max = " + fmt("%g", *pressure_max / 1e6) +
@@ -59,6 +61,8 @@ VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& c
   HHV_THROW_UNLESS(ng_ >= 1 && ng_ <= kMaxGears, "driveline.gear_ratios: 1 to 8 gears supported");
   std::vector<double> gears(ng_);
   for (std::size_t g = 0; g < ng_; ++g) gears[g] = static_cast<double>(g + 1);
+  HHV_THROW_UNLESS(!(opt.gear_state && hyd_),
+                   "--gear-state is for a vehicle without hydraulics (the original); the PHHV's gear is a control");
   if (hyd_) {
     p_lo_ = opt.pressure_min.value_or(cfg_.hpa.pressure_min);
     p_hi_ = opt.pressure_max.value_or(cfg_.hpa.pressure_max);
@@ -70,6 +74,13 @@ VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& c
     HHV_THROW_UNLESS(nd_ % 2 == 1, "--grid-displacement = " + std::to_string(nd_) +
                                        " must be odd, so that the grid holds x = 0 (HPM valve closed)");
     controls_ = ControlGrid({Axis::uniform(-1.0, 1.0, nd_).points(), gears}, {"hpm_displacement", "gear"});
+  } else if (opt.gear_state) {
+    HHV_THROW_UNLESS(ng_ >= 2, "--gear-state needs at least 2 gears");
+    gear_state_ = true;
+    shift_penalty_ = opt.shift_penalty;
+    grid_ = StateGrid({Axis::uniform(1.0, static_cast<double>(ng_), ng_)});  // node g-1 = gear g
+    nd_ = 1;
+    controls_ = ControlGrid({{0.0}, gears}, {"hpm_displacement", "gear"});
   } else {
     grid_ = StateGrid({Axis::uniform(0.0, 1.0, 2)});  // dummy: the original vehicle has no state
     nd_ = 1;
@@ -254,7 +265,10 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
     double* next = v.next[0] + i * v.stride;
     const bool row_ok = x == 0.0 || c.hpm_engaged;
     std::size_t off_grid = 0;
-    if (!hyd_ || !c.hpm_engaged) {
+    if (gear_state_) {  // next state = the gear of the combination (rows not shared)
+      for (std::size_t g = 0; g < ng_; ++g) std::fill_n(v.next[0] + (i + nd_ * g) * v.stride, S, static_cast<double>(g + 1));
+      std::fill_n(thw, S, 0.0);
+    } else if (!hyd_ || !c.hpm_engaged) {
       for (std::size_t s = 0; s < S; ++s) {
         thw[s] = 0.0;
         next[s] = P[s];
@@ -318,6 +332,8 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
         const double offc = two - thw[s] <= 0.0 ? off : kInf;
         cost[s] = offc <= on ? offc : on;
       }
+      if (gear_state_)  // P[s] is the gear engaged before the step
+        for (std::size_t s = 0; s < S; ++s) cost[s] += P[s] == static_cast<double>(g + 1) ? 0.0 : shift_penalty_;
     }
   }
 }
@@ -381,7 +397,7 @@ OperatingPoint VehicleProblem::operating_point(std::size_t k, double pressure, d
   } else {
     const double te = wheel_to_machine_torque(twc - o.hpm_wheel_torque, r, eta);
     if (te > engine_.max_torque(we)) {
-      why_on = "demand above engine + HPM capability at this speed";
+      why_on = hyd_ ? "demand above engine + HPM capability at this speed" : "demand above the engine's capability at this speed";
     } else {
       te_eff = slip ? std::max(te, 0.0) : std::max(te, engine_.drag_torque(we));
       on = engine_.fuel_rate(we, te_eff) * st.dt_s;
@@ -511,8 +527,8 @@ std::optional<std::string> VehicleProblem::capability_check() const {
     if (!any_gear)
       return describe_step(k) + ": the engine exceeds its maximum speed in every gear";
     char b[200];
-    std::snprintf(b, sizeof b, ": wheel torque demand %.0f N*m above the engine + HPM capability %.0f N*m at %.1f km/h",
-                  demand, best, units::mps_to_kmh(c.v));
+    std::snprintf(b, sizeof b, ": wheel torque demand %.0f N*m above the %s capability %.0f N*m at %.1f km/h", demand,
+                  hyd_ ? "engine + HPM" : "engine's", best, units::mps_to_kmh(c.v));
     return describe_step(k) + b;
   }
   return std::nullopt;

@@ -4,7 +4,8 @@
 // PHHV (VehicleKind::Phhv): state HPA pressure P ∈ [P_min, P_max] (eq 3.5); controls HPM
 // displacement fraction x ∈ [−1, 1] (grid) and AMT gear 1…n. Original (VehicleKind::Original):
 // the same engine and AMT with no hydraulics; control gear only (x ≡ 0), and a dummy 2-node state
-// that never moves, so both vehicles run through the same engine and model code.
+// that never moves, so both vehicles run through the same engine and model code. Optionally
+// (gear_state) the original's state is the engaged gear and a gear change costs a shift penalty.
 //
 // Per step k (cycle step: mean speed v, acceleration a, length Δt):
 //   wheel demand   T_w = (δ M a + F_L(v)) R_w,  eq (2.1)–(2.2). δ = rotational_inertia_factor()
@@ -94,6 +95,11 @@ struct VehicleProblemOptions {
   /// the trace there, as a driver flooring the pedal would. Engine alone, so that a PHHV and its
   /// original vehicle follow the same capped trace. capped_steps() lists them.
   bool cap_demand = false;
+  /// Original vehicle only: the engaged gear becomes the state (nodes 1…n) and the control the gear
+  /// for the step, so that a change can cost shift_penalty (kg of fuel per gear change; it stands
+  /// for the shift's torque interruption and wear, which the quasi-static model does not see).
+  bool gear_state = false;
+  double shift_penalty = 0.5e-3;  ///< kg per shift; default 0.5 g ≈ 2 s of idling at 0.25 g/s
   /// @throws InputError naming the option and the rule.
   void validate() const;
 };
@@ -154,7 +160,9 @@ class VehicleProblem {
   void prepare_step(std::size_t k, StepCache& cache) const;
   void evaluate(std::size_t k, const StepCache& cache, const SlabView& slab) const;
   std::size_t scratch_size(std::size_t slab_states) const { return 12 * slab_states; }
-  std::size_t next_state_controls() const { return 1; }
+  /// The pressure moves with the displacement only; a gear state moves with the gear.
+  std::size_t next_state_controls() const { return gear_state_ ? 2 : 1; }
+  bool gear_state() const { return gear_state_; }
   std::vector<std::string> signal_names() const;
   std::vector<std::string> signal_units() const;
   void signals(std::size_t k, const StepCache& cache, std::span<const double> x, std::size_t control,
@@ -194,6 +202,8 @@ class VehicleProblem {
 
   VehicleConfig cfg_;
   bool hyd_ = true;
+  bool gear_state_ = false;
+  double shift_penalty_ = 0;  // kg per gear change (gear_state_)
   EngineStopPolicy stop_ = EngineStopPolicy::StartStop;
   EngineModel engine_;
   Hpm hpm_;

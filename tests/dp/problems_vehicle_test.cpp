@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "core/drive_cycle.hpp"
@@ -276,4 +277,44 @@ TEST(VehicleProblem, UddsFuelConvergesInThePressureGrid) {
 }
 
 }  // namespace
+// The original vehicle's gear as a state: with no shift penalty the optimum is exactly the one of
+// the gear-as-control problem; with a penalty the DP trades fuel for fewer shifts, and its
+// penalized optimum beats the penalized cost of the zero-penalty run (DP optimality).
+TEST(VehicleProblem, GearStateWithShiftPenaltyTradesFuelForFewerShifts) {
+  const DriveCycle ece = ece15_cycle();
+  auto run = [&](std::optional<double> penalty, double& fuel, int& shifts) {
+    VehicleProblemOptions o = coarse(2, 3);
+    o.gear_state = penalty.has_value();
+    o.shift_penalty = penalty.value_or(0.0);
+    const VehicleProblem q(vehicle("original"), ece, o);
+    DpSolver<VehicleProblem> s(q, DpOptions{});
+    const DpResult& r = s.solve(std::vector<double>{o.gear_state ? 1.0 : 0.0});
+    ASSERT_TRUE(r.ok()) << r.message;
+    fuel = 0;
+    shifts = 0;
+    for (std::size_t k = 0; k < r.trajectory.steps; ++k) {
+      const bool shift = k > 0 && r.trajectory.u(k, 1) != r.trajectory.u(k - 1, 1);
+      fuel += r.trajectory.stage_cost[k] - (o.gear_state && r.trajectory.x(k + 1) != r.trajectory.x(k) ? o.shift_penalty : 0);
+      shifts += shift;
+      if (o.gear_state) EXPECT_EQ(r.trajectory.x(k + 1), r.trajectory.u(k, 1)) << "the state is the gear used";
+    }
+  };
+  double f_ctl, f0, f1;
+  int n_ctl, n0, n1;
+  run(std::nullopt, f_ctl, n_ctl);
+  run(0.0, f0, n0);
+  EXPECT_NEAR(f0, f_ctl, 1e-12);
+  const double pen = 0.5e-3;
+  run(pen, f1, n1);
+  EXPECT_LT(n1, n0);
+  EXPECT_GE(f1, f0 - 1e-12);
+  EXPECT_LE(f1 + pen * n1, f0 + pen * n0 + 1e-12);
+  EXPECT_THROW(([&] {
+                 VehicleProblemOptions o = coarse(11, 5);
+                 o.gear_state = true;
+                 VehicleProblem(vehicle("phhv"), ece, o);
+               }()),
+               InputError);
+}
+
 }  // namespace hhv::dp

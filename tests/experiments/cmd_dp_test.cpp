@@ -70,13 +70,27 @@ TEST(CmdDp, BadInputExitsTwoWithOneLine) {
   expect_failure("dp --vehicle phhv --cycle ece15 --p0-MPa 45", 2, "--p0-MPa");
   expect_failure("dp --vehicle nosuchtruck --cycle ece15", 2, "nosuchtruck");
   expect_failure("dp --vehicle phhv --cycle nosuchcycle", 2, "nosuchcycle");
+  expect_failure("dp --vehicle phhv --cycle ece15 --grid-displacement 10", 2, "must be odd");
+  expect_failure("dp --vehicle phhv --cycle ece15 --gear-state", 2, "--gear-state is for a vehicle without hydraulics");
+  expect_failure("dp --vehicle original --cycle ece15 --gear-state --shift-penalty-g -1", 2, "--shift-penalty-g");
+}
+
+TEST(CmdDp, GearStateCountsFewerShiftsForALittleFuel) {
+  const auto a = run_hhv("dp --vehicle original --cycle ece15 --json");
+  const auto b = run_hhv("dp --vehicle original --cycle ece15 --gear-state --shift-penalty-g 1 --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_LT(jb["shift_count"].get<long long>(), ja["shift_count"].get<long long>());
+  EXPECT_GE(jb["fuel_g"].get<double>(), ja["fuel_g"].get<double>() - 1e-9);
+  EXPECT_EQ(jb["shift_penalty_g"].get<double>(), 1.0);
 }
 
 TEST(CmdDp, ImpossibleCycleExitsThreeNamingTheStep) {
   test::TempDir dir;
   const auto csv = dir.write("drag.csv", "time_s,speed_kmh\n0,0\n1,0\n2,25\n3,50\n4,50\n");
   expect_failure("dp --vehicle phhv --cycle " + quoted(csv), 3, "step 1 ");
-  expect_failure("dp --vehicle original --cycle " + quoted(csv), 3, "above the engine + HPM capability");
+  expect_failure("dp --vehicle original --cycle " + quoted(csv), 3, "above the engine's capability");
 }
 
 }  // namespace
