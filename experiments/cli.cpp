@@ -42,6 +42,7 @@ int run(int argc, char** argv) {
   add_simulate_command(app);
   add_compare_command(app);
   add_sweep_command(app);
+  add_optimize_command(app);
 
   try {
     app.parse(argc, argv);
