@@ -162,7 +162,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   if (objective != "dp") {
     // The rule-based simulator (issue 4) is to live in controllers/; until it does, say so.
     throw InputError(r.where("study.objective") + ": study.objective = '" + objective +
-                     "': objective rule not available yet (no rule-based simulator in controllers/; use 'dp')");
+                     "': objective rule not available yet (controllers/' rule-based simulator is not wired into design studies; use 'dp')");
   }
   r.integer("study.threads", s.threads, 0, 4096);
   int gp = static_cast<int>(s.dp.grid_pressure), gd = static_cast<int>(s.dp.grid_displacement);
