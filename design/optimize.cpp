@@ -24,6 +24,9 @@ namespace hhv::design {
 namespace {
 
 constexpr double kInfeasibleObjective = 1e3;  // L/100 km given to optimizers where the DP is infeasible
+// Constraint values are relative (g = available/required − 1, …): 1e-6 is 1 ppm, Ipopt's and
+// COBYLA's feasibility tolerance; a design within it meets the constraint.
+constexpr double kConstraintTol = 1e-6;
 
 struct Eval {
   std::vector<double> x;  // design units
@@ -108,7 +111,7 @@ class Problem {
     const Eval* b = nullptr;
     for (const auto& e : history_) {
       if (run >= 0 && e.run != run) continue;
-      if (!e.m.feasible || !e.m.design.meets_constraints(1e-9)) continue;
+      if (!e.m.feasible || !e.m.design.meets_constraints(kConstraintTol)) continue;
       if (!b || e.m.objective < b->m.objective) b = &e;
     }
     return b;
@@ -472,7 +475,7 @@ std::vector<Round> run_ipopt_surrogate(Problem& p) {
     // The surrogate models the fuel alone (no penalty kink): Ipopt handles the constraints exactly.
     const auto f = p.eval_many(us, false);
     std::vector<char> ok(us.size());
-    for (std::size_t j = 0; j < us.size(); ++j) ok[j] = Problem::violation(p.constraints(us[j])) <= 1e-9;
+    for (std::size_t j = 0; j < us.size(); ++j) ok[j] = Problem::violation(p.constraints(us[j])) <= kConstraintTol;
     std::vector<Eigen::VectorXd> z;
     std::vector<double> fz;
     for (std::size_t j = 0; j < us.size(); ++j) {
@@ -484,7 +487,7 @@ std::vector<Round> run_ipopt_surrogate(Problem& p) {
     const Quadratic q = fit_quadratic(z, fz);
     const IpoptStep st = ipopt_step(p, q, c, r);
     const double fnew_raw = p.objective(st.u, false);
-    const double fnew = Problem::violation(p.constraints(st.u)) <= 1e-6 ? fnew_raw : INFINITY;
+    const double fnew = Problem::violation(p.constraints(st.u)) <= kConstraintTol ? fnew_raw : INFINITY;
     Round rd;
     rd.center_u = c;
     rd.step_u = st.u;
@@ -555,7 +558,7 @@ PointTable history_table(const Problem& p) {
     std::vector<double> row{static_cast<double>(k++), static_cast<double>(e.run)};
     row.insert(row.end(), e.x.begin(), e.x.end());
     for (double v : {e.m.objective, e.m.fuel_g, e.m.feasible ? 1.0 : 0.0, e.penalized, e.m.design.gas_volume_L,
-                     e.m.design.mass_proxy_kg, e.m.design.brake_margin, e.m.design.meets_constraints(1e-9) ? 1.0 : 0.0})
+                     e.m.design.mass_proxy_kg, e.m.design.brake_margin, e.m.design.meets_constraints(kConstraintTol) ? 1.0 : 0.0})
       row.push_back(v);
     for (double g : e.m.design.constraints) row.push_back(g);
     for (std::size_t c = 0; c < row.size(); ++c) t.values[c].push_back(row[c]);

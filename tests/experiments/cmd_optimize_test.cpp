@@ -82,8 +82,8 @@ double best_sweep_point_around(const design::PointTable& t, double p, double v) 
 }
 
 void expect_meets_constraints(const nlohmann::json& j) {
-  EXPECT_GE(j["best_brake_margin"].get<double>(), -1e-9);
-  EXPECT_LE(j["best_gas_volume_L"].get<double>(), 80.0 + 1e-9);
+  EXPECT_GE(j["best_brake_margin"].get<double>(), -1e-6);  // the optimizers' 1 ppm feasibility tolerance
+  EXPECT_LE(j["best_gas_volume_L"].get<double>(), 80.0 * (1 + 1e-6));
 }
 
 // Dozens of DP solves each: minutes under ASan+UBSan, so they run in the normal build only.
@@ -148,7 +148,7 @@ TEST(CmdOptimize, ParetoFrontFuelFallsAsTheVolumeLimitGrows) {
   const auto& fuel = t.values[t.column("objective_L_per_100km")];
   const auto& vol = t.values[t.column("gas_volume_L")];
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_LE(vol[i], t.values[0][i] + 1e-6);  // within its ε
+    EXPECT_LE(vol[i], t.values[0][i] * (1 + 1e-6));  // within its ε (1 ppm tolerance)
     if (i > 0) {
       EXPECT_LE(fuel[i], fuel[i - 1] + 0.02 * fuel[i - 1]) << i;  // a looser limit cannot cost much more
     }
