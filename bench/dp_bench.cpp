@@ -5,12 +5,16 @@
 //    model is cheap and analytic but shaped like the real one: the hydraulic side (HPM torque,
 //    flow, next pressure) depends on (pressure, displacement) only and is computed once per slab
 //    into scratch, then reused for the 6 gears (the control-subset trick of issue 3 §1).
-//  - Ihv2D: states SoC × pressure 101 × 101, 41 controls, 1800 steps: 7.5e8 evaluations.
+//  - Ihv2D: states SoC × pressure 101 × 101, 41 controls, 1800 steps: 7.4e8 evaluations. The
+//    control is the battery power; the HPM takes half of the rest within ±20 kW, fading towards
+//    the pressure bound it drives to; the engine the remainder, mechanical brakes any negative
+//    remainder. Infeasible: the SoC leaving [0.3, 0.8].
 // Counters: evals_per_s (per wall second of the solve), solve_s, memory_MB (solver buffers),
 // peak_RSS_MB (process peak so far). Run with --benchmark_filter to isolate memory figures.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -140,15 +144,17 @@ struct Ihv2D {
     const double* u = controls.combo_values(0);
     for (std::size_t j = 0; j < v.num_controls; ++j) {
       const std::size_t row = j * v.stride;
-      const double pb = 8.0 * u[j];                 // battery share, kW
-      const double ph = 0.5 * (c.P - pb);           // hydraulic share
-      const double pe = c.P - pb - ph;              // engine
+      const double pb = 8.0 * u[j];                              // battery share, kW
+      const double ph0 = std::clamp(0.5 * (c.P - pb), -20.0, 20.0);  // hydraulic share, its limits
       for (std::size_t s = 0; s < v.num_states; ++s) {
         const double soc = v.x[0][s], p = v.x[1][s];
+        // the HPM's share fades towards the pressure bound it drives to: the HPA never leaves [17, 40]
+        const double ph = ph0 * (ph0 > 0 ? (p - 17.0) / 23.0 : (40.0 - p) / 23.0);
+        const double pe = c.P - pb - ph;  // engine; below 0 the mechanical brakes take it
         const double eff = 0.9 + 0.05 * (soc - 0.55);
         v.next[0][row + s] = soc - pb * (pb > 0 ? 1.0 / eff : eff) * 2e-4;
         v.next[1][row + s] = p - ph * 0.004 * (p / 30.0);
-        v.cost[row + s] = pe > 0 ? 0.05 + pe * 0.07 + pe * pe * 1e-4 : (pe < -30.0 ? kInf : 0.0);
+        v.cost[row + s] = pe > 0 ? 0.05 + pe * 0.07 + pe * pe * 1e-4 : 0.0;
       }
     }
   }
