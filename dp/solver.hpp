@@ -102,7 +102,7 @@ struct Uniform1 {
   const T* J;
   double lo, inv;
   std::size_t n;
-  double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
+  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
     std::size_t i;
     double f;
     if (!Axis::locate_uniform(nx[0][idx], lo, inv, n, i, f)) return kInf;
@@ -115,7 +115,7 @@ struct Uniform2 {
   const T* J;
   double lo0, inv0, lo1, inv1;
   std::size_t n0, n1;
-  double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
+  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
     std::size_t i, j;
     double f, g;
     if (!Axis::locate_uniform(nx[0][idx], lo0, inv0, n0, i, f)) return kInf;
@@ -133,7 +133,7 @@ struct General {
   const T* J;
   const StateGrid* grid;
   std::size_t dims;
-  double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
+  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
     double x[kMaxStateDims];
     for (std::size_t d = 0; d < dims; ++d) x[d] = nx[d][idx];
     return grid->interpolate(J, x);
@@ -180,7 +180,7 @@ struct LineInterp {
       axis->locate(x, i, f);
     return lerp_inf(J[i], J[i + 1], f);
   }
-  double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const { return at(nx[0][idx]); }
+  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const { return at(nx[0][idx]); }
 };
 
 /// Minimum over controls for every point of a slab. With Reach, also the highest next state
@@ -206,7 +206,7 @@ inline void minimize_slab(const SlabView& v, const Interp& interp, double* best,
     }
   }
   // Folds candidate (stage cost g, next-state row index, combination c) into point s.
-  auto fold = [&](std::size_t s, double g, std::size_t nrow_s, std::int32_t c) {
+  auto fold = [&](std::size_t s, double g, std::size_t nrow_s, std::int32_t c) __attribute__((always_inline)) {
     if constexpr (Reach) {
       const double nx = v.next[0][nrow_s];
       if (nx <= hi1 + tol) rmax[s] = std::max(rmax[s], nx);

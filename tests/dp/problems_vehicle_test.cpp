@@ -296,7 +296,9 @@ TEST(VehicleProblem, GearStateWithShiftPenaltyTradesFuelForFewerShifts) {
       const bool shift = k > 0 && r.trajectory.u(k, 1) != r.trajectory.u(k - 1, 1);
       fuel += r.trajectory.stage_cost[k] - (o.gear_state && r.trajectory.x(k + 1) != r.trajectory.x(k) ? o.shift_penalty : 0);
       shifts += shift;
-      if (o.gear_state) EXPECT_EQ(r.trajectory.x(k + 1), r.trajectory.u(k, 1)) << "the state is the gear used";
+      if (o.gear_state) {
+        EXPECT_EQ(r.trajectory.x(k + 1), r.trajectory.u(k, 1)) << "the state is the gear used";
+      }
     }
   };
   double f_ctl, f0, f1;
