@@ -547,10 +547,14 @@ class DpSolver {
             v.on_grid = true;
             for (std::size_t d = 0; d < D_; ++d) v.x[d] = sg.node_coordinates(d) + s0;
             p_.evaluate(k, cache, v);
-            if (use_lines())
-              detail::minimize_slab<true>(v, interp, b.best.data(), b.arg.data(), rmax + s0, rmin + s0, L1.lo, L1.hi,
-                                          tol, shared_, b.jn.data());
-            else
+            if (use_lines()) {
+              // reach into the thread's own buffer, copied once per block: written per control, the
+              // shared arrays' cache lines at block edges would bounce between the cores
+              detail::minimize_slab<true>(v, interp, b.best.data(), b.arg.data(), b.rmax.data(), b.rmin.data(), L1.lo,
+                                          L1.hi, tol, shared_, b.jn.data());
+              std::copy_n(b.rmax.data(), S, rmax + s0);
+              std::copy_n(b.rmin.data(), S, rmin + s0);
+            } else
               detail::minimize_slab<false>(v, interp, b.best.data(), b.arg.data(), nullptr, nullptr, 0, 0, 0,
                                            shared_, b.jn.data());
             for (std::size_t s = 0; s < S; ++s) Jk[s0 + s] = static_cast<T>(b.best[s]);
