@@ -8,6 +8,11 @@ namespace hhv::units {
 
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kGravity = 9.81;  // m/s², standard value used in vehicle dynamics texts
+inline constexpr double kDieselDensity = 0.835;  // kg/L at 15 °C, mid-range of EN 590 (0.820–0.845)
+/// Fuel mass over a distance as litres per 100 km (0 for no distance).
+constexpr double fuel_L_per_100km(double fuel_kg, double distance_m) {
+  return distance_m > 0 ? fuel_kg / kDieselDensity / (distance_m / 1e3) * 100.0 : 0.0;
+}
 
 // speed
 inline constexpr double kKmhToMps = 1.0 / 3.6;

@@ -16,7 +16,6 @@
 namespace hhv::design {
 namespace {
 
-constexpr double kDieselDensity = 0.835;     // kg/L, as experiments/cmd_dp.cpp (EN 590: 0.820–0.845)
 constexpr double kSteelDensity = 7850.0;     // kg/m³
 constexpr double kShellAllowableStress = 300e6;  // Pa, our choice (see evaluate.hpp)
 
@@ -87,10 +86,9 @@ CaseMetrics solve_case(const Study& st, const VehicleConfig& v, const DriveCycle
     if (ph < 0) e_hpm_in -= ph * dt;
     e_brake += s[i_brake] * units::kmh_to_mps(s[i_speed]) / v.vehicle.wheel_radius * dt;
   }
-  const double km = cycle.statistics().distance_m / 1e3;
   m.feasible = true;
   m.fuel_g = fuel_kg * 1e3;
-  m.fuel_L_per_100km = km > 0 ? fuel_kg / kDieselDensity / km * 100.0 : 0.0;
+  m.fuel_L_per_100km = units::fuel_L_per_100km(fuel_kg, cycle.statistics().distance_m);
   m.p_final_MPa = problem.has_hydraulics() ? tr.x(tr.steps) / 1e6 : NAN;
   // Share of the braking energy the HPM takes (its shaft input vs the mechanical brakes).
   m.recovery_rate = e_hpm_in + e_brake > 0 ? e_hpm_in / (e_hpm_in + e_brake) : 0.0;

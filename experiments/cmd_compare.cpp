@@ -39,6 +39,7 @@ struct Point {
   double reduction_dp = 0, reduction_rule = 0, gap_phhv = 0, gap_original = 0;
   double phhv_rule_raw = 0, phhv_rule_p_final = 0, phhv_dp_same_end = 0, recovery_rate = 0;
   bool lower_bound = true;
+  double distance_m = 0;
 };
 
 struct Outputs {  // kept for -o of a single comparison
@@ -70,6 +71,7 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
 
   Point p;
   p.mass = hybrid.vehicle.mass;
+  p.distance_m = cycle.statistics().distance_m;
   p.original_dp = odp.metrics.fuel * 1e3;
   p.original_rule = orule.metrics.fuel * 1e3;
   p.phhv_dp = hdp.metrics.fuel_corrected * 1e3;
@@ -127,6 +129,9 @@ void print_table(const Point& p) {
   std::printf("%-16s %10.1f %10.1f %12.2f\n", "DP", p.original_dp, p.phhv_dp, 100.0 * p.reduction_dp);
   std::printf("%-16s %10.1f %10.1f %12.2f\n", "rule-based", p.original_rule, p.phhv_rule, 100.0 * p.reduction_rule);
   std::printf("%-16s %10.2f %10.2f\n", "rule vs DP [%]", 100.0 * p.gap_original, 100.0 * p.gap_phhv);
+  auto l100 = [&](double g) { return units::fuel_L_per_100km(g * 1e-3, p.distance_m); };
+  std::printf("%-16s %10.2f %10.2f\n", "DP [L/100km]", l100(p.original_dp), l100(p.phhv_dp));
+  std::printf("%-16s %10.2f %10.2f\n", "rule [L/100km]", l100(p.original_rule), l100(p.phhv_rule));
   std::printf("PHHV rule-based: %.1f g before the eq (3.17) correction, HPA end pressure %.2f MPa; DP to the same end "
               "pressure %.1f g (lower bound %s); braking recovery %.1f %%\n",
               p.phhv_rule_raw, p.phhv_rule_p_final, p.phhv_dp_same_end, p.lower_bound ? "holds" : "VIOLATED",

@@ -30,7 +30,6 @@
 namespace hhv::cli {
 namespace {
 
-constexpr double kDieselDensity = 0.835;  // kg/L
 
 struct DpCommand {
   VehicleOptions vehicle;
@@ -173,11 +172,11 @@ Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& 
   const CycleStats stats = cycle.statistics();
   const double km = stats.distance_m / 1e3;
   run.fuel_g = fuel_kg * 1e3;
-  run.l_per_100km = km > 0 ? fuel_kg / kDieselDensity / km * 100.0 : 0.0;
+  run.l_per_100km = units::fuel_L_per_100km(fuel_kg, stats.distance_m);
   Summary& sm = run.summary;
   sm.add("vehicle", vehicle.name).add("cycle", cycle.name()).add("mass_kg", vehicle.vehicle.mass, "kg");
   sm.add("fuel_g", run.fuel_g, "g").add("distance_km", km, "km").add("fuel_L_per_100km", run.l_per_100km, "L/100km");
-  sm.add("diesel_density_kg_per_L", kDieselDensity, "kg/L");
+  sm.add("diesel_density_kg_per_L", units::kDieselDensity, "kg/L");
   if (cmd.cap_demand) {
     double shortfall = 0.0;  // km/h the capped steps lose against the trace, summed
     for (std::size_t k : problem.capped_steps())
