@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/result_file.hpp"
 #include "core/units.hpp"
 #include "dp/problems/vehicle_problem.hpp"
@@ -113,6 +115,17 @@ Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& 
     opt.boundary = dp::BoundaryMethod::kLine;
     opt.final_state.window_lo = {p0};
     opt.final_state.window_hi = {std::min(p0 + units::MPa_to_Pa(cmd.final_tolerance_MPa), problem.state_grid().axis(0).hi())};
+    // The boundary line starts from the nodes inside the window: a window between two nodes would
+    // be reported infeasible, so say what to change instead.
+    const auto& ax = problem.state_grid().axis(0);
+    const double lo = opt.final_state.window_lo[0], hi = opt.final_state.window_hi[0], tol = 1e-9 * ax.step();
+    const bool node_inside = std::any_of(ax.points().begin(), ax.points().end(),
+                                         [&](double x) { return x >= lo - tol && x <= hi + tol; });
+    HHV_THROW_UNLESS(node_inside, "--final-tolerance-MPa = " + format_number(cmd.final_tolerance_MPa) +
+                                      ": the final window [" + format_number(lo / 1e6) + ", " + format_number(hi / 1e6) +
+                                      "] MPa holds no node of the pressure grid (spacing " +
+                                      format_number(ax.step() / 1e6) +
+                                      " MPa): refine --grid-pressure or widen --final-tolerance-MPa");
   }
   Progress progress;
   progress.total = 2 * problem.num_steps();

@@ -71,6 +71,9 @@ TEST(CmdDp, BadInputExitsTwoWithOneLine) {
   expect_failure("dp --vehicle nosuchtruck --cycle ece15", 2, "nosuchtruck");
   expect_failure("dp --vehicle phhv --cycle nosuchcycle", 2, "nosuchcycle");
   expect_failure("dp --vehicle phhv --cycle ece15 --grid-displacement 10", 2, "must be odd");
+  // 41 nodes on [17, 40] MPa: 0.575 MPa apart, none in [30, 30.2]
+  expect_failure("dp --vehicle phhv --cycle ece15 --grid-pressure 41 --grid-displacement 11", 2,
+                 "holds no node of the pressure grid");
   expect_failure("dp --vehicle phhv --cycle ece15 --gear-state", 2, "--gear-state is for a vehicle without hydraulics");
   expect_failure("dp --vehicle original --cycle ece15 --gear-state --shift-penalty-g -1", 2, "--shift-penalty-g");
 }
