@@ -154,7 +154,7 @@ TEST(ShiftSchedule, ExtractedFromAGearDistributionRecoversItsBoundaries) {
     for (double v = 1; v < 90; v += 0.5) {
       int g = 1;
       for (double x : b) g += v > x + (pedal >= 0.5 ? 2 : 0);
-      s.push_back({units::kmh_to_mps(v), pedal, 1.0, g});
+      s.push_back({units::kmh_to_mps(v), pedal, 1.0, g, {}});
     }
   }
   const ShiftSchedule sch = schedule_from_samples(f.plant, s);
