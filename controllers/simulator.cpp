@@ -29,31 +29,6 @@ std::string fmt(const char* f, double a, double b) {
 
 }  // namespace
 
-void plant_signals(const dp::VehicleProblem& problem, const dp::OperatingPoint& o, std::span<double> out) {
-  const bool hyd = problem.has_hydraulics();
-  const double vals[] = {units::mps_to_kmh(o.speed),
-                         o.accel,
-                         o.wheel_torque,
-                         units::rad_per_s_to_rpm(o.engine_speed),
-                         o.engine_torque,
-                         o.engine_running ? 1.0 : 0.0,
-                         o.fuel_rate * 1e3,
-                         o.cost * 1e3,
-                         o.hpm_torque,
-                         units::rad_per_s_to_rpm(o.hpm_speed),
-                         o.hpm_displacement,
-                         o.hpm_efficiency,
-                         o.hpm_flow * 1e3,
-                         o.hpm_wheel_torque,
-                         o.engine_wheel_torque,
-                         o.brake_torque,
-                         hyd ? o.pressure / 1e6 : 0.0,
-                         hyd ? o.pressure_next / 1e6 : 0.0,
-                         static_cast<double>(o.gear),
-                         static_cast<double>(static_cast<int>(o.mode))};
-  for (std::size_t i = 0; i < out.size() && i < std::size(vals); ++i) out[i] = vals[i];
-}
-
 Run simulate(const Plant& plant, Strategy& strategy, const SimOptions& opt) {
   const dp::VehicleProblem& pb = plant.problem();
   const bool hyd = plant.has_hydraulics();

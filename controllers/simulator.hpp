@@ -78,9 +78,6 @@ Run simulate(const Plant& plant, Strategy& strategy, const SimOptions& options =
 /// A DP trajectory as a Run (the operating point of every step at the DP's state and control).
 Run run_from_dp(const Plant& plant, const dp::DpTrajectory& trajectory);
 
-/// The DP forward pass's signals (VehicleProblem::signal_names()) of one operating point.
-void plant_signals(const dp::VehicleProblem& problem, const dp::OperatingPoint& o, std::span<double> out);
-
 struct EnergyBalance {  ///< J over the run
   double engine = 0;       ///< engine shaft work (net, motoring counted negative)
   double hydraulic = 0;    ///< Σ Δp·q·Δt taken by the HPM from the accumulators (net)

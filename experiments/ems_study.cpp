@@ -195,7 +195,7 @@ void write_run(ResultFile& f, const EmsCase& c, const ctl::Run& run, const Drive
   const auto unit = c.problem.signal_units();
   const std::size_t ns = names.size(), ne = run.extra_names.size();
   std::vector<double> rows(n * ns);
-  for (std::size_t k = 0; k < n; ++k) ctl::plant_signals(c.problem, run.points[k], std::span<double>(rows.data() + k * ns, ns));
+  for (std::size_t k = 0; k < n; ++k) c.problem.signals_of(run.points[k], std::span<double>(rows.data() + k * ns, ns));
   const auto series = [&](const std::string& name, const std::vector<double>& v, const std::string& u) {
     if (prefix.empty())
       f.write_series(name, v, u);

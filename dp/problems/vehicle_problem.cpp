@@ -464,7 +464,10 @@ void VehicleProblem::signals(std::size_t k, const StepCache& /*cache*/, std::spa
                              std::size_t control, std::span<double> out) const {
   const double disp = controls_.values(0)[controls_.index(0, control)];
   const int gear = static_cast<int>(controls_.index(1, control)) + 1;
-  const OperatingPoint o = operating_point(k, x[0], disp, gear);
+  signals_of(operating_point(k, x[0], disp, gear), out);
+}
+
+void VehicleProblem::signals_of(const OperatingPoint& o, std::span<double> out) const {
   const double vals[] = {units::mps_to_kmh(o.speed),
                          o.accel,
                          o.wheel_torque,

@@ -167,6 +167,9 @@ class VehicleProblem {
   std::vector<std::string> signal_units() const;
   void signals(std::size_t k, const StepCache& cache, std::span<const double> x, std::size_t control,
                std::span<double> out) const;
+  /// The signals of signal_names() for one operating point (what signals() writes for a grid control;
+  /// the forward simulator uses it for its own points).
+  void signals_of(const OperatingPoint& o, std::span<double> out) const;
 
   /// The scalar reference model at one point (gear 1-based).
   OperatingPoint operating_point(std::size_t k, double pressure, double displacement, int gear) const;

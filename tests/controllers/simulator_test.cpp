@@ -61,7 +61,7 @@ TEST(Plant, DemandsAndSignalsAreTheDpProblemsOwn) {
       if (!o.feasible) continue;
       const double expect = o.engine_coupled ? d.torque_closed[g - 1] : d.torque_open[g - 1];
       EXPECT_NEAR(o.wheel_torque, expect, 1e-9 * (1 + std::abs(expect))) << k << " " << g;
-      plant_signals(pb, o, mine);
+      pb.signals_of(o, mine);
       pb.signals(k, cache, std::vector<double>{25e6}, ci, theirs);
       for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(mine[i], theirs[i]) << names[i];
       ++checked;
