@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -52,11 +53,18 @@ toml::table parse_toml_file(const std::string& path) {
   std::error_code ec;
   HHV_THROW_UNLESS(std::filesystem::is_regular_file(path, ec), path + ": no such file");
   const auto size = std::filesystem::file_size(path, ec);
-  HHV_THROW_UNLESS(!ec && size <= (1u << 20), path + ": a vehicle file larger than 1 MiB is not a vehicle file");
+  HHV_THROW_UNLESS(!ec && size <= (1u << 20), path + ": a TOML file larger than 1 MiB is refused");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_toml(text.str(), path);
+}
+
+toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
                      std::string(e.description()));
   }
 }

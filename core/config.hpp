@@ -95,5 +95,8 @@ class TomlWriter {
 
 /// Parses a TOML file. @throws InputError "file:line: TOML syntax error: ..." or a missing file.
 toml::table parse_toml_file(const std::string& path);
+/// Parses TOML text read from `source` (named in messages). @throws InputError "source:line: TOML
+/// syntax error: ...".
+toml::table parse_toml(const std::string& text, const std::string& source);
 
 }  // namespace hhv::config

@@ -217,14 +217,7 @@ VehicleConfig load_vehicle(const std::string& name_or_file, const std::vector<st
 
 VehicleConfig parse_vehicle(const std::string& toml_text, const std::string& source,
                             const std::vector<std::string>& overrides) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
-  }
-  return read_vehicle(std::move(root), source, overrides);
+  return read_vehicle(config::parse_toml(toml_text, source), source, overrides);
 }
 
 std::string to_toml(const VehicleConfig& config) {

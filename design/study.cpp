@@ -127,13 +127,7 @@ Study load_study(const std::filesystem::path& file, const std::string& kind) {
 }
 
 Study parse_study(const std::string& text, const std::string& source, const std::string& kind) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
-  }
+  toml::table root = config::parse_toml(text, source);
   Study s;
   s.source = source;
   s.text = text;

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <toml++/toml.h>
 
+#include "core/config.hpp"
 #include "core/data_path.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -36,13 +37,7 @@ void QuarterCarParams::validate(const std::string& source) const {
 }
 
 QuarterCarParams parse_quarter_car(const std::string& text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": TOML parse error: " +
-                     std::string(e.description()));
-  }
+  const toml::table root = config::parse_toml(text, source);
   static const std::set<std::string> kKeys = {"name", "description", "source", "sprung_mass_kg", "unsprung_mass_kg",
                                               "suspension_stiffness_N_per_m", "suspension_damping_Ns_per_m",
                                               "tyre_stiffness_N_per_m", "tyre_damping_Ns_per_m"};
