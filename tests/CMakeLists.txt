@@ -6,7 +6,7 @@ get_filename_component(HHV_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" AB
 
 add_library(hhv_test_support STATIC support/test_support.cpp)
 target_include_directories(hhv_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hhv_test_support PUBLIC GTest::gtest)
+target_link_libraries(hhv_test_support PUBLIC GTest::gtest GTest::gmock)
 target_compile_definitions(hhv_test_support PUBLIC HHV_BINARY="$<TARGET_FILE:hhv>"
                            HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

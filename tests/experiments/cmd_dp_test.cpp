@@ -14,20 +14,9 @@ namespace hhv {
 namespace {
 
 using ::testing::HasSubstr;
-using test::line_count;
+using test::expect_failure;
 using test::quoted;
 using test::run_hhv;
-
-void expect_failure(const std::string& args, int code, const std::string& expect) {
-  test::TempDir dir;
-  const auto out = dir.path() / "r.h5";
-  const auto r = run_hhv(args + " -o " + quoted(out));
-  EXPECT_EQ(r.exit_code, code) << args << "\n" << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_THAT(r.err, HasSubstr(expect));
-  EXPECT_EQ(r.out, "");
-  EXPECT_FALSE(std::filesystem::exists(out));
-}
 
 TEST(CmdDp, Ece15JsonHasTheFuelModesGearsAndFinalPressure) {
   test::TempDir dir;

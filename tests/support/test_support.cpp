@@ -1,5 +1,7 @@
 #include "tests/support/test_support.hpp"
 
+#include <gmock/gmock.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -74,6 +76,17 @@ std::filesystem::path TempDir::write(const std::string& name, const std::string&
   const auto p = path_ / name;
   std::ofstream(p, std::ios::binary) << content;
   return p;
+}
+
+void expect_failure(const std::string& args, int code, const std::string& expect) {
+  TempDir dir;
+  const auto out = dir.path() / "r.h5";
+  const auto r = run_hhv(args + " -o " + quoted(out));
+  EXPECT_EQ(r.exit_code, code) << args << "\n" << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_THAT(r.err, ::testing::HasSubstr(expect));
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace hhv::test

@@ -24,6 +24,10 @@ std::string quoted(const std::filesystem::path& p);
 /// Number of '\n' in a text (a one-line error message has exactly one).
 int line_count(const std::string& s);
 
+/// Runs `hhv args -o DIR/r.h5` and expects it to fail: exit code `code`, nothing on stdout, one
+/// line on stderr containing `expect`, and no result file.
+void expect_failure(const std::string& args, int code, const std::string& expect);
+
 /// ../shared/data (or $HHV_SHARED_DATA); empty path when it is not there.
 std::filesystem::path shared_data_dir();
 
