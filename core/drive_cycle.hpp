@@ -44,6 +44,7 @@ struct CycleStep {
   double v1_mps;          ///< speed at the end
   double mean_speed_mps;  ///< (v0 + v1) / 2
   double accel_mps2;      ///< (v1 − v0) / dt
+  bool operator==(const CycleStep&) const = default;
 };
 
 struct CycleStats {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -46,7 +47,19 @@ void VehicleProblemOptions::validate() const {
                                                         " MPa");
 }
 
-VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& cycle, VehicleProblemOptions opt)
+std::string VehicleProblem::step_table_key(const VehicleConfig& vehicle, const VehicleProblemOptions& o) {
+  VehicleConfig v = vehicle;
+  v.name.clear();
+  v.hpa = AccumulatorParams{};
+  v.lpa = LpaParams{};
+  const EngineStopPolicy stop =
+      o.engine_stop.value_or(vehicle.has_hydraulics() ? EngineStopPolicy::StartStop : EngineStopPolicy::Idle);
+  return to_toml(v) + "\n# cap_demand=" + (o.cap_demand ? "1" : "0") +
+         " engine_stop=" + (stop == EngineStopPolicy::Idle ? "idle" : "start_stop") + "\n";
+}
+
+VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& cycle, VehicleProblemOptions opt,
+                               std::shared_ptr<const StepTable> table)
     : cfg_(vehicle),
       hyd_(vehicle.has_hydraulics()),
       engine_(vehicle.engine),
@@ -120,6 +133,15 @@ VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& c
       fuel_torques_[j] = ta.back() * static_cast<double>(j) / static_cast<double>(kMaxFuelPoints - 1);
   }
   fuel_dT_ = fuel_torques_[1] - fuel_torques_[0];
+  table_key_ = step_table_key(vehicle, opt);
+  if (table) {
+    if (table->key != table_key_ || table->steps != steps_ || table->caches.size() != steps_.size())
+      throw std::invalid_argument("VehicleProblem: the step table was built for another vehicle, cycle or options");
+    accel_ = table->accel;
+    capped_ = table->capped;
+    table_ = std::move(table);
+    return;
+  }
   accel_.resize(steps_.size());
   for (std::size_t k = 0; k < steps_.size(); ++k) accel_[k] = steps_[k].accel_mps2;
   if (opt.cap_demand) {
@@ -127,7 +149,7 @@ VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& c
     const DrivelineParams& dl = cfg_.driveline;
     const VehicleParams& vp = cfg_.vehicle;
     for (std::size_t k = 0; k < steps_.size(); ++k) {
-      prepare_step(k, c);
+      compute_step(k, c);
       if (c.standstill) continue;
       const double thw = 0.0;  // engine alone: the PHHV and the original get the same trace
       double a_best = -kInf;
@@ -146,7 +168,18 @@ VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& c
       capped_.push_back(k);
     }
   }
-  progress_calls_ = 0;
+}
+
+std::shared_ptr<const VehicleProblem::StepTable> VehicleProblem::make_step_table() const {
+  if (table_) return table_;
+  auto t = std::make_shared<StepTable>();
+  t->key = table_key_;
+  t->steps = steps_;
+  t->accel = accel_;
+  t->capped = capped_;
+  t->caches.resize(steps_.size());
+  for (std::size_t k = 0; k < steps_.size(); ++k) compute_step(k, t->caches[k]);
+  return t;
 }
 
 double VehicleProblem::table_pressure_after(double p, double dv) const {
@@ -159,6 +192,14 @@ double VehicleProblem::table_pressure_after(double p, double dv) const {
 }
 
 void VehicleProblem::prepare_step(std::size_t k, StepCache& c) const {
+  if (table_)
+    c = table_->caches[k];
+  else
+    compute_step(k, c);
+  if (progress_) progress_(++progress_calls_);
+}
+
+void VehicleProblem::compute_step(std::size_t k, StepCache& c) const {
   const CycleStep& st = steps_[k];
   const VehicleParams& vp = cfg_.vehicle;
   const DrivelineParams& dl = cfg_.driveline;
@@ -198,7 +239,6 @@ void VehicleProblem::prepare_step(std::size_t k, StepCache& c) const {
   const double eh = cfg_.hpm.gear_efficiency * dl.final_drive_efficiency;
   c.hpm_to_wheel_pos = rh * eh;
   c.hpm_to_wheel_neg = rh / eh;
-  if (progress_) progress_(++progress_calls_);
 }
 
 // Per state: HPM shaft torque and HPA flow as a + b·x for x > 0 and for x < 0 (exact: the loss

@@ -45,6 +45,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -151,8 +152,28 @@ class VehicleProblem {
     double hpm_to_wheel_pos = 0, hpm_to_wheel_neg = 0;
   };
 
+  /// prepare_step() of every step and the capped accelerations, computed once. They depend on the
+  /// cycle, the options and every vehicle parameter except the HPA's and the LPA's (key), so the
+  /// points of an accumulator sweep share one table per cycle (design/evaluate.cpp) instead of
+  /// recomputing the engine's fuel rows on every pass of every solve. ~16 kB per step.
+  struct StepTable {
+    std::string key;               ///< step_table_key() it was built for
+    std::vector<CycleStep> steps;  ///< the cycle's
+    std::vector<double> accel;
+    std::vector<std::size_t> capped;
+    std::vector<StepCache> caches;
+  };
+  /// What a StepTable depends on besides the cycle: the vehicle without its accumulators, and the
+  /// options that change prepare_step().
+  static std::string step_table_key(const VehicleConfig& vehicle, const VehicleProblemOptions& options);
+
   /// @throws InputError for invalid options, a cycle of < 2 samples or a vehicle with > kMaxGears.
-  VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& cycle, VehicleProblemOptions options = {});
+  /// With `table` (from make_step_table() of a problem with the same key and cycle; std::invalid_argument
+  /// otherwise) prepare_step() copies its entries: the results are bitwise those without it.
+  VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& cycle, VehicleProblemOptions options = {},
+                 std::shared_ptr<const StepTable> table = nullptr);
+  /// This problem's StepTable (the one it was given, or a new one).
+  std::shared_ptr<const StepTable> make_step_table() const;
 
   std::size_t num_steps() const { return steps_.size(); }
   const StateGrid& state_grid() const { return grid_; }
@@ -201,6 +222,7 @@ class VehicleProblem {
   void reset_progress() const { progress_calls_ = 0; }
 
  private:
+  void compute_step(std::size_t k, StepCache& cache) const;  // prepare_step() without the table
   void step_hpm(const StepCache& c, std::size_t S, const double* voil, const double* dp, double* coef) const;
 
   VehicleConfig cfg_;
@@ -223,6 +245,8 @@ class VehicleProblem {
   double vtab_lo_ = 0, vtab_inv_ = 0, p_lo_ = 0, p_hi_ = 0;
   std::vector<double> fuel_torques_;         // uniform torque axis of the fuel rows
   double fuel_dT_ = 0;
+  std::string table_key_;
+  std::shared_ptr<const StepTable> table_;   // shared precomputed prepare_step(), or null
   std::function<void(std::size_t)> progress_;
   mutable std::size_t progress_calls_ = 0;
 };

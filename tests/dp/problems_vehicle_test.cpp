@@ -276,6 +276,36 @@ TEST(VehicleProblem, UddsFuelConvergesInThePressureGrid) {
   EXPECT_LT(std::abs(fuel[1] - fuel[0]) / fuel[1], 0.005) << fuel[0] * 1e3 << " g vs " << fuel[1] * 1e3 << " g";
 }
 
+// A StepTable shared between accumulator designs (design/evaluate.cpp) changes no bit of the DP
+// result, and is refused for a vehicle whose prepare_step() would differ.
+TEST(VehicleProblem, SharedStepTableGivesTheSameBitsAndIsRefusedForAnotherVehicle) {
+  const DriveCycle nedc = nedc_cycle();
+  const VehicleProblemOptions o = coarse(31, 11, true);
+  const VehicleProblem first(vehicle("phhv"), nedc, o);
+  const auto table = first.make_step_table();
+  ASSERT_EQ(table->caches.size(), nedc.steps().size());
+  EXPECT_EQ(table->capped, first.capped_steps());
+  const VehicleConfig other_hpa =
+      load_vehicle("phhv", {"vehicle.mass_kg=7000", "hpa.pressure_min_MPa=12", "hpa.gas_volume_L=90"}, HHV_SOURCE_DIR "/data");
+  const VehicleProblem fresh(other_hpa, nedc, o);
+  const VehicleProblem shared(other_hpa, nedc, o, table);
+  EXPECT_EQ(shared.make_step_table(), table);
+  DpSolver<VehicleProblem> sf(fresh, phhv_options(30e6, 1.0e6));
+  DpSolver<VehicleProblem> ss(shared, phhv_options(30e6, 1.0e6));
+  const DpResult& rf = sf.solve(std::vector<double>{30e6});
+  const DpResult& rs = ss.solve(std::vector<double>{30e6});
+  ASSERT_TRUE(rf.ok()) << rf.message;
+  ASSERT_TRUE(rs.ok()) << rs.message;
+  EXPECT_EQ(rf.trajectory.stage_cost, rs.trajectory.stage_cost);
+  EXPECT_EQ(rf.trajectory.signals, rs.trajectory.signals);
+  EXPECT_GT(fuel_of(rf), 0.5);  // kg on the NEDC: a real solve, not an empty one
+
+  const VehicleConfig heavier = load_vehicle("phhv", {"vehicle.mass_kg=9000"}, HHV_SOURCE_DIR "/data");
+  EXPECT_THROW(VehicleProblem(heavier, nedc, o, table), std::invalid_argument);
+  EXPECT_THROW(VehicleProblem(other_hpa, nedc, coarse(31, 11, false), table), std::invalid_argument);
+  EXPECT_THROW(VehicleProblem(other_hpa, ece15_cycle(), o, table), std::invalid_argument);
+}
+
 }  // namespace
 // The original vehicle's gear as a state: with no shift penalty the optimum is exactly the one of
 // the gear-as-control problem; with a penalty the DP trades fuel for fewer shifts, and its
