@@ -1,6 +1,6 @@
 // `hhv compare --cycle X [--mass KG | --mass-sweep LO:HI:N] [-o FILE.h5] [--json]`: the Table 3.1
 // analogue — the original truck and the PHHV, each by DP and by the rule-based EMS on the same
-// plant (experiments/ems_study.hpp), their fuel, the PHHV's reduction and the rule-vs-DP gaps;
+// plant (controllers/ems_case.hpp), their fuel, the PHHV's reduction and the rule-vs-DP gaps;
 // with --mass-sweep the same per mass (Fig. 3.19). Fuel of PHHV runs is corrected to the initial
 // pressure by eq (3.17). Fractions, not percent, in JSON and HDF5.
 #include <CLI/CLI.hpp>
@@ -25,11 +25,10 @@ struct CompareCommand {
   VehicleOptions vehicle;
   CycleOptions cycle;
   OutputOptions output;
-  EmsOptions ems;
+  EmsCliOptions ems_cli;
+  ctl::EmsOptions ems;  // ems_cli resolved
   std::string original = "original";
   std::string mass_sweep;
-  std::optional<double> p0_MPa;
-  double reserve_MPa = 1.0;
 };
 
 struct Point {
@@ -43,8 +42,8 @@ struct Point {
 };
 
 struct Outputs {  // kept for -o of a single comparison
-  std::unique_ptr<EmsCase> orig, phhv;
-  EvaluatedRun orig_dp, orig_rule, phhv_dp, phhv_rule;
+  std::unique_ptr<ctl::EmsCase> orig, phhv;
+  ctl::EvaluatedRun orig_dp, orig_rule, phhv_dp, phhv_rule;
   std::unique_ptr<ctl::ShiftSchedule> orig_schedule, phhv_schedule;
 };
 
@@ -56,18 +55,18 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   ov.mass_kg = hybrid.vehicle.mass;
   ov.data_dir = cmd.vehicle.data_dir;
   const VehicleConfig original = ov.load();
-  auto co = std::make_unique<EmsCase>(original, cycle, cmd.ems);
-  auto ch = std::make_unique<EmsCase>(hybrid, cycle, cmd.ems);
+  auto co = std::make_unique<ctl::EmsCase>(original, cycle, cmd.ems);
+  auto ch = std::make_unique<ctl::EmsCase>(hybrid, cycle, cmd.ems);
   HHV_THROW_UNLESS(ch->problem.has_hydraulics(), "--vehicle " + cmd.vehicle.vehicle + " has no hydraulic drive");
   HHV_THROW_UNLESS(!co->problem.has_hydraulics(), "--original " + cmd.original + " must be a vehicle of kind 'original'");
-  EvaluatedRun odp = solve_dp(*co, cmd.ems);
-  const ctl::ShiftSchedule os = make_schedule(*co, cmd.ems, &odp);
-  EvaluatedRun orule = simulate_rule(*co, cmd.ems, os);
-  EvaluatedRun hdp = solve_dp(*ch, cmd.ems);
-  const ctl::ShiftSchedule hs = make_schedule(*ch, cmd.ems, &hdp);
-  EvaluatedRun hrule = simulate_rule(*ch, cmd.ems, hs);
+  ctl::EvaluatedRun odp = ctl::solve_dp(*co, cmd.ems);
+  const ctl::ShiftSchedule os = ctl::make_schedule(*co, cmd.ems, &odp);
+  ctl::EvaluatedRun orule = ctl::simulate_rule(*co, cmd.ems, os);
+  ctl::EvaluatedRun hdp = ctl::solve_dp(*ch, cmd.ems);
+  const ctl::ShiftSchedule hs = ctl::make_schedule(*ch, cmd.ems, &hdp);
+  ctl::EvaluatedRun hrule = ctl::simulate_rule(*ch, cmd.ems, hs);
   const double pend = hrule.metrics.p_final;
-  const EvaluatedRun same = solve_dp(*ch, cmd.ems, pend, pend + cmd.ems.final_tolerance);
+  const ctl::EvaluatedRun same = ctl::solve_dp(*ch, cmd.ems, pend, pend + cmd.ems.final_tolerance);
 
   Point p;
   p.mass = hybrid.vehicle.mass;
@@ -160,27 +159,13 @@ void add_compare_command(CLI::App& app) {
   cc->add_option("--original", cmd->original, "the vehicle without hydraulics (preset or file, same mass)")
       ->capture_default_str();
   cc->add_option("--mass-sweep", cmd->mass_sweep, "LO:HI:N masses [kg] (Fig. 3.19), e.g. 3300:10700:9");
-  cc->add_option("--schedule", cmd->ems.schedule, "shift schedule of the rule-based runs: economic, dynamic, dp or a CSV")
-      ->capture_default_str();
-  cc->add_option("--hysteresis-kmh", cmd->ems.hysteresis_kmh, "upshift - downshift speed offset [km/h]")
-      ->capture_default_str();
-  cc->add_option("--pressure-reserve-MPa", cmd->reserve_MPa,
-                 "HPA pressure above its minimum the rule keeps for steps the engine alone cannot follow [MPa]")
-      ->capture_default_str();
-  cc->add_option("--p0-MPa", cmd->p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
-  cc->add_flag("--cap-demand", cmd->ems.cap_demand,
-               "lower the acceleration of steps beyond the engine's capability (both vehicles, as hhv dp)");
-  cc->add_option("--grid-pressure", cmd->ems.grid_pressure, "DP pressure grid")->capture_default_str();
-  cc->add_option("--grid-displacement", cmd->ems.grid_displacement, "DP displacement grid")->capture_default_str();
-  cc->add_option("--threads", cmd->ems.threads, "OpenMP threads of the DP (0 = OpenMP default)")->capture_default_str();
+  cmd->ems_cli.add_to(*cc);
   cc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);
-    if (cmd->p0_MPa) cmd->ems.p0 = units::MPa_to_Pa(*cmd->p0_MPa);
-    cmd->ems.pressure_reserve = units::MPa_to_Pa(cmd->reserve_MPa);
+    cmd->ems = cmd->ems_cli.resolved();
     HHV_THROW_UNLESS(cmd->mass_sweep.empty() || !cmd->vehicle.mass_kg, "give --mass or --mass-sweep, not both");
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
     if (cmd->mass_sweep.empty()) {
-      cmd->ems.progress = true;
       Outputs keep;
       const Point p = compare_at(*cmd, cycle, std::nullopt, cmd->output.output.empty() ? nullptr : &keep);
       if (!cmd->output.output.empty()) {

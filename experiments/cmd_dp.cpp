@@ -27,6 +27,7 @@
 #include "dp/solver.hpp"
 #include "experiments/cli.hpp"
 #include "experiments/options.hpp"
+#include "experiments/progress_bar.hpp"
 #include "experiments/report.hpp"
 
 namespace hhv::cli {
@@ -56,29 +57,6 @@ struct Run {
   std::vector<double> signals, pressure_MPa, cost_to_go, pressure_grid;
   std::size_t steps = 0, nodes = 0;
   double fuel_g = 0, l_per_100km = 0;
-};
-
-// Progress bar on stderr, only when it is a terminal and the solve has taken more than a second.
-struct Progress {
-  bool tty = isatty(2) != 0;
-  std::size_t total = 1;
-  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  bool shown = false;
-  int last = -1;
-  void operator()(std::size_t calls) {
-    if (!tty) return;
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.0) return;
-    const int pct = static_cast<int>(100.0 * static_cast<double>(calls) / static_cast<double>(total));
-    if (pct == last) return;
-    last = pct;
-    shown = true;
-    const int w = 40, n = pct * w / 100;
-    std::fprintf(stderr, "\rhhv dp [%.*s%*s] %3d%%", n, "########################################", w - n, "", pct);
-    std::fflush(stderr);
-  }
-  void finish() const {
-    if (shown) std::fprintf(stderr, "\n");
-  }
 };
 
 Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& cycle) {
@@ -127,14 +105,14 @@ Run solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycle& 
                                       format_number(ax.step() / 1e6) +
                                       " MPa): refine --grid-pressure or widen --final-tolerance-MPa");
   }
-  Progress progress;
-  progress.total = 2 * problem.num_steps();
+  ProgressBar bar("hhv dp");
+  const std::size_t total = 2 * problem.num_steps();
   problem.reset_progress();
-  problem.set_progress([&progress](std::size_t c) { progress(c); });
+  problem.set_progress([&bar, total](std::size_t c) { bar.update(c, total); });
   dp::DpSolver<dp::VehicleProblem> solver(problem, opt);
   const std::vector<double> x0{p0};
   const dp::DpResult& r = solver.solve(x0);
-  progress.finish();
+  bar.update(total, total);
   if (!r.ok())
     throw InfeasibleError("vehicle " + vehicle.name + " cannot follow " + cycle.name() + ": " +
                           problem.describe_step(std::min(r.infeasible_step, problem.num_steps() - 1)) + ": " +

@@ -1,154 +1,19 @@
 #include "experiments/ems_study.hpp"
 
-#include <unistd.h>
-
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
-#include "dp/solver.hpp"
 
 namespace hhv::cli {
-namespace {
-
-dp::VehicleProblemOptions problem_options(const EmsOptions& o) {
-  dp::VehicleProblemOptions po;
-  po.pressure_points = o.grid_pressure;
-  po.displacement_points = o.grid_displacement;
-  po.cap_demand = o.cap_demand;
-  po.validate();
-  return po;
-}
-
-struct Bar {
-  bool on = false;
-  std::size_t total = 1;
-  int last = -1;
-  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  void operator()(std::size_t calls) {
-    if (!on || std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 1.0) return;
-    const int pct = static_cast<int>(100.0 * static_cast<double>(calls) / static_cast<double>(total));
-    if (pct == last) return;
-    last = pct;
-    std::fprintf(stderr, "\rhhv: dp %3d%%", pct);
-    std::fflush(stderr);
-  }
-  void finish() const {
-    if (on && last >= 0) std::fprintf(stderr, "\r            \r");
-  }
-};
-
-}  // namespace
-
-EmsCase::EmsCase(const VehicleConfig& v, const DriveCycle& cycle, const EmsOptions& o)
-    : vehicle(v), problem(v, cycle, problem_options(o)), plant(problem) {
-  if (problem.has_hydraulics()) {
-    p0 = o.p0.value_or(v.hpa.pressure_initial);
-    HHV_THROW_UNLESS(p0 >= plant.pressure_min() && p0 <= plant.pressure_max(),
-                     "--p0-MPa = " + format_number(p0 / 1e6) + " lies outside [" +
-                         format_number(plant.pressure_min() / 1e6) + ", " + format_number(plant.pressure_max() / 1e6) +
-                         "] MPa");
-  }
-}
-
-EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> lo, std::optional<double> hi) {
-  dp::VehicleProblem& pb = c.problem;
-  if (auto why = pb.capability_check())
-    throw InfeasibleError("vehicle " + c.vehicle.name + " cannot follow the cycle: " + *why);
-  dp::DpOptions opt;
-  opt.threads = o.threads;
-  if (pb.has_hydraulics()) {
-    // the window holds at least one grid node (a coarse grid's spacing may exceed the tolerance)
-    const auto& ax = pb.state_grid().axis(0);
-    const double h = 1.01 * (ax.hi() - ax.lo()) / static_cast<double>(ax.size() - 1);
-    double wlo = lo.value_or(c.p0);
-    double whi = std::max(hi.value_or(wlo + o.final_tolerance), wlo + h);
-    if (whi > ax.hi()) {
-      whi = ax.hi();
-      wlo = std::min(wlo, whi - h);
-    }
-    opt.boundary = dp::BoundaryMethod::kLine;
-    opt.final_state.window_lo = {std::min(wlo, whi)};
-    opt.final_state.window_hi = {whi};
-  }
-  Bar bar;
-  bar.on = o.progress && isatty(2) != 0;
-  bar.total = 2 * pb.num_steps();
-  pb.reset_progress();
-  pb.set_progress([&bar](std::size_t k) { bar(k); });
-  dp::DpSolver<dp::VehicleProblem> solver(pb, opt);
-  const std::vector<double> x0{pb.has_hydraulics() ? c.p0 : 0.0};
-  const dp::DpResult& r = solver.solve(x0);
-  bar.finish();
-  pb.set_progress({});
-  if (!r.ok())
-    throw InfeasibleError("vehicle " + c.vehicle.name + ": " +
-                          pb.describe_step(std::min(r.infeasible_step, pb.num_steps() - 1)) + ": " + r.message);
-  EvaluatedRun e;
-  e.run = ctl::run_from_dp(c.plant, r.trajectory);
-  e.metrics = ctl::evaluate_run(c.plant, e.run);
-  e.solve_seconds = r.backward_seconds + r.forward_seconds;
-  return e;
-}
-
-std::vector<ctl::GearSample> gear_samples(const ctl::Plant& plant, const ctl::Run& run) {
-  std::vector<ctl::GearSample> s;
-  for (std::size_t k = 0; k < run.points.size(); ++k) {
-    const dp::OperatingPoint& o = run.points[k];
-    if (!o.engine_coupled || o.engine_torque <= 0.0 || o.mode == dp::DriveMode::Standstill) continue;
-    const ctl::StepDemand d = plant.demand(k);
-    ctl::GearSample q{o.speed, plant.pedal(d, o.gear), d.dt, o.gear, {}};
-    for (int g = 1; g <= static_cast<int>(plant.gears()); ++g) {
-      const dp::OperatingPoint a = plant.point(k, run.pressure[k], o.hpm_displacement, g);
-      q.fuel_by_gear.push_back(a.feasible ? a.cost : ctl::kInf);
-    }
-    s.push_back(std::move(q));
-  }
-  return s;
-}
-
-ctl::ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const EvaluatedRun* dp_run) {
-  ctl::ScheduleOptions so;
-  HHV_THROW_UNLESS(std::isfinite(o.hysteresis_kmh) && o.hysteresis_kmh >= 0,
-                   "--hysteresis-kmh = " + format_number(o.hysteresis_kmh) + " must be >= 0");
-  so.hysteresis = units::kmh_to_mps(o.hysteresis_kmh);
-  if (o.schedule == "economic") return ctl::economic_schedule(c.plant, so);
-  if (o.schedule == "dynamic") return ctl::dynamic_schedule(c.plant, so);
-  if (o.schedule == "dp") {
-    if (dp_run) return ctl::schedule_from_samples(c.plant, gear_samples(c.plant, dp_run->run), so);
-    const EvaluatedRun r = solve_dp(c, o);
-    return ctl::schedule_from_samples(c.plant, gear_samples(c.plant, r.run), so);
-  }
-  HHV_THROW_UNLESS(std::filesystem::exists(o.schedule),
-                   "--schedule = " + o.schedule + ": not economic, dynamic, dp or an existing CSV file");
-  return ctl::ShiftSchedule::read_csv(o.schedule);
-}
-
-EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ctl::ShiftSchedule& schedule) {
-  HHV_THROW_UNLESS(std::isfinite(o.pressure_reserve) && o.pressure_reserve >= 0,
-                   "--pressure-reserve-MPa must be >= 0");
-  ctl::RuleBasedStrategy strategy(schedule, ctl::RegenBrakingRule{}, o.pressure_reserve);
-  ctl::SimOptions so;
-  if (c.problem.has_hydraulics()) so.initial_pressure = c.p0;
-  EvaluatedRun e;
-  const auto t0 = std::chrono::steady_clock::now();
-  e.run = ctl::simulate(c.plant, strategy, so);
-  e.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  e.metrics = ctl::evaluate_run(c.plant, e.run);
-  return e;
-}
-
-void add_run_summary(Summary& s, const EmsCase& c, const EvaluatedRun& r, const DriveCycle& cycle) {
+void add_run_summary(Summary& s, const ctl::EmsCase& c, const ctl::EvaluatedRun& r, const DriveCycle& cycle) {
   const ctl::RunMetrics& m = r.metrics;
   const bool hyd = c.problem.has_hydraulics();
-  const double km = cycle.statistics().distance_m / 1e3;
+  const double distance = cycle.statistics().distance_m;
   s.add("fuel_g", m.fuel * 1e3, "g");
   s.add("fuel_corrected_g", m.fuel_corrected * 1e3, "g");
-  s.add("fuel_L_per_100km", km > 0 ? m.fuel_corrected / 0.835 / km * 100.0 : 0.0, "L/100km");
+  s.add("fuel_L_per_100km", distance > 0 ? units::fuel_L_per_100km(m.fuel_corrected, distance) : 0.0, "L/100km");
   if (hyd) {
     s.add("p_initial_MPa", m.p_initial / 1e6, "MPa").add("p_final_MPa", m.p_final / 1e6, "MPa");
     s.add("hpa_energy_change_kWh", units::J_to_kWh(m.hpa_energy_change), "kWh");
@@ -189,7 +54,7 @@ void add_run_summary(Summary& s, const EmsCase& c, const EvaluatedRun& r, const 
   s.add("seconds", r.solve_seconds, "s");
 }
 
-void write_run(ResultFile& f, const EmsCase& c, const ctl::Run& run, const DriveCycle& cycle, const std::string& prefix) {
+void write_run(ResultFile& f, const ctl::EmsCase& c, const ctl::Run& run, const DriveCycle& cycle, const std::string& prefix) {
   const std::size_t n = run.points.size();
   const auto names = c.problem.signal_names();
   const auto unit = c.problem.signal_units();
@@ -242,9 +107,9 @@ void write_schedule(ResultFile& f, const ctl::ShiftSchedule& s, const std::strin
   f.write_attribute(group, "name", s.name());
 }
 
-void write_gear_distribution(ResultFile& f, const EmsCase& c, const ctl::Run& run, const std::string& group) {
+void write_gear_distribution(ResultFile& f, const ctl::EmsCase& c, const ctl::Run& run, const std::string& group) {
   std::vector<double> v, a, g;
-  for (const ctl::GearSample& q : gear_samples(c.plant, run)) {
+  for (const ctl::GearSample& q : ctl::gear_samples(c.plant, run)) {
     v.push_back(units::mps_to_kmh(q.speed));
     a.push_back(q.pedal);
     g.push_back(static_cast<double>(q.gear));
@@ -254,7 +119,7 @@ void write_gear_distribution(ResultFile& f, const EmsCase& c, const ctl::Run& ru
   f.write_dataset(group + "/gear", g, {g.size()}, "1");
 }
 
-void write_braking_curves(ResultFile& f, const EmsCase& c, const std::string& group) {
+void write_braking_curves(ResultFile& f, const ctl::EmsCase& c, const std::string& group) {
   const ctl::BrakingCurves b = ctl::braking_curves(ctl::RegenBrakingRule{}, c.plant.braking());
   const auto w = [&](const char* n, const std::vector<double>& v, const char* u) {
     f.write_dataset(group + "/" + n, v, {v.size()}, u);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/ems_case.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/vehicle_config.hpp"
 
@@ -43,6 +44,19 @@ struct OutputOptions {
   bool json = false;
 
   void add_to(CLI::App& command, bool output_required = false);
+};
+
+/// The DP and rule-based EMS options of `simulate` and `compare` (controllers/ems_case.hpp).
+struct EmsCliOptions {
+  ctl::EmsOptions ems;
+  std::optional<double> p0_MPa;
+  double reserve_MPa = 1.0;
+
+  /// Adds --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --p0-MPa, --cap-demand,
+  /// --grid-pressure, --grid-displacement and --threads.
+  void add_to(CLI::App& command);
+  /// The options in SI units, with a DP progress bar on stderr.
+  ctl::EmsOptions resolved() const;
 };
 
 }  // namespace hhv::cli
