@@ -4,14 +4,15 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "core/accumulator.hpp"
 #include "core/error.hpp"
 #include "core/hpm.hpp"
 #include "core/units.hpp"
 #include "core/vehicle.hpp"
+#include "controllers/ems_case.hpp"
 #include "dp/problems/vehicle_problem.hpp"
-#include "dp/solver.hpp"
 
 namespace hhv::design {
 namespace {
@@ -29,70 +30,42 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-CaseMetrics solve_case(const Study& st, const VehicleConfig& v, const DriveCycle& cycle, int threads) {
-  CaseMetrics m;
-  const auto t0 = std::chrono::steady_clock::now();
-  dp::VehicleProblemOptions po;
-  po.pressure_points = st.dp.grid_pressure;
-  po.displacement_points = st.dp.grid_displacement;
-  po.cap_demand = st.dp.cap_demand;
-  po.validate();
-  dp::VehicleProblem problem(v, cycle, po);
-  if (problem.capability_check()) {
-    m.setup_seconds = seconds_since(t0);
-    return m;  // infeasible: the powertrain cannot follow the cycle
-  }
-  const double p0 = st.dp.p0_MPa ? units::MPa_to_Pa(*st.dp.p0_MPa) : v.hpa.pressure_initial;
-  const auto& ax = problem.state_grid().axis(0);
-  if (problem.has_hydraulics() && !(p0 >= ax.lo() && p0 <= ax.hi())) {
-    m.setup_seconds = seconds_since(t0);
-    return m;  // the start pressure lies outside [P0, P_max] of this design
-  }
-  dp::DpOptions opt;
-  opt.threads = threads;
-  if (problem.has_hydraulics()) {
-    opt.boundary = dp::BoundaryMethod::kLine;
-    opt.final_state.window_lo = {p0};
-    // The engine needs a grid node inside the final window (else every final state is
-    // infeasible): on coarse grids the window is widened to one node spacing.
-    const double spacing = (ax.hi() - ax.lo()) / static_cast<double>(ax.size() - 1);
-    const double tol = std::max(units::MPa_to_Pa(st.dp.final_tolerance_MPa), 1.001 * spacing);
-    opt.final_state.window_hi = {std::min(p0 + tol, ax.hi())};
-  }
-  dp::DpSolver<dp::VehicleProblem> solver(problem, opt);
-  m.setup_seconds = seconds_since(t0);
-  const auto t1 = std::chrono::steady_clock::now();
-  const std::vector<double> x0{problem.has_hydraulics() ? p0 : ax.lo()};
-  const dp::DpResult& r = solver.solve(x0);
-  m.solve_seconds = seconds_since(t1);
-  if (!r.ok()) return m;
-  const dp::DpTrajectory& tr = r.trajectory;
-  const auto& names = tr.signal_names;
-  const std::size_t ns = names.size();
-  auto col = [&](const char* name) {
-    for (std::size_t i = 0; i < ns; ++i)
-      if (names[i] == name) return i;
-    throw std::logic_error(std::string("design: DP signal missing: ") + name);
-  };
-  const std::size_t i_th = col("hpm_torque_Nm"), i_wh = col("hpm_speed_rpm"), i_brake = col("brake_torque_Nm"),
-                    i_speed = col("speed_kmh");
-  double fuel_kg = 0, e_hpm_in = 0, e_brake = 0;
-  const auto& steps = problem.steps();
-  for (std::size_t k = 0; k < tr.steps; ++k) {
-    const double* s = tr.signals.data() + k * ns;
-    const double dt = steps[k].dt_s;
-    fuel_kg += tr.stage_cost[k];
-    const double ph = s[i_th] * units::rpm_to_rad_per_s(s[i_wh]);
-    if (ph < 0) e_hpm_in -= ph * dt;
-    e_brake += s[i_brake] * units::kmh_to_mps(s[i_speed]) / v.vehicle.wheel_radius * dt;
-  }
-  m.feasible = true;
-  m.fuel_g = fuel_kg * 1e3;
-  m.fuel_L_per_100km = units::fuel_L_per_100km(fuel_kg, cycle.statistics().distance_m);
-  m.p_final_MPa = problem.has_hydraulics() ? tr.x(tr.steps) / 1e6 : NAN;
-  // Share of the braking energy the HPM takes (its shaft input vs the mechanical brakes).
-  m.recovery_rate = e_hpm_in + e_brake > 0 ? e_hpm_in / (e_hpm_in + e_brake) : 0.0;
-  return m;
+constexpr std::size_t kTablesPerCase = 4;  // step tables kept per case (a few distinct non-HPA vehicles)
+
+// The per-strategy columns of a case, their units and values.
+constexpr const char* kStrategyColumns[] = {"feasible", "fuel_g", "fuel_corrected_g", "fuel_L_per_100km", "p_final_MPa",
+                                            "recovery_rate"};
+constexpr const char* kStrategyUnits[] = {"1", "g", "g", "L/100km", "MPa", "1"};
+
+std::vector<double> strategy_values(const StrategyMetrics& m) {
+  return {m.feasible ? 1.0 : 0.0, m.fuel_g, m.fuel_corrected_g, m.fuel_L_per_100km, m.p_final_MPa, m.recovery_rate};
+}
+
+StrategyMetrics metrics_of(const ctl::EvaluatedRun& r, const dp::VehicleProblem& problem, double distance_m) {
+  const ctl::RunMetrics& m = r.metrics;
+  StrategyMetrics s;
+  s.feasible = true;
+  s.fuel_g = m.fuel * 1e3;
+  s.fuel_corrected_g = m.fuel_corrected * 1e3;
+  s.fuel_L_per_100km = units::fuel_L_per_100km(m.fuel_corrected, distance_m);
+  s.p_final_MPa = problem.has_hydraulics() ? m.p_final / 1e6 : NAN;
+  s.recovery_rate = m.recovery_rate;
+  s.seconds = r.solve_seconds;
+  return s;
+}
+
+ctl::EmsOptions ems_options(const Study& st, int threads) {
+  ctl::EmsOptions o;
+  o.grid_pressure = st.dp.grid_pressure;
+  o.grid_displacement = st.dp.grid_displacement;
+  o.threads = threads;
+  o.cap_demand = st.dp.cap_demand;
+  if (st.dp.p0_MPa) o.p0 = units::MPa_to_Pa(*st.dp.p0_MPa);
+  o.final_tolerance = units::MPa_to_Pa(st.dp.final_tolerance_MPa);
+  o.schedule = st.rule.schedule;
+  o.hysteresis_kmh = st.rule.hysteresis_kmh;
+  o.pressure_reserve = units::MPa_to_Pa(st.rule.pressure_reserve_MPa);
+  return o;
 }
 
 }  // namespace
@@ -108,7 +81,8 @@ bool DesignMetrics::meets_constraints(double tol) const {
   return true;
 }
 
-Evaluator::Evaluator(const Study& study) : study_(study), keys_(study.design_keys()) {
+Evaluator::Evaluator(const Study& study)
+    : study_(study), keys_(study.design_keys()), tables_(study.cases.size()) {
   for (const auto& c : study_.cases) {
     DriveCycle cyc = load_drive_cycle(c.cycle, study_.data_dir);
     const auto& t = cyc.time_s();
@@ -116,6 +90,58 @@ Evaluator::Evaluator(const Study& study) : study_(study), keys_(study.design_key
     for (std::size_t k = 1; k < t.size() && uniform; ++k) uniform = std::abs(t[k] - t[k - 1] - 1.0) < 1e-9;
     cycles_.push_back(uniform ? cyc : cyc.resampled(1.0));
   }
+}
+
+std::shared_ptr<const dp::VehicleProblem::StepTable> Evaluator::cached_table(std::size_t c, const std::string& key) const {
+  const std::lock_guard<std::mutex> lock(tables_mutex_);
+  for (const auto& t : tables_[c])
+    if (t->key == key) return t;
+  return nullptr;
+}
+
+void Evaluator::keep_table(std::size_t c, std::shared_ptr<const StepTable> table) const {
+  const std::lock_guard<std::mutex> lock(tables_mutex_);
+  auto& v = tables_[c];
+  for (const auto& t : v)
+    if (t->key == table->key) return;  // another thread built the same one meanwhile
+  if (v.size() == kTablesPerCase) v.erase(v.begin());
+  v.push_back(std::move(table));
+}
+
+CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int threads) const {
+  CaseMetrics m;
+  const DriveCycle& cycle = cycles_[c];
+  const ctl::EmsOptions o = ems_options(study_, threads);
+  const double p0 = o.p0.value_or(v.hpa.pressure_initial);
+  if (v.has_hydraulics() && !(p0 >= v.hpa.pressure_min && p0 <= v.hpa.pressure_max))
+    return m;  // the start pressure lies outside [P0, P_max] of this design: infeasible
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto po = ctl::problem_options(o);
+  auto table = cached_table(c, dp::VehicleProblem::step_table_key(v, po));
+  const bool fresh = table == nullptr;
+  ctl::EmsCase ec(v, cycle, o, std::move(table));
+  if (fresh) keep_table(c, ec.problem.make_step_table());
+  m.setup_seconds = seconds_since(t0);
+  if (ec.problem.capability_check()) return m;  // the powertrain cannot follow the cycle
+  const double distance = cycle.statistics().distance_m;
+  std::optional<ctl::EvaluatedRun> dp_run;
+  if (runs_dp() || (runs_rule() && o.schedule == "dp")) {
+    try {
+      dp_run = ctl::solve_dp(ec, o);
+      if (runs_dp()) m.dp = metrics_of(*dp_run, ec.problem, distance);
+    } catch (const InfeasibleError&) {
+      // no control sequence follows the cycle within the pressure limits: infeasible design
+    }
+  }
+  if (runs_rule() && (o.schedule != "dp" || dp_run)) {
+    try {
+      const ctl::ShiftSchedule schedule = ctl::make_schedule(ec, o, dp_run ? &*dp_run : nullptr);
+      m.rule = metrics_of(ctl::simulate_rule(ec, o, schedule), ec.problem, distance);
+    } catch (const InfeasibleError&) {
+      // the rules cannot follow the cycle with this design (e.g. the HPA runs out): infeasible
+    }
+  }
+  return m;
 }
 
 VehicleConfig Evaluator::vehicle(std::span<const double> x, double mass_kg) const {
@@ -166,31 +192,50 @@ PointMetrics Evaluator::evaluate(std::span<const double> x, int threads) const {
   PointMetrics p;
   p.x.assign(x.begin(), x.end());
   p.design = design_metrics(x);
-  double wsum = 0, obj = 0, fuel = 0;
+  double wsum = 0, obj = 0, fuel = 0, robj = 0, rfuel = 0;
+  bool rule_ok = true;
   p.feasible = true;
   for (std::size_t c = 0; c < study_.cases.size(); ++c) {
     const auto& sc = study_.cases[c];
-    p.cases.push_back(solve_case(study_, vehicle(x, sc.mass_kg), cycles_[c], threads));
+    p.cases.push_back(solve_case(c, vehicle(x, sc.mass_kg), threads));
     const CaseMetrics& m = p.cases.back();
-    p.feasible = p.feasible && m.feasible;
+    const StrategyMetrics& s = runs_dp() ? m.dp : m.rule;
+    p.feasible = p.feasible && s.feasible;
+    rule_ok = rule_ok && m.rule.feasible;
     wsum += sc.weight;
-    obj += sc.weight * m.fuel_L_per_100km;
-    fuel += sc.weight * m.fuel_g;
+    obj += sc.weight * s.fuel_L_per_100km;
+    fuel += sc.weight * s.fuel_corrected_g;
+    robj += sc.weight * m.rule.fuel_L_per_100km;
+    rfuel += sc.weight * m.rule.fuel_corrected_g;
   }
   p.objective = p.feasible ? obj / wsum : NAN;
   p.fuel_g = p.feasible ? fuel / wsum : NAN;
+  if (study_.objective == ObjectiveKind::Both && rule_ok) {
+    p.rule_objective = robj / wsum;
+    p.rule_fuel_g = rfuel / wsum;
+  }
   return p;
 }
 
 std::vector<std::string> Evaluator::columns() const {
   std::vector<std::string> c = keys_;
-  for (const char* n : {"objective_L_per_100km", "fuel_g", "feasible", "gas_volume_L", "usable_oil_L", "capacity_kJ",
-                        "shell_volume_L", "accumulator_mass_kg", "brake_torque_available_Nm",
-                        "brake_torque_required_Nm", "brake_margin", "meets_braking", "meets_constraints"})
+  c.emplace_back("objective_L_per_100km");
+  c.emplace_back("fuel_g");
+  c.emplace_back("feasible");
+  if (study_.objective == ObjectiveKind::Both) {
+    c.emplace_back("rule_objective_L_per_100km");
+    c.emplace_back("rule_fuel_g");
+  }
+  for (const char* n : {"gas_volume_L", "usable_oil_L", "capacity_kJ", "shell_volume_L", "accumulator_mass_kg",
+                        "brake_torque_available_Nm", "brake_torque_required_Nm", "brake_margin", "meets_braking",
+                        "meets_constraints"})
     c.emplace_back(n);
-  for (const auto& sc : study_.cases)
-    for (const char* n : {"feasible", "fuel_g", "fuel_L_per_100km", "p_final_MPa", "recovery_rate"})
-      c.push_back(sc.label + "." + n);
+  for (const auto& sc : study_.cases) {
+    if (runs_dp())
+      for (const char* n : kStrategyColumns) c.push_back(sc.label + "." + n);
+    if (runs_rule())
+      for (const char* n : kStrategyColumns) c.push_back(sc.label + ".rule_" + n);
+  }
   return c;
 }
 
@@ -200,9 +245,13 @@ std::vector<std::string> Evaluator::column_units() const {
     const auto us = k.rfind('_');
     u.push_back(us == std::string::npos ? "1" : k.substr(us + 1));  // hpa.gas_volume_L → L
   }
-  for (const char* n : {"L/100km", "g", "1", "L", "L", "kJ", "L", "kg", "N*m", "N*m", "1", "1", "1"}) u.emplace_back(n);
+  for (const char* n : {"L/100km", "g", "1"}) u.emplace_back(n);
+  if (study_.objective == ObjectiveKind::Both)
+    for (const char* n : {"L/100km", "g"}) u.emplace_back(n);
+  for (const char* n : {"L", "L", "kJ", "L", "kg", "N*m", "N*m", "1", "1", "1"}) u.emplace_back(n);
   for (std::size_t i = 0; i < study_.cases.size(); ++i)
-    for (const char* n : {"1", "g", "L/100km", "MPa", "1"}) u.emplace_back(n);
+    for (int s = 0; s < int(runs_dp()) + int(runs_rule()); ++s)
+      for (const char* n : kStrategyUnits) u.emplace_back(n);
   return u;
 }
 
@@ -210,21 +259,28 @@ std::vector<double> Evaluator::row(const PointMetrics& p) const {
   std::vector<double> r = p.x;
   const DesignMetrics& d = p.design;
   const bool braking_ok = !(study_.constraints.braking_intensity > 0) || d.brake_margin >= 0;
-  for (double v : {p.objective, p.fuel_g, p.feasible ? 1.0 : 0.0, d.gas_volume_L, d.usable_oil_L, d.capacity_kJ,
-                   d.shell_volume_L, d.mass_proxy_kg, d.brake_torque_available_Nm, d.brake_torque_required_Nm,
-                   d.brake_margin, braking_ok ? 1.0 : 0.0, d.meets_constraints() ? 1.0 : 0.0})
+  for (double v : {p.objective, p.fuel_g, p.feasible ? 1.0 : 0.0}) r.push_back(v);
+  if (study_.objective == ObjectiveKind::Both) {
+    r.push_back(p.rule_objective);
+    r.push_back(p.rule_fuel_g);
+  }
+  for (double v : {d.gas_volume_L, d.usable_oil_L, d.capacity_kJ, d.shell_volume_L, d.mass_proxy_kg,
+                   d.brake_torque_available_Nm, d.brake_torque_required_Nm, d.brake_margin, braking_ok ? 1.0 : 0.0,
+                   d.meets_constraints() ? 1.0 : 0.0})
     r.push_back(v);
-  for (const auto& m : p.cases)
-    for (double v : {m.feasible ? 1.0 : 0.0, m.fuel_g, m.fuel_L_per_100km, m.p_final_MPa, m.recovery_rate}) r.push_back(v);
+  for (const auto& m : p.cases) {
+    if (runs_dp())
+      for (double v : strategy_values(m.dp)) r.push_back(v);
+    if (runs_rule())
+      for (double v : strategy_values(m.rule)) r.push_back(v);
+  }
   return r;
 }
 
 std::vector<std::string> Evaluator::timing_columns() const {
   std::vector<std::string> c;
-  for (const auto& sc : study_.cases) {
-    c.push_back(sc.label + ".setup_s");
-    c.push_back(sc.label + ".solve_s");
-  }
+  for (const auto& sc : study_.cases)
+    for (const char* n : {".setup_s", ".dp_s", ".rule_s"}) c.push_back(sc.label + n);
   return c;
 }
 
@@ -232,7 +288,8 @@ std::vector<double> Evaluator::timing_row(const PointMetrics& p) const {
   std::vector<double> r;
   for (const auto& m : p.cases) {
     r.push_back(m.setup_seconds);
-    r.push_back(m.solve_seconds);
+    r.push_back(m.dp.seconds);
+    r.push_back(m.rule.seconds);
   }
   return r;
 }

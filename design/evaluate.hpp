@@ -1,6 +1,16 @@
-// One design point of a study: the vehicle with the point's overrides, its DP fuel over every case
-// (thesis §3.2, eq 3.1–3.5, through dp/problems/vehicle_problem.hpp) and the design metrics of
-// §2.3.2 that need no simulation.
+// One design point of a study: the vehicle with the point's overrides, its fuel over every case by
+// the DP (thesis §3.2, eq 3.1–3.5) and/or the rule-based EMS (§3.3), both on one plant
+// (controllers/ems_case.hpp), and the design metrics of §2.3.2 that need no simulation.
+//
+// Fuel per case and strategy is corrected to the initial pressure by eq (3.17) (RunMetrics of
+// controllers/simulator.hpp): the rule-based EMS ends wherever its rules take the HPA, the DP
+// anywhere in its final window. recovery_rate is the energy into the HPA over the braking steps
+// divided by the braking energy at the wheels (§3.5).
+//
+// Reuse: the per-step precomputation of the DP problem (the engine's fuel rows per gear, wheel
+// demands, capped accelerations: dp::VehicleProblem::StepTable) depends on the case and on every
+// vehicle key but the accumulators'; the Evaluator keeps the last few tables of each case, so an
+// accumulator sweep builds one per case instead of one per point (same bits).
 //
 // The HPA of core/accumulator.hpp (eq 2.16) is parameterized exactly as the thesis's design
 // variables: hpa.pressure_min_MPa is the pre-charge P0 = the minimum working pressure, and
@@ -23,6 +33,8 @@
 //                  required − 1 ≥ 0 meets it.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +42,7 @@
 #include "core/drive_cycle.hpp"
 #include "core/vehicle_config.hpp"
 #include "design/study.hpp"
+#include "dp/problems/vehicle_problem.hpp"
 
 namespace hhv::design {
 
@@ -47,19 +60,29 @@ struct DesignMetrics {
   bool meets_constraints(double tol = 1e-9) const;
 };
 
-struct CaseMetrics {
+/// One strategy on one case.
+struct StrategyMetrics {
   bool feasible = false;
-  double fuel_g = NAN, fuel_L_per_100km = NAN, p_final_MPa = NAN, recovery_rate = NAN;
-  double setup_seconds = 0, solve_seconds = 0;  ///< VehicleProblem + solver construction; solve()
+  double fuel_g = NAN;            ///< as run
+  double fuel_corrected_g = NAN;  ///< eq (3.17), to the initial pressure
+  double fuel_L_per_100km = NAN;  ///< of fuel_corrected_g
+  double p_final_MPa = NAN, recovery_rate = NAN;
+  double seconds = 0;             ///< DP solve or simulation
+};
+
+struct CaseMetrics {
+  StrategyMetrics dp, rule;  ///< each only when the objective asks for it
+  double setup_seconds = 0;  ///< the plant (VehicleProblem, step table)
 };
 
 struct PointMetrics {
   std::vector<double> x;  ///< design vector in the keys' units
   DesignMetrics design;
   std::vector<CaseMetrics> cases;
-  bool feasible = false;   ///< every case solved
-  double objective = NAN;  ///< Σ w·L/100km / Σ w; NaN when infeasible
-  double fuel_g = NAN;     ///< Σ w·fuel_g / Σ w
+  bool feasible = false;   ///< the objective's strategy ran every case
+  double objective = NAN;  ///< Σ w·L/100km / Σ w of the objective's strategy; NaN when infeasible
+  double fuel_g = NAN;     ///< Σ w·fuel_corrected_g / Σ w of the same
+  double rule_objective = NAN, rule_fuel_g = NAN;  ///< objective "both": the same for the rule
 };
 
 /// Names of the constraint entries of DesignMetrics::constraints.
@@ -76,7 +99,7 @@ class Evaluator {
   VehicleConfig vehicle(std::span<const double> x, double mass_kg) const;
   /// The cheap metrics (no DP). @throws InputError for an invalid vehicle.
   DesignMetrics design_metrics(std::span<const double> x) const;
-  /// Everything, DP included, with `threads` OpenMP threads inside each solve. Thread-safe.
+  /// Everything, DP/rule included, with `threads` OpenMP threads inside each DP solve. Thread-safe.
   PointMetrics evaluate(std::span<const double> x, int threads) const;
 
   /// Column names of a flattened point (design keys first), and the flattening; `timing` gets
@@ -88,9 +111,18 @@ class Evaluator {
   std::vector<double> timing_row(const PointMetrics& p) const;
 
  private:
+  using StepTable = dp::VehicleProblem::StepTable;
+  CaseMetrics solve_case(std::size_t c, const VehicleConfig& v, int threads) const;
+  std::shared_ptr<const StepTable> cached_table(std::size_t c, const std::string& key) const;
+  void keep_table(std::size_t c, std::shared_ptr<const StepTable> table) const;
+  bool runs_dp() const { return study_.objective != ObjectiveKind::Rule; }
+  bool runs_rule() const { return study_.objective != ObjectiveKind::Dp; }
+
   Study study_;
   std::vector<std::string> keys_;
   std::vector<DriveCycle> cycles_;
+  mutable std::mutex tables_mutex_;
+  mutable std::vector<std::vector<std::shared_ptr<const StepTable>>> tables_;  // per case, newest last
 };
 
 }  // namespace hhv::design

@@ -1,5 +1,6 @@
 // Design optimization with the DP inside (issue 5 §3): the study's [[variable]]s (any vehicle key,
-// bounded), objective = DP fuel (L/100 km, weighted over the cases, design/evaluate.hpp), design
+// bounded), objective = the study's (DP or rule-based fuel, L/100 km, weighted over the cases,
+// design/evaluate.hpp), design
 // constraints g ≤ 0 of design/evaluate.hpp (braking torque at P_min for z, gas volume limit,
 // accumulator mass limit). Variables are scaled to u ∈ [0, 1]^n by their bounds.
 //

@@ -108,6 +108,9 @@ std::string Study::fingerprint() const {
   for (const auto& c : cases) s << "case " << c.cycle << " " << number_text(c.mass_kg) << " " << number_text(c.weight) << "\n";
   s << "dp " << dp.grid_pressure << " " << dp.grid_displacement << " " << number_text(dp.final_tolerance_MPa) << " "
     << (dp.p0_MPa ? number_text(*dp.p0_MPa) : "-") << " " << dp.cap_demand << "\n";
+  if (objective != ObjectiveKind::Dp)
+    s << "rule " << rule.schedule << " " << number_text(rule.hysteresis_kmh) << " "
+      << number_text(rule.pressure_reserve_MPa) << "\n";
   for (const auto& a : axes) {
     s << "axis " << a.key;
     for (double v : a.values) s << " " << number_text(v);
@@ -153,11 +156,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   r.text("study.data_dir", s.data_dir);
   std::string objective = "dp";
   r.text("study.objective", objective, {"dp", "rule", "both"});
-  if (objective != "dp") {
-    // The rule-based simulator (issue 4) is to live in controllers/; until it does, say so.
-    throw InputError(r.where("study.objective") + ": study.objective = '" + objective +
-                     "': objective rule not available yet (controllers/' rule-based simulator is not wired into design studies; use 'dp')");
-  }
+  s.objective = objective == "rule" ? ObjectiveKind::Rule : objective == "both" ? ObjectiveKind::Both : ObjectiveKind::Dp;
   r.integer("study.threads", s.threads, 0, 4096);
   int gp = static_cast<int>(s.dp.grid_pressure), gd = static_cast<int>(s.dp.grid_displacement);
   r.integer("dp.grid_pressure", gp, 2, 100000);
@@ -171,6 +170,16 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     s.dp.p0_MPa = p0;
   }
   r.flag("dp.cap_demand", s.dp.cap_demand);
+  HHV_THROW_UNLESS(s.dp.grid_displacement % 2 == 1,
+                   r.where("dp.grid_displacement") + ": dp.grid_displacement = " + std::to_string(gd) +
+                       " must be odd, so that the grid holds x = 0 (HPM valve closed)");
+  r.text("rule.schedule", s.rule.schedule);
+  if (s.rule.schedule != "dp" && s.rule.schedule != "economic" && s.rule.schedule != "dynamic")
+    HHV_THROW_UNLESS(std::filesystem::exists(s.rule.schedule),
+                     r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule +
+                         "': not dp, economic, dynamic or an existing CSV file");
+  r.number("rule.hysteresis_kmh", s.rule.hysteresis_kmh, 1.0, config::non_negative());
+  r.number("rule.pressure_reserve_MPa", s.rule.pressure_reserve_MPa, 1.0, config::non_negative());
   r.number("constraints.braking_intensity", s.constraints.braking_intensity, 1.0, Rule{0.0, 1.0, false, false});
   r.number("constraints.braking_speed_kmh", s.constraints.braking_speed_kmh, 1.0, config::positive());
   r.number("constraints.gas_volume_max_L", s.constraints.gas_volume_max_L, 1.0, config::positive());

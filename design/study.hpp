@@ -3,9 +3,16 @@
 // an objective and design constraints, read from a study TOML file (data/studies/*.toml).
 //
 //   [study]        name, vehicle (preset or file), set = ["key=value", …] fixed overrides,
-//                  objective = "dp" | "rule" | "both", threads (cores to use, 0 = all), data_dir
+//                  objective = "dp" | "rule" | "both", threads (cores to use, 0 = all), data_dir.
+//                  "dp": the DP's fuel (the optimum, §3.2); "rule": the rule-based EMS's (§3.3);
+//                  "both": the DP's is the objective, the rule's is reported beside it. Fuel is
+//                  corrected to the initial pressure by eq (3.17) in both cases (the rule ends
+//                  wherever it ends; the DP within its final window).
 //   [[case]]       cycle, mass_kg, weight (objective = Σ w·fuel_L_per_100km / Σ w)
-//   [dp]           grid_pressure, grid_displacement, final_tolerance_MPa, p0_MPa, cap_demand
+//   [dp]           grid_pressure, grid_displacement (odd), final_tolerance_MPa, p0_MPa, cap_demand
+//   [rule]         schedule = "dp" | "economic" | "dynamic" | CSV file, hysteresis_kmh,
+//                  pressure_reserve_MPa: the rule-based EMS of objective "rule"/"both", with the
+//                  defaults of `hhv simulate` (controllers/ems_case.hpp)
 //   [[axis]]       key + values = […] or from/to/points (sweeps; the last axis varies fastest)
 //   [[variable]]   key, lower, upper, start (optimizations)
 //   [constraints]  braking_intensity z (§2.3.2: at P_min the HPM alone brakes at z), braking_speed_kmh,
@@ -55,6 +62,12 @@ struct DpSettings {
   bool cap_demand = false;
 };
 
+struct RuleSettings {
+  std::string schedule = "dp";       ///< dp (from a DP run of the point) | economic | dynamic | CSV file
+  double hysteresis_kmh = 3.0;
+  double pressure_reserve_MPa = 1.0;
+};
+
 struct DesignConstraints {
   double braking_intensity = 0;     ///< z; 0 = no braking requirement
   double braking_speed_kmh = 30;    ///< vehicle speed at which the HPM's braking torque is evaluated
@@ -83,6 +96,7 @@ struct Study {
   int threads = 0;
   std::vector<StudyCase> cases;
   DpSettings dp;
+  RuleSettings rule;
   std::vector<StudyAxis> axes;
   std::vector<StudyVariable> variables;
   DesignConstraints constraints;
@@ -95,8 +109,8 @@ struct Study {
   std::vector<double> point(std::size_t i) const;
   /// Keys of the design vector: the axes' (sweeps) or the variables' (optimizations).
   std::vector<std::string> design_keys() const;
-  /// 16 hex digits over everything that determines a point's results (vehicle, cases, DP settings,
-  /// axes, objective, constraints; not threads): a checkpoint of another study is refused.
+  /// 16 hex digits over everything that determines a point's results (vehicle, cases, DP and rule
+  /// settings, axes, objective, constraints; not threads): a checkpoint of another study is refused.
   std::string fingerprint() const;
 };
 

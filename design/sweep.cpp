@@ -316,11 +316,15 @@ SweepOutcome run_sweep(const Study& study, const std::filesystem::path& output, 
     sm.add(pre + "_objective_L_per_100km", t.values[io][b], "L/100km");
     sm.add(pre + "_fuel_g", t.values[ifu][b], "g");
   }
-  double setup = 0, solve = 0;
-  for (std::size_t c = 1; c < tt.columns.size(); ++c)
-    for (double v : tt.values[c]) (c % 2 == 1 ? setup : solve) += std::isfinite(v) ? v : 0.0;
   sm.add("wall_seconds", out.wall_seconds, "s");
-  sm.add("dp_setup_seconds_total", setup, "s").add("dp_solve_seconds_total", solve, "s");
+  for (const char* part : {"setup", "dp", "rule"}) {  // timing columns <case>.setup_s, .dp_s, .rule_s
+    const std::string suffix = std::string(".") + part + "_s";
+    double total = 0;
+    for (std::size_t c = 1; c < tt.columns.size(); ++c)
+      if (tt.columns[c].ends_with(suffix))
+        for (double v : tt.values[c]) total += std::isfinite(v) ? v : 0.0;
+    sm.add(std::string(part) + "_seconds_total", total, "s");
+  }
   sm.add("ranks", mpi.size()).add("threads_outer", out.outer).add("threads_inner", out.inner);
 
   ResultFile f(output, command_line, to_toml(load_vehicle(study.vehicle, study.set, study.data_dir)));

@@ -10,7 +10,8 @@
 // Result file (core/result_file.hpp, written atomically once all points are done):
 //   /points   the table (design/point_table.hpp): `point` index, the axis values, every metric
 //             of design/evaluate.hpp; rows in point order (last axis fastest)
-//   /timing   per point: VehicleProblem + solver construction and solve seconds per case
+//   /timing   per point and case: plant set-up (<case>.setup_s), DP solve (.dp_s) and rule-based
+//             simulation (.rule_s) seconds; kept out of /points because they are not reproducible
 //   /study    attributes study_toml (the study file) and fingerprint
 //   /summary  points, resumed, computed, wall time, threads, the best point
 // A result file of the same study (same fingerprint) counts as finished points too, so running a

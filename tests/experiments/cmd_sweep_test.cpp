@@ -7,6 +7,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -132,6 +133,38 @@ TEST(CmdSweep, CheckpointOfAnotherStudyIsRefused) {
   EXPECT_EQ(test::line_count(r.err), 1) << r.err;
 }
 
+// objective = "rule": each point's fuel is the rule-based EMS's on the point's vehicle, exactly
+// what `hhv simulate` reports for that vehicle with the same grid and schedule (one plant, one
+// code path), and the table holds no DP column.
+TEST(CmdSweep, RuleObjectiveGivesWhatHhvSimulateGivesForEachPoint) {
+  test::TempDir dir;
+  std::ifstream in(smoke());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("objective = \"dp\""), 16, "objective = \"rule\"\n[rule]\nschedule = \"economic\"");
+  text.replace(text.find("values = [12, 17, 22]"), 21, "values = [12, 22]");
+  text.replace(text.find("values = [50, 90]"), 17, "values = [70]");
+  const auto study = dir.write("rule.toml", text);
+  const auto out = dir.path() / "r.h5";
+  const auto r = run_hhv("sweep " + quoted(study) + " -o " + quoted(out) + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t = design::read_point_table(out);
+  ASSERT_EQ(t.rows(), 2u);
+  EXPECT_EQ(std::count(t.columns.begin(), t.columns.end(), "nedc_7000kg.fuel_g"), 0);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double p0 = t.values[t.column("hpa.pressure_min_MPa")][i];
+    const auto s = run_hhv("simulate --cycle nedc --mass 7000 --cap-demand --schedule economic --grid-pressure 41 "
+                           "--grid-displacement 11 --set hpa.gas_volume_L=70 --set hpa.pressure_min_MPa=" +
+                           std::to_string(static_cast<int>(p0)) + " --json");
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const auto j = nlohmann::json::parse(s.out);
+    EXPECT_EQ(t.values[t.column("feasible")][i], 1.0);
+    EXPECT_NEAR(t.values[t.column("nedc_7000kg.rule_fuel_corrected_g")][i], j["fuel_corrected_g"].get<double>(), 1e-9);
+    EXPECT_NEAR(t.values[t.column("nedc_7000kg.rule_fuel_g")][i], j["fuel_g"].get<double>(), 1e-9);
+    EXPECT_NEAR(t.values[t.column("nedc_7000kg.rule_p_final_MPa")][i], j["p_final_MPa"].get<double>(), 1e-12);
+    EXPECT_EQ(t.values[t.column("objective_L_per_100km")][i], t.values[t.column("nedc_7000kg.rule_fuel_L_per_100km")][i]);
+  }
+}
+
 TEST(CmdSweep, BadStudyFilesExit2NamingFileAndKey) {
   test::TempDir dir;
   const std::string head = "[study]\nvehicle = 'phhv'\n[[case]]\ncycle = 'ece15'\nmass_kg = 7000\n";
@@ -142,7 +175,9 @@ TEST(CmdSweep, BadStudyFilesExit2NamingFileAndKey) {
       {head + "[[axis]]\nkey = 'hpa.no_such_key'\nvalues = [1]\n", "unknown key 'hpa.no_such_key'"},
       {head + "[[axis]]\nkey = 'hpa.gas_volume_L'\nfrom = 30\n", "needs values = [...] or from, to and points"},
       {head + "[dp]\ngrid_presure = 41\n[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n", "bad.toml:7: unknown key 'dp.grid_presure'"},
-      {"[study]\nobjective = 'rule'\n[[case]]\ncycle = 'ece15'\n", "objective rule not available yet"},
+      {head + "[rule]\nschedule = 'weekly'\n", "bad.toml:7: rule.schedule = 'weekly': not dp, economic, dynamic or an existing CSV file"},
+      {head + "[dp]\ngrid_displacement = 10\n", "bad.toml:7: dp.grid_displacement = 10 must be odd"},
+      {head + "[rule]\npressure_reserve_MPa = -1\n", "rule.pressure_reserve_MPa"},
       {"[study]\nobjective = 'fuel'\n", "bad.toml:2: study.objective = 'fuel' must be one of dp, rule, both"},
       {head + "[[case]]\ncycle = 'no_such_cycle'\n[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n", "case.cycle = 'no_such_cycle'"},
       {head, "a sweep needs at least one [[axis]]"},

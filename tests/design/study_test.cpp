@@ -1,0 +1,91 @@
+// Study files (design/study.hpp): sweep points enumerate the axes with the last one fastest, a
+// from/to/points axis is evenly spaced, the fingerprint follows what changes results (not the
+// thread count; the rule settings only when the rule runs), and bad values name file:line and key.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "design/study.hpp"
+#include "tests/support/test_support.hpp"
+
+namespace hhv::design {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kHead = "[study]\nvehicle = 'phhv'\ndata_dir = '" HHV_SOURCE_DIR "/data'\n"
+                          "[[case]]\ncycle = 'ece15'\nmass_kg = 7000\n";
+
+Study sweep(const std::string& extra) { return parse_study(kHead + extra, "s.toml", "sweep"); }
+
+std::string error_of(const std::string& text, const std::string& kind = "sweep") {
+  try {
+    (void)parse_study(text, "s.toml", kind);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Study, PointsEnumerateTheAxesWithTheLastFastest) {
+  const Study s = sweep(
+      "[[axis]]\nkey = 'hpa.pressure_min_MPa'\nvalues = [12, 17]\n"
+      "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50, 70, 90]\n");
+  ASSERT_EQ(s.num_points(), 6u);
+  EXPECT_EQ(s.point(0), (std::vector<double>{12, 50}));
+  EXPECT_EQ(s.point(2), (std::vector<double>{12, 90}));
+  EXPECT_EQ(s.point(4), (std::vector<double>{17, 70}));
+  EXPECT_EQ(s.design_keys(), (std::vector<std::string>{"hpa.pressure_min_MPa", "hpa.gas_volume_L"}));
+  EXPECT_EQ(s.objective, ObjectiveKind::Dp);
+  EXPECT_EQ(s.cases.at(0).label, "ece15_7000kg");
+}
+
+TEST(Study, FromToPointsAxisIsEvenlySpacedIncludingBothEnds) {
+  const Study s = sweep("[[axis]]\nkey = 'hpa.pressure_min_MPa'\nfrom = 8\nto = 24\npoints = 9\n");
+  EXPECT_EQ(s.axes.at(0).values, (std::vector<double>{8, 10, 12, 14, 16, 18, 20, 22, 24}));
+}
+
+TEST(Study, FingerprintFollowsWhatChangesResultsButNotThreads) {
+  const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50, 90]\n";
+  const std::string base = sweep(axis).fingerprint();
+  EXPECT_EQ(base.size(), 16u);
+  EXPECT_EQ(parse_study("[study]\nthreads = 1\n" + kHead.substr(8) + axis, "s.toml", "sweep").fingerprint(), base);
+  EXPECT_NE(sweep(axis + "[dp]\ngrid_pressure = 41\n").fingerprint(), base);
+  EXPECT_NE(sweep("[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50, 80]\n").fingerprint(), base);
+  // The rule's settings change nothing while only the DP runs, and change the study once the rule runs.
+  EXPECT_EQ(sweep(axis + "[rule]\nschedule = 'economic'\n").fingerprint(), base);
+  const std::string rule = "[study]\nobjective = 'rule'\n" + kHead.substr(8) + axis;
+  const std::string rule_fp = parse_study(rule, "s.toml", "sweep").fingerprint();
+  EXPECT_NE(rule_fp, base);
+  EXPECT_NE(parse_study(rule + "[rule]\nschedule = 'economic'\n", "s.toml", "sweep").fingerprint(), rule_fp);
+}
+
+TEST(Study, RuleSectionIsReadInItsUnits) {
+  const Study s = parse_study("[study]\nobjective = 'both'\n" + kHead.substr(8) +
+                                  "[rule]\nschedule = 'dynamic'\nhysteresis_kmh = 5\npressure_reserve_MPa = 0.5\n"
+                                  "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n",
+                              "s.toml", "sweep");
+  EXPECT_EQ(s.objective, ObjectiveKind::Both);
+  EXPECT_EQ(s.rule.schedule, "dynamic");
+  EXPECT_EQ(s.rule.hysteresis_kmh, 5.0);
+  EXPECT_EQ(s.rule.pressure_reserve_MPa, 0.5);
+}
+
+TEST(Study, BadValuesNameTheLineAndTheKey) {
+  const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
+  EXPECT_THAT(error_of(kHead + "[dp]\ngrid_displacement = 20\n" + axis), HasSubstr("s.toml:8: dp.grid_displacement = 20 must be odd"));
+  EXPECT_THAT(error_of(kHead + "[rule]\nhysteresis_kmh = -1\n" + axis), HasSubstr("s.toml:8: rule.hysteresis_kmh"));
+  EXPECT_THAT(error_of(kHead + "[rule]\nschedule = 'no_such.csv'\n" + axis),
+              HasSubstr("s.toml:8: rule.schedule = 'no_such.csv': not dp, economic, dynamic or an existing CSV file"));
+  EXPECT_THAT(error_of(kHead + "[[axis]]\nkey = 'vehicle.mass_kg'\nvalues = [5000]\n"), HasSubstr("sweep mass with [[case]] mass_kg"));
+  EXPECT_THAT(error_of(kHead + axis + axis), HasSubstr("axis hpa.gas_volume_L is listed twice"));
+  EXPECT_THAT(error_of(kHead + "[[variable]]\nkey = 'hpa.gas_volume_L'\nlower = 90\nupper = 50\n", "optimize"),
+              HasSubstr("upper = 50 must be > lower = 90"));
+  EXPECT_THAT(error_of(kHead + axis, "optimize"), HasSubstr("an optimization needs at least one [[variable]]"));
+}
+
+}  // namespace
+}  // namespace hhv::design
