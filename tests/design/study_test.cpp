@@ -4,6 +4,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -85,6 +88,29 @@ TEST(Study, BadValuesNameTheLineAndTheKey) {
   EXPECT_THAT(error_of(kHead + "[[variable]]\nkey = 'hpa.gas_volume_L'\nlower = 90\nupper = 50\n", "optimize"),
               HasSubstr("upper = 50 must be > lower = 90"));
   EXPECT_THAT(error_of(kHead + axis, "optimize"), HasSubstr("an optimization needs at least one [[variable]]"));
+}
+
+// Every study shipped in data/studies/ loads (cycles from the reference data skip when it is absent).
+TEST(Study, EveryShippedStudyLoads) {
+  int loaded = 0, files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(HHV_SOURCE_DIR "/data/studies")) {
+    if (e.path().extension() != ".toml") continue;
+    ++files;
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string kind = text.find("[[variable]]") != std::string::npos ? "optimize" : "sweep";
+    try {
+      const Study s = load_study(e.path(), kind);
+      EXPECT_FALSE(s.cases.empty()) << e.path();
+      ++loaded;
+    } catch (const InputError& err) {
+      const std::string what = err.what();
+      if (what.find("case.cycle") != std::string::npos && test::shared_data_dir().empty()) continue;
+      ADD_FAILURE() << e.path() << ": " << what;
+    }
+  }
+  EXPECT_GE(files, 7);
+  if (!test::shared_data_dir().empty()) EXPECT_EQ(loaded, files);
 }
 
 }  // namespace
