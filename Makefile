@@ -25,8 +25,10 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD) $(CTEST_FLAGS)
 
+# ASan + UBSan with assertions on, at -O1 -g1: about half the compile time of -O2 -g, and stack
+# traces still name file and line (CI runs this after `make test`; keep both under 30 min).
 test-sanitize: deps
-	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHHV_SANITIZE=ON -DHHV_BUILD_BENCH=OFF
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DHHV_SANITIZE=ON -DHHV_BUILD_BENCH=OFF
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SANITIZE_BUILD) $(CTEST_FLAGS)
 

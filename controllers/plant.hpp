@@ -28,6 +28,8 @@ struct StepDemand {
   std::size_t gears = 0;
   double torque_closed[kMaxGears] = {};  ///< N·m at the wheels, engine clutch closed, per gear
   double torque_open[kMaxGears] = {};    ///< N·m at the wheels, engine declutched, per gear
+  /// The same with the HPM declutched (x = 0, Table 4.1): without its inertia.
+  double torque_closed_x0[kMaxGears] = {}, torque_open_x0[kMaxGears] = {};
   double envelope_force = 0;             ///< N, engine full-load traction at this speed, best gear
 };
 

@@ -11,10 +11,11 @@
 //             otherwise engine + HPM, the HPM at the largest such displacement (full, unless the
 //             HPA is nearly empty) and the engine the rest; engine alone when the HPA is down to
 //             its reserve or with the HPM clutch open (above the HPM's maximum speed). The engine
-//             never charges the HPA. The reserve (1 MPa above P_min, our choice; 0.5 MPa ran out
-//             on the UDDS) is for steps the engine alone cannot follow (a capped demand at full
-//             load, where even the idle HPM's drag is too much): there the HPM gives the least
-//             displacement that makes the step feasible, down to P_min.
+//             never charges the HPA. The reserve (1 MPa above P_min, our choice) is for steps the
+//             engine alone cannot follow (a demand above its full load on a cycle that is not
+//             capped): there the HPM gives the least displacement that makes the step feasible,
+//             down to P_min. (With the idle HPM declutched, Table 4.1, 0.5 MPa also completes the
+//             capped UDDS at 7000 kg; 0 does not: the last motoring step lands 2 kPa below P_min.)
 //   braking   (wheel demand ≤ 0) braking force F_b = −T_w/R_w with the engine declutched; the
 //             rule splits it (z = F_b/G; the thesis defines z by the deceleration and takes
 //             F_b = z G, neglecting road load and rotating inertia — here z is the intensity of the

@@ -130,8 +130,10 @@ class Problem {
   double eps_volume_ = 0;
 };
 
-// Before any DP: is there a design in the box meeting the cheap constraints?
-void check_feasible_somewhere(const Problem& p) {
+// Before any DP: the design nearest to u0 (scaled) meeting the cheap constraints — u0 itself when it
+// does, else the nearest of a sample of the box. @throws InfeasibleError when no sample meets them.
+std::vector<double> nearest_feasible(const Problem& p, const std::vector<double>& u0) {
+  if (Problem::violation(p.constraints(u0)) == 0) return u0;
   const std::size_t n = p.n();
   std::vector<std::vector<double>> samples;
   if (n <= 3) {
@@ -154,16 +156,24 @@ void check_feasible_somewhere(const Problem& p) {
       samples.push_back(u);
     }
   }
-  double best = INFINITY;
-  std::vector<double> bu;
+  double best = INFINITY, nearest = INFINITY;
+  std::vector<double> bu, start;
   for (const auto& u : samples) {
     const double v = Problem::violation(p.constraints(u));
     if (v < best) {
       best = v;
       bu = u;
     }
-    if (v == 0) return;
+    if (v == 0) {
+      double d2 = 0;
+      for (std::size_t i = 0; i < n; ++i) d2 += (u[i] - u0[i]) * (u[i] - u0[i]);
+      if (d2 < nearest) {
+        nearest = d2;
+        start = u;
+      }
+    }
   }
+  if (!start.empty()) return start;
   const auto x = p.to_x(bu);
   const auto g = p.constraints(bu);
   std::string where;
@@ -593,13 +603,13 @@ Summary run_optimize(const Study& study, const std::filesystem::path& output, co
   PointTable rounds_table, front_table;
 
   if (o.method == "nlopt") {
-    check_feasible_somewhere(p);
+    (void)nearest_feasible(p, p.to_u(x0));  // throws when no design meets the constraints
     sm.add("algorithm", o.algorithm);
     sm.add("constraint_handling", native_constraints(o.algorithm) ? "native" : "exact penalty");
     const NloptRun r = run_nlopt(p, o.algorithm, p.to_u(x0), o.max_evaluations);
     sm.add("status", r.status);
   } else if (o.method == "ipopt") {
-    check_feasible_somewhere(p);
+    (void)nearest_feasible(p, p.to_u(x0));
     sm.add("algorithm", "ipopt on a quadratic surrogate, trust region");
     const auto rounds = run_ipopt_surrogate(p);
     const std::size_t n = p.n();
@@ -651,14 +661,13 @@ Summary run_optimize(const Study& study, const std::filesystem::path& output, co
       std::vector<double> row{eps};
       bool ok = true;
       try {
-        check_feasible_somewhere(p);
+        // Warm start from the previous optimum, or the design nearest to it within the new limit.
+        u = nearest_feasible(p, u);
       } catch (const InfeasibleError&) {
         ok = false;
       }
       const Eval* b = nullptr;
       if (ok) {
-        // Warm start inside the new limit when the previous optimum is outside it.
-        if (Problem::violation(p.constraints(u)) > 0) u = p.to_u(x0);
         const NloptRun r = run_nlopt(p, o.algorithm, u, o.max_evaluations);
         b = p.best(static_cast<int>(e));
         if (b) u = p.to_u(b->x);

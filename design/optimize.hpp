@@ -21,7 +21,9 @@
 //   pareto  ε-constraint front of fuel against accumulator size: for each ε in
 //           optimize.front_gas_volume_max_L, NLopt (optimize.algorithm; LN_COBYLA by default)
 //           minimizes fuel subject to gas volume ≤ ε and the other constraints, warm-started from
-//           the previous ε's optimum. /front holds one row per ε.
+//           the previous ε's optimum (the study's start for the first), moved to the nearest
+//           design of a sample of the box that meets the new limit when it does not. /front holds
+//           one row per ε.
 //
 // Every DP evaluation goes to /history (design vector, objective, fuel, feasibility, every
 // constraint, the penalized value, the run: the ε index for pareto, the round for ipopt). The

@@ -159,8 +159,9 @@ VehicleProblem::VehicleProblem(const VehicleConfig& vehicle, const DriveCycle& c
         if (!c.gear_ok[g]) continue;
         const double cap = machine_to_wheel_torque(c.tmax[g], dl.gear_ratios[g] * dl.final_drive_ratio,
                                                    dl.gear_efficiencies[g] * dl.final_drive_efficiency) + thw;
-        if (c.tw_closed[g] <= cap) ok = true;
-        const double dc = rotational_inertia_factor(vp, dl, vp.mass, g, true, c.hpm_engaged ? cfg_.hpm.gear_ratio : 0.0);
+        if (c.tw_closed_x0[g] <= cap) ok = true;
+        // engine alone: the HPM clutch is open (x = 0), its inertia not in δ
+        const double dc = rotational_inertia_factor(vp, dl, vp.mass, g, true, 0.0);
         a_best = std::max(a_best, (cap / vp.wheel_radius - fl) / (dc * vp.mass));
       }
       if (ok || !(a_best > -kInf)) continue;
@@ -220,8 +221,12 @@ void VehicleProblem::compute_step(std::size_t k, StepCache& c) const {
   for (std::size_t g = 0; g < ng_; ++g) {
     const double dc = rotational_inertia_factor(vp, dl, M, g, true, hr);
     const double dop = rotational_inertia_factor(vp, dl, M, g, false, hr);
+    const double dc0 = rotational_inertia_factor(vp, dl, M, g, true, 0.0);
+    const double dop0 = rotational_inertia_factor(vp, dl, M, g, false, 0.0);
     c.tw_closed[g] = c.standstill ? 0.0 : (dc * M * c.a + fl) * vp.wheel_radius;
     c.tw_open[g] = c.standstill ? 0.0 : (dop * M * c.a + fl) * vp.wheel_radius;
+    c.tw_closed_x0[g] = c.standstill ? 0.0 : (dc0 * M * c.a + fl) * vp.wheel_radius;
+    c.tw_open_x0[g] = c.standstill ? 0.0 : (dop0 * M * c.a + fl) * vp.wheel_radius;
     const double r = dl.gear_ratios[g] * dl.final_drive_ratio;
     const double eta = dl.gear_efficiencies[g] * dl.final_drive_efficiency;
     c.to_engine_pos[g] = 1.0 / (r * eta);
@@ -242,8 +247,8 @@ void VehicleProblem::compute_step(std::size_t k, StepCache& c) const {
 }
 
 // Per state: HPM shaft torque and HPA flow as a + b·x for x > 0 and for x < 0 (exact: the loss
-// model is linear in |x| at fixed Δp and ω > 0), and the x = 0 values.
-// coef layout (arrays of S): tpa tpb tna tnb qpa qpb qna qnb t0 q0.
+// model is linear in |x| at fixed Δp and ω > 0). At x = 0 the HPM is declutched: no torque, no flow.
+// coef layout (arrays of S): tpa tpb tna tnb qpa qpb qna qnb.
 void VehicleProblem::step_hpm(const StepCache& c, std::size_t S, const double* /*voil*/, const double* dp,
                               double* coef) const {
   double* tpa = coef;
@@ -254,12 +259,9 @@ void VehicleProblem::step_hpm(const StepCache& c, std::size_t S, const double* /
   double* qpb = coef + 5 * S;
   double* qna = coef + 6 * S;
   double* qnb = coef + 7 * S;
-  double* t0 = coef + 8 * S;
-  double* q0 = coef + 9 * S;
   for (std::size_t s = 0; s < S; ++s) {
     const HpmPoint p1 = hpm_.evaluate(1.0, dp[s], c.w_h), ph = hpm_.evaluate(0.5, dp[s], c.w_h);
     const HpmPoint n1 = hpm_.evaluate(-1.0, dp[s], c.w_h), nh = hpm_.evaluate(-0.5, dp[s], c.w_h);
-    const HpmPoint z = hpm_.evaluate(0.0, dp[s], c.w_h);
     tpb[s] = 2.0 * (p1.torque_shaft - ph.torque_shaft);
     tpa[s] = p1.torque_shaft - tpb[s];
     qpb[s] = 2.0 * (p1.flow_from_hpa - ph.flow_from_hpa);
@@ -268,8 +270,6 @@ void VehicleProblem::step_hpm(const StepCache& c, std::size_t S, const double* /
     tna[s] = n1.torque_shaft + tnb[s];
     qnb[s] = -2.0 * (n1.flow_from_hpa - nh.flow_from_hpa);
     qna[s] = n1.flow_from_hpa + qnb[s];
-    t0[s] = z.torque_shaft;
-    q0[s] = z.flow_from_hpa;
   }
 }
 
@@ -277,9 +277,9 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
   const std::size_t S = v.num_states;
   const double* P = v.x[0];
   double* scr = v.scratch.data();
-  double* coef = scr;          // 10 S
-  double* thw = scr + 10 * S;  // S
-  double* vloc = scr + 11 * S; // S (off-grid oil volumes)
+  double* coef = scr;         // 8 S
+  double* thw = scr + 8 * S;  // S
+  double* vloc = scr + 9 * S; // S (off-grid oil volumes)
   const double* voil;
   if (v.on_grid) {
     voil = node_voil_.data() + v.first_node;
@@ -308,21 +308,20 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
     if (gear_state_) {  // next state = the gear of the combination (rows not shared)
       for (std::size_t g = 0; g < ng_; ++g) std::fill_n(v.next[0] + (i + nd_ * g) * v.stride, S, static_cast<double>(g + 1));
       std::fill_n(thw, S, 0.0);
-    } else if (!hyd_ || !c.hpm_engaged) {
+    } else if (!hyd_ || !c.hpm_engaged || x == 0.0) {  // HPM declutched, valve closed
       for (std::size_t s = 0; s < S; ++s) {
         thw[s] = 0.0;
         next[s] = P[s];
       }
     } else {
-      const bool pos = x > 0.0, zero = x == 0.0;
-      const double* ta = zero ? coef + 8 * S : (pos ? coef : coef + 2 * S);
+      const bool pos = x > 0.0;
+      const double* ta = pos ? coef : coef + 2 * S;
       const double* tb = pos ? coef + S : coef + 3 * S;
-      const double* qa = zero ? coef + 9 * S : (pos ? coef + 4 * S : coef + 6 * S);
+      const double* qa = pos ? coef + 4 * S : coef + 6 * S;
       const double* qb = pos ? coef + 5 * S : coef + 7 * S;
-      const double xm = zero ? 0.0 : x;
       for (std::size_t s = 0; s < S; ++s) {
-        const double T = ta[s] + (zero ? 0.0 : tb[s] * xm);
-        const double q = qa[s] + (zero ? 0.0 : qb[s] * xm);
+        const double T = ta[s] + tb[s] * x;
+        const double q = qa[s] + qb[s] * x;
         thw[s] = T * (T >= 0.0 ? tpos : tneg);
         const double t = (voil[s] - q * dt - vlo) * vinv;
         double pn;
@@ -348,7 +347,8 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
         for (std::size_t s = 0; s < S; ++s) cost[s] = kInf;
         continue;
       }
-      const double twc = c.tw_closed[g], two = c.tw_open[g];
+      const double twc = x == 0.0 ? c.tw_closed_x0[g] : c.tw_closed[g];
+      const double two = x == 0.0 ? c.tw_open_x0[g] : c.tw_open[g];
       const double pe = c.to_engine_pos[g], ne = c.to_engine_neg[g], tmax = c.tmax[g];
       const double nonpos = (c.slip[g] || c.we[g] <= engine_.idle_speed()) ? c.idle_fuel_cost : 0.0;
       const double off = c.off_cost;
@@ -394,8 +394,9 @@ OperatingPoint VehicleProblem::operating_point(std::size_t k, double pressure, d
   const double w_d = dl.final_drive_ratio * o.speed / vp.wheel_radius;
   const double w_h = hyd_ ? cfg_.hpm.gear_ratio * w_d : 0.0;
   o.hpm_speed = w_h;
-  o.hpm_engaged = hyd_ && !standstill && hpm_.clutch_engaged(w_h);
-  if (x != 0.0 && !o.hpm_engaged) {
+  const bool can_engage = hyd_ && !standstill && hpm_.clutch_engaged(w_h);
+  o.hpm_engaged = can_engage && x != 0.0;  // declutched at x = 0 (Table 4.1, engine driving mode)
+  if (x != 0.0 && !can_engage) {
     o.reason = !hyd_ ? "no HPM" : (standstill ? "standstill: HPM valve closed" : "HPM clutch open above its maximum speed");
     return o;
   }
@@ -555,12 +556,13 @@ std::optional<std::string> VehicleProblem::capability_check() const {
     bool ok = false, any_gear = false;
     double best = -kInf, demand = 0.0;
     for (std::size_t g = 0; g < ng_ && !ok; ++g) {
-      if (c.tw_open[g] - thw <= 0.0) ok = true;
+      if (c.tw_open[g] - thw <= 0.0 || c.tw_open_x0[g] <= 0.0) ok = true;
       if (!c.gear_ok[g]) continue;
       any_gear = true;
-      const double cap = machine_to_wheel_torque(c.tmax[g], dl.gear_ratios[g] * dl.final_drive_ratio,
-                                                 dl.gear_efficiencies[g] * dl.final_drive_efficiency) + thw;
-      if (c.tw_closed[g] <= cap) ok = true;
+      const double engine = machine_to_wheel_torque(c.tmax[g], dl.gear_ratios[g] * dl.final_drive_ratio,
+                                                    dl.gear_efficiencies[g] * dl.final_drive_efficiency);
+      const double cap = engine + thw;
+      if (c.tw_closed[g] <= cap || c.tw_closed_x0[g] <= engine) ok = true;  // with the HPM, or alone
       if (cap - c.tw_closed[g] > best - demand) {
         best = cap;
         demand = c.tw_closed[g];

@@ -10,10 +10,14 @@
 // Per step k (cycle step: mean speed v, acceleration a, length Δt):
 //   wheel demand   T_w = (δ M a + F_L(v)) R_w,  eq (2.1)–(2.2). δ = rotational_inertia_factor()
 //                  of core/vehicle.hpp for the gear, with the HPM inertia while its clutch is
-//                  engaged and the engine inertia only while the engine clutch is closed: two
-//                  demands per gear, T_w,closed (engine coupled) and T_w,open (engine declutched).
+//                  engaged and the engine inertia only while the engine clutch is closed: four
+//                  demands per gear, T_w,closed (engine coupled) and T_w,open (engine declutched),
+//                  each with the HPM clutch closed (x ≠ 0) and open (x = 0).
 //   speeds         ω_d = i_f v / R_w (driveshaft), ω_h = i_h ω_d (HPM; clutch open above
 //                  hpm.speed_max → T_h = 0, no flow, only x = 0 allowed), ω_e = i_g ω_d.
+//   HPM clutch     closed only while the HPM works (x ≠ 0): at x = 0 (valve closed) it is open, as in
+//                  the engine driving mode of Table 4.1, so an idle HPM costs neither its drag nor
+//                  its inertia (δ without it) and leaks no oil.
 //   HPM            T_h, q_hpa from core Hpm at Δp = P − P_LPA(P) (eq 2.14–2.15 with the loss model,
 //                  volumetric efficiency included in q_hpa); at the wheel through i_h i_f with the
 //                  HPM-gear and final-drive efficiencies (convention of core/vehicle.hpp).
@@ -143,7 +147,8 @@ class VehicleProblem {
     bool standstill = true, hpm_engaged = false;
     double off_cost = 0;                       // kg, option (b)
     double idle_fuel_cost = 0;                 // kg, engine idling over the step
-    double tw_closed[kMaxGears] = {}, tw_open[kMaxGears] = {};
+    double tw_closed[kMaxGears] = {}, tw_open[kMaxGears] = {};        // HPM clutch closed (x ≠ 0)
+    double tw_closed_x0[kMaxGears] = {}, tw_open_x0[kMaxGears] = {};  // HPM clutch open (x = 0)
     double to_engine_pos[kMaxGears] = {}, to_engine_neg[kMaxGears] = {};
     double we[kMaxGears] = {}, tmax[kMaxGears] = {}, tdrag[kMaxGears] = {};
     bool gear_ok[kMaxGears] = {}, slip[kMaxGears] = {};
@@ -180,7 +185,7 @@ class VehicleProblem {
   const ControlGrid& control_grid() const { return controls_; }
   void prepare_step(std::size_t k, StepCache& cache) const;
   void evaluate(std::size_t k, const StepCache& cache, const SlabView& slab) const;
-  std::size_t scratch_size(std::size_t slab_states) const { return 12 * slab_states; }
+  std::size_t scratch_size(std::size_t slab_states) const { return 10 * slab_states; }
   /// The pressure moves with the displacement only; a gear state moves with the gear.
   std::size_t next_state_controls() const { return gear_state_ ? 2 : 1; }
   bool gear_state() const { return gear_state_; }

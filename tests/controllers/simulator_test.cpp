@@ -59,7 +59,9 @@ TEST(Plant, DemandsAndSignalsAreTheDpProblemsOwn) {
       const int g = static_cast<int>(pb.control_grid().index(1, ci)) + 1;
       const dp::OperatingPoint o = plant.point(k, 25e6, x, g);
       if (!o.feasible) continue;
-      const double expect = o.engine_coupled ? d.torque_closed[g - 1] : d.torque_open[g - 1];
+      const double* closed = x == 0.0 ? d.torque_closed_x0 : d.torque_closed;  // HPM declutched at x = 0
+      const double* open = x == 0.0 ? d.torque_open_x0 : d.torque_open;
+      const double expect = o.engine_coupled ? closed[g - 1] : open[g - 1];
       EXPECT_NEAR(o.wheel_torque, expect, 1e-9 * (1 + std::abs(expect))) << k << " " << g;
       pb.signals_of(o, mine);
       pb.signals(k, cache, std::vector<double>{25e6}, ci, theirs);

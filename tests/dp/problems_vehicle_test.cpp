@@ -12,6 +12,7 @@
 
 #include "core/drive_cycle.hpp"
 #include "core/units.hpp"
+#include "core/vehicle.hpp"
 #include "core/vehicle_config.hpp"
 #include "dp/problems/vehicle_problem.hpp"
 #include "dp/solver.hpp"
@@ -274,6 +275,31 @@ TEST(VehicleProblem, UddsFuelConvergesInThePressureGrid) {
     fuel[i] = fuel_of(r);
   }
   EXPECT_LT(std::abs(fuel[1] - fuel[0]) / fuel[1], 0.005) << fuel[0] * 1e3 << " g vs " << fuel[1] * 1e3 << " g";
+}
+
+// Table 4.1: in engine driving mode the HPM clutch is open. At x = 0 the HPM therefore neither
+// drags (no torque), nor leaks (no flow: the pressure stays), nor adds its inertia to δ; at any
+// x ≠ 0 it is engaged and does all three.
+TEST(VehicleProblem, IdleHpmIsDeclutchedWithoutDragLeakOrInertia) {
+  const DriveCycle nedc = nedc_cycle();
+  const VehicleConfig v = vehicle("phhv");
+  const VehicleProblem p(v, nedc, coarse(24, 11));
+  std::size_t k = 0;  // a moving step at 50 km/h cruise, within the HPM's speed range
+  while (!(std::abs(p.steps()[k].mean_speed_mps - 50 / 3.6) < 0.01 && p.steps()[k].accel_mps2 == 0.0)) ++k;
+  const OperatingPoint idle = p.operating_point(k, 30e6, 0.0, 4);
+  ASSERT_TRUE(idle.feasible) << idle.reason;
+  EXPECT_FALSE(idle.hpm_engaged);
+  EXPECT_EQ(idle.hpm_torque, 0.0);
+  EXPECT_EQ(idle.hpm_flow, 0.0);
+  EXPECT_EQ(idle.pressure_next, 30e6);
+  EXPECT_EQ(idle.mode, DriveMode::EngineOnly);
+  EXPECT_DOUBLE_EQ(idle.delta, rotational_inertia_factor(v.vehicle, v.driveline, 7000, 3, true, 0.0));
+  const OperatingPoint working = p.operating_point(k, 30e6, 0.2, 4);
+  ASSERT_TRUE(working.feasible) << working.reason;
+  EXPECT_TRUE(working.hpm_engaged);
+  EXPECT_GT(working.hpm_torque, 0.0);
+  EXPECT_LT(working.pressure_next, 30e6);
+  EXPECT_GT(working.delta, idle.delta);  // + (i_h i_f)² J_h / (M R_w²)
 }
 
 // A StepTable shared between accumulator designs (design/evaluate.cpp) changes no bit of the DP
