@@ -85,7 +85,8 @@ class Problem {
       memo_[todo[j]] = res[j];
       std::string xs;
       for (std::size_t i = 0; i < todo[j].size(); ++i) xs += (i ? ", " : "") + format_number(todo[j][i]);
-      std::fprintf(stderr, "hhv optimize: DP evaluation %zu at (%s): %s L/100km\n", memo_.size(), xs.c_str(),
+      std::fprintf(stderr, "hhv optimize: evaluation %zu (%s fuel) at (%s): %s L/100km\n", memo_.size(),
+                   ev_.study().objective == ObjectiveKind::Rule ? "rule-based" : "DP", xs.c_str(),
                    res[j].feasible ? format_number(res[j].objective).c_str() : "infeasible");
     }
     std::vector<double> out;
