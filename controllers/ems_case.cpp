@@ -55,11 +55,14 @@ EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> lo,
   }
   const std::size_t total = 2 * pb.num_steps();
   pb.reset_progress();
+  struct ProgressScope {  // the callback refers to `o`: never leave it behind, even on a throw
+    dp::VehicleProblem& pb;
+    ~ProgressScope() { pb.set_progress({}); }
+  } scope{pb};
   if (o.dp_progress) pb.set_progress([&o, total](std::size_t k) { o.dp_progress(k, total); });
   dp::DpSolver<dp::VehicleProblem> solver(pb, opt);
   const std::vector<double> x0{pb.has_hydraulics() ? c.p0 : 0.0};
   const dp::DpResult& r = solver.solve(x0);
-  pb.set_progress({});
   if (o.dp_progress) o.dp_progress(total, total);
   if (!r.ok())
     throw InfeasibleError("vehicle " + c.vehicle.name + ": " +

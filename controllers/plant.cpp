@@ -76,7 +76,7 @@ double Plant::pedal(const StepDemand& d, int gear) const {
 }
 
 double Plant::pressure_after(const StepDemand& d, double p, double x) const {
-  if (!d.hpm_engaged) return p;
+  if (!d.hpm_engaged || x == 0.0) return p;  // declutched, valve closed
   const double dp = pressure_difference(problem_.hpa(), problem_.lpa(), p);
   const HpmPoint h = problem_.hpm().evaluate(x, dp, d.hpm_speed);
   return problem_.hpa().pressure_after_oil_flow(p, -h.flow_from_hpa * d.dt);
@@ -108,7 +108,7 @@ double Plant::max_pump_displacement(const StepDemand& d, double p) const {
 }
 
 double Plant::hpm_wheel_torque(const StepDemand& d, double p, double x) const {
-  if (!d.hpm_engaged) return 0.0;
+  if (!d.hpm_engaged || x == 0.0) return 0.0;  // declutched
   const VehicleConfig& cfg = problem_.vehicle();
   const double dp = pressure_difference(problem_.hpa(), problem_.lpa(), p);
   const double t = problem_.hpm().evaluate(x, dp, d.hpm_speed).torque_shaft;

@@ -22,7 +22,8 @@ struct StepDemand {
   std::size_t k = 0;
   double dt = 1, speed = 0, accel = 0;  ///< s, m/s (mean over the step), m/s² (capped if so)
   bool standstill = true;
-  bool hpm_engaged = false;             ///< HPM clutch closed (speed within its limit, moving)
+  bool hpm_engaged = false;             ///< HPM clutch can close (moving, speed within its limit); it
+                                        ///< closes only for x ≠ 0 (declutched at x = 0, Table 4.1)
   double hpm_speed = 0;                 ///< rad/s
   double wheel_speed = 0;               ///< rad/s
   std::size_t gears = 0;

@@ -151,7 +151,9 @@ RunMetrics evaluate_run(const Plant& plant, const Run& run) {
     }
     if (o.wheel_torque < 0.0 && o.mode != dp::DriveMode::Standstill) {
       m.braking_energy += -pw;
-      if (o.hpm_engaged) m.braking_energy_hpm_range += -pw;
+      // the HPM can brake here (its clutch can close: moving, below its maximum speed), whether or
+      // not this run's control engaged it
+      if (hyd && plant.demand(k).hpm_engaged) m.braking_energy_hpm_range += -pw;
       if (hyd) m.recovered_energy += std::max(0.0, pb.hpa().energy(run.pressure[k + 1]) - pb.hpa().energy(run.pressure[k]));
     }
   }

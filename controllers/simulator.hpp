@@ -107,8 +107,8 @@ struct RunMetrics {
   double braking_energy = 0;     ///< J at the wheels over the braking steps
   double recovered_energy = 0;   ///< J into the HPA over the braking steps
   double recovery_rate = 0;      ///< recovered / braking
-  /// J, the braking energy of the steps the HPM can brake at all (its clutch closed, below its
-  /// maximum speed), and recovered / that: what the rule and the HPM make of the reachable part.
+  /// J, the braking energy of the steps the HPM can brake at all (moving, below its maximum speed:
+  /// its clutch can close), and recovered / that: what the rule and the HPM make of that part.
   double braking_energy_hpm_range = 0;
   double recovery_rate_hpm_range = 0;
   double mechanical_brake_energy = 0;  ///< J

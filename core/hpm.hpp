@@ -27,6 +27,9 @@
 //   x = 0   with isolate_at_zero_displacement (default) the unit's isolation valve is closed: no
 //           flow, no pressure-driven loss, only the viscous drag −sgn(ω)·Cv·μ·d·|ω| while it spins.
 //           Without it the unit stays connected: leakage flows and Coulomb friction acts.
+//           In the vehicle (dp/problems/vehicle_problem.hpp, controllers/plant.hpp) the HPM clutch
+//           is open at x = 0 (Table 4.1), so there the unit is not even spinning and this choice
+//           only matters for the bare Hpm (maps, excitation).
 //   ω = 0   no flow is displaced; leakage still flows. Coulomb friction is static: it opposes the
 //           impending motion (the direction of T_ideal) and never exceeds |T_ideal|, so the
 //           breakaway torque is sgn(T_ideal)·max(|T_ideal| − Cf·d·|Δp|, 0).

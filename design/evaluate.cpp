@@ -1,5 +1,6 @@
 #include "design/evaluate.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -83,6 +84,11 @@ bool DesignMetrics::meets_constraints(double tol) const {
 
 Evaluator::Evaluator(const Study& study)
     : study_(study), keys_(study.design_keys()), tables_(study.cases.size()) {
+  // Tables are shared only when every design key is an accumulator's (what their key leaves out);
+  // otherwise each point would build one that no other point uses.
+  share_tables_ = std::all_of(keys_.begin(), keys_.end(), [](const std::string& k) {
+    return k.starts_with("hpa.") || k.starts_with("lpa.");
+  });
   for (const auto& c : study_.cases) {
     DriveCycle cyc = load_drive_cycle(c.cycle, study_.data_dir);
     const auto& t = cyc.time_s();
@@ -117,10 +123,13 @@ CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int thr
     return m;  // the start pressure lies outside [P0, P_max] of this design: infeasible
   const auto t0 = std::chrono::steady_clock::now();
   const auto po = ctl::problem_options(o);
-  auto table = cached_table(c, dp::VehicleProblem::step_table_key(v, po));
+  auto table = share_tables_ ? cached_table(c, dp::VehicleProblem::step_table_key(v, po)) : nullptr;
   const bool fresh = table == nullptr;
   ctl::EmsCase ec(v, cycle, o, std::move(table));
-  if (fresh) keep_table(c, ec.problem.make_step_table());
+  if (share_tables_ && fresh) {
+    keep_table(c, ec.problem.make_step_table());
+    ++tables_built_;
+  }
   m.setup_seconds = seconds_since(t0);
   if (ec.problem.capability_check()) return m;  // the powertrain cannot follow the cycle
   const double distance = cycle.statistics().distance_m;
@@ -129,6 +138,7 @@ CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int thr
     try {
       dp_run = ctl::solve_dp(ec, o);
       if (runs_dp()) m.dp = metrics_of(*dp_run, ec.problem, distance);
+      m.dp.seconds = dp_run->solve_seconds;  // also when the DP only gives the rule its schedule
     } catch (const InfeasibleError&) {
       // no control sequence follows the cycle within the pressure limits: infeasible design
     }

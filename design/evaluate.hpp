@@ -9,8 +9,9 @@
 //
 // Reuse: the per-step precomputation of the DP problem (the engine's fuel rows per gear, wheel
 // demands, capped accelerations: dp::VehicleProblem::StepTable) depends on the case and on every
-// vehicle key but the accumulators'; the Evaluator keeps the last few tables of each case, so an
-// accumulator sweep builds one per case instead of one per point (same bits).
+// vehicle key but the accumulators'; when every design key is an accumulator's (hpa.*, lpa.*) the
+// Evaluator keeps the last few tables of each case, so such a sweep builds one per case instead of
+// recomputing them in every pass of every point (same bits).
 //
 // The HPA of core/accumulator.hpp (eq 2.16) is parameterized exactly as the thesis's design
 // variables: hpa.pressure_min_MPa is the pre-charge P0 = the minimum working pressure, and
@@ -33,6 +34,7 @@
 //                  required − 1 ≥ 0 meets it.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -109,6 +111,8 @@ class Evaluator {
   std::vector<double> row(const PointMetrics& p) const;
   std::vector<std::string> timing_columns() const;
   std::vector<double> timing_row(const PointMetrics& p) const;
+  /// Step tables built so far (tests: one per case for an accumulator sweep).
+  std::size_t step_tables_built() const { return tables_built_; }
 
  private:
   using StepTable = dp::VehicleProblem::StepTable;
@@ -121,6 +125,8 @@ class Evaluator {
   Study study_;
   std::vector<std::string> keys_;
   std::vector<DriveCycle> cycles_;
+  bool share_tables_ = false;
+  mutable std::atomic<std::size_t> tables_built_{0};
   mutable std::mutex tables_mutex_;
   mutable std::vector<std::vector<std::shared_ptr<const StepTable>>> tables_;  // per case, newest last
 };

@@ -689,8 +689,9 @@ Summary run_optimize(const Study& study, const std::filesystem::path& output, co
 
   const Eval* best = p.best();
   if (!best)
-    throw InfeasibleError(study.source + ": no evaluated design meets the constraints with a feasible DP (" +
-                          std::to_string(p.dp_evaluations()) + " DP evaluations)");
+    throw InfeasibleError(study.source + ": no evaluated design meets the constraints with a feasible " +
+                          (study.objective == ObjectiveKind::Rule ? "rule-based run (" : "DP (") +
+                          std::to_string(p.dp_evaluations()) + " evaluations)");
   add_best(sm, p, best, "best");
   sm.add("dp_evaluations", static_cast<long long>(p.dp_evaluations()));
   sm.add("history_entries", static_cast<long long>(p.history().size()));

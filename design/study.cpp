@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/vehicle_config.hpp"
+#include "controllers/shift_schedule.hpp"
 
 namespace hhv::design {
 namespace {
@@ -109,7 +110,7 @@ std::string Study::fingerprint() const {
   s << "dp " << dp.grid_pressure << " " << dp.grid_displacement << " " << number_text(dp.final_tolerance_MPa) << " "
     << (dp.p0_MPa ? number_text(*dp.p0_MPa) : "-") << " " << dp.cap_demand << "\n";
   if (objective != ObjectiveKind::Dp)
-    s << "rule " << rule.schedule << " " << number_text(rule.hysteresis_kmh) << " "
+    s << "rule " << rule.schedule << " " << rule.schedule_hash << " " << number_text(rule.hysteresis_kmh) << " "
       << number_text(rule.pressure_reserve_MPa) << "\n";
   for (const auto& a : axes) {
     s << "axis " << a.key;
@@ -174,10 +175,20 @@ Study parse_study(const std::string& text, const std::string& source, const std:
                    r.where("dp.grid_displacement") + ": dp.grid_displacement = " + std::to_string(gd) +
                        " must be odd, so that the grid holds x = 0 (HPM valve closed)");
   r.text("rule.schedule", s.rule.schedule);
-  if (s.rule.schedule != "dp" && s.rule.schedule != "economic" && s.rule.schedule != "dynamic")
-    HHV_THROW_UNLESS(std::filesystem::exists(s.rule.schedule),
+  if (s.rule.schedule != "dp" && s.rule.schedule != "economic" && s.rule.schedule != "dynamic") {
+    HHV_THROW_UNLESS(std::filesystem::is_regular_file(s.rule.schedule),
                      r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule +
                          "': not dp, economic, dynamic or an existing CSV file");
+    try {  // read once here, so that a bad file stops the study before its first point
+      s.rule.schedule_gears = ctl::ShiftSchedule::read_csv(s.rule.schedule).gears();
+    } catch (const InputError& e) {
+      throw InputError(r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule + "': " + e.what());
+    }
+    std::ifstream in(s.rule.schedule, std::ios::binary);
+    std::ostringstream csv;
+    csv << in.rdbuf();
+    s.rule.schedule_hash = fnv1a_hex(csv.str());
+  }
   r.number("rule.hysteresis_kmh", s.rule.hysteresis_kmh, 1.0, config::non_negative());
   r.number("rule.pressure_reserve_MPa", s.rule.pressure_reserve_MPa, 1.0, config::non_negative());
   r.number("constraints.braking_intensity", s.constraints.braking_intensity, 1.0, Rule{0.0, 1.0, false, false});
@@ -196,11 +207,15 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   r.finish();
 
   // The base vehicle must load (fixed overrides included).
+  std::size_t gears = 0;
   try {
-    (void)load_vehicle(s.vehicle, s.set, s.data_dir);
+    gears = load_vehicle(s.vehicle, s.set, s.data_dir).driveline.gear_count();
   } catch (const InputError& e) {
     throw InputError(r.where("study.vehicle") + ": study.vehicle = '" + s.vehicle + "' with study.set: " + e.what());
   }
+  HHV_THROW_UNLESS(s.rule.schedule_gears == 0 || s.rule.schedule_gears == gears,
+                   r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule + "' schedules " +
+                       std::to_string(s.rule.schedule_gears) + " gears, the vehicle has " + std::to_string(gears));
 
   for (auto& [t, where] : cases) {
     config::TomlReader cr(std::move(t), source);

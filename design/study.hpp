@@ -64,6 +64,8 @@ struct DpSettings {
 
 struct RuleSettings {
   std::string schedule = "dp";       ///< dp (from a DP run of the point) | economic | dynamic | CSV file
+  std::size_t schedule_gears = 0;    ///< CSV: the gears it schedules (checked against the vehicle)
+  std::string schedule_hash;         ///< CSV: FNV-1a of its contents (in the fingerprint)
   double hysteresis_kmh = 3.0;
   double pressure_reserve_MPa = 1.0;
 };

@@ -44,7 +44,11 @@ def label(key):
 def plot_two_axes(t, keys, name, outdir):
     kx, ky = keys
     xs, ys = np.unique(t[kx]), np.unique(t[ky])
-    panels = [("fuel_g", "DP")] + ([("rule_fuel_g", "rule-based EMS")] if "rule_fuel_g" in t else [])
+    # "fuel_g" is the objective's strategy: the rule's when the study ran the rule alone
+    rule_only = any(c.endswith(".rule_fuel_g") for c in t) and "rule_fuel_g" not in t
+    panels = [("fuel_g", "rule-based EMS" if rule_only else "DP")]
+    if "rule_fuel_g" in t:
+        panels.append(("rule_fuel_g", "rule-based EMS"))
     fig, axes = plt.subplots(1, len(panels), figsize=(7 * len(panels), 5.2), squeeze=False)
     for ax, (col, title) in zip(axes[0], panels):
         z, ok, margin = (np.full((len(ys), len(xs)), np.nan) for _ in range(3))

@@ -556,9 +556,9 @@ std::optional<std::string> VehicleProblem::capability_check() const {
     bool ok = false, any_gear = false;
     double best = -kInf, demand = 0.0;
     for (std::size_t g = 0; g < ng_ && !ok; ++g) {
-      if (c.tw_open[g] - thw <= 0.0 || c.tw_open_x0[g] <= 0.0) ok = true;
-      if (!c.gear_ok[g]) continue;
+      if (!c.gear_ok[g]) continue;  // the AMT input would overspeed, engine clutch open or not
       any_gear = true;
+      if (c.tw_open[g] - thw <= 0.0 || c.tw_open_x0[g] <= 0.0) ok = true;  // engine declutched
       const double engine = machine_to_wheel_torque(c.tmax[g], dl.gear_ratios[g] * dl.final_drive_ratio,
                                                     dl.gear_efficiencies[g] * dl.final_drive_efficiency);
       const double cap = engine + thw;

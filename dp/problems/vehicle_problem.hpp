@@ -17,7 +17,10 @@
 //                  hpm.speed_max → T_h = 0, no flow, only x = 0 allowed), ω_e = i_g ω_d.
 //   HPM clutch     closed only while the HPM works (x ≠ 0): at x = 0 (valve closed) it is open, as in
 //                  the engine driving mode of Table 4.1, so an idle HPM costs neither its drag nor
-//                  its inertia (δ without it) and leaks no oil.
+//                  its inertia (δ without it) and leaks no oil (hpm.isolate_at_zero_displacement
+//                  does not apply here). Closing the clutch costs nothing in this quasi-static
+//                  model (no synchronization loss), so the optimum may switch between x = 0 and a
+//                  small x from step to step.
 //   HPM            T_h, q_hpa from core Hpm at Δp = P − P_LPA(P) (eq 2.14–2.15 with the loss model,
 //                  volumetric efficiency included in q_hpa); at the wheel through i_h i_f with the
 //                  HPM-gear and final-drive efficiencies (convention of core/vehicle.hpp).

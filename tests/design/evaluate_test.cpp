@@ -79,6 +79,7 @@ TEST(Evaluator, SharedStepTableChangesNoBitOfAPoint) {
   const Evaluator shared(s);
   (void)shared.evaluate(std::vector<double>{12, 50}, 1);  // builds and keeps the case's table
   const PointMetrics reused = shared.evaluate(std::vector<double>{22, 90}, 1);
+  EXPECT_EQ(shared.step_tables_built(), 1u);  // the second point reused the first one's
   const PointMetrics fresh = Evaluator(s).evaluate(std::vector<double>{22, 90}, 1);
   ASSERT_TRUE(fresh.feasible);
   EXPECT_GT(fresh.fuel_g, 50.0);  // a 7 t truck over 1 km of ECE-15: a real solve

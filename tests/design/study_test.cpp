@@ -90,6 +90,28 @@ TEST(Study, BadValuesNameTheLineAndTheKey) {
   EXPECT_THAT(error_of(kHead + axis, "optimize"), HasSubstr("an optimization needs at least one [[variable]]"));
 }
 
+// A CSV shift schedule is read at load: a malformed one, or one for another gear count, stops the
+// study before its first point and names rule.schedule; its contents are in the fingerprint.
+TEST(Study, CsvScheduleIsCheckedAtLoadAndItsContentsFingerprinted) {
+  test::TempDir dir;
+  const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
+  const auto bad = dir.write("bad.csv", "pedal,up_1_2_kmh\n0,abc\n");
+  EXPECT_THAT(error_of(kHead + "[rule]\nschedule = '" + bad.string() + "'\n" + axis), HasSubstr("s.toml:8: rule.schedule = '"));
+  const auto two = dir.write("two.csv", "pedal,up_1_2_kmh,down_2_1_kmh\n0,20,15\n1,40,30\n");
+  EXPECT_THAT(error_of(kHead + "[rule]\nschedule = '" + two.string() + "'\n" + axis),
+              HasSubstr("schedules 2 gears, the vehicle has 6"));
+  std::string six = "pedal";
+  for (int g = 1; g < 6; ++g) six += ",up_" + std::to_string(g) + "_" + std::to_string(g + 1) + "_kmh";
+  for (int g = 1; g < 6; ++g) six += ",down_" + std::to_string(g + 1) + "_" + std::to_string(g) + "_kmh";
+  const std::string rows[2] = {"0,10,20,30,40,50,7,17,27,37,47\n", "1,20,30,40,50,60,15,25,35,45,55\n"};
+  const auto csv = dir.write("six.csv", six + "\n" + rows[0] + rows[1]);
+  const std::string text = "[study]\nobjective = 'rule'\n" + kHead.substr(8) + "[rule]\nschedule = '" + csv.string() + "'\n" + axis;
+  const Study s = parse_study(text, "s.toml", "sweep");
+  EXPECT_EQ(s.rule.schedule_gears, 6u);
+  (void)dir.write("six.csv", six + "\n" + rows[0] + "1,20,30,40,50,61,15,25,35,45,55\n");  // one speed changed
+  EXPECT_NE(parse_study(text, "s.toml", "sweep").fingerprint(), s.fingerprint());
+}
+
 // Every study shipped in data/studies/ loads (cycles from the reference data skip when it is absent).
 TEST(Study, EveryShippedStudyLoads) {
   int loaded = 0, files = 0;
@@ -110,7 +132,9 @@ TEST(Study, EveryShippedStudyLoads) {
     }
   }
   EXPECT_GE(files, 7);
-  if (!test::shared_data_dir().empty()) EXPECT_EQ(loaded, files);
+  if (!test::shared_data_dir().empty()) {
+    EXPECT_EQ(loaded, files);
+  }
 }
 
 }  // namespace

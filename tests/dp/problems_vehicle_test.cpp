@@ -330,6 +330,11 @@ TEST(VehicleProblem, SharedStepTableGivesTheSameBitsAndIsRefusedForAnotherVehicl
   EXPECT_THROW(VehicleProblem(heavier, nedc, o, table), std::invalid_argument);
   EXPECT_THROW(VehicleProblem(other_hpa, nedc, coarse(31, 11, false), table), std::invalid_argument);
   EXPECT_THROW(VehicleProblem(other_hpa, ece15_cycle(), o, table), std::invalid_argument);
+  const VehicleConfig other_hpm = load_vehicle("phhv", {"vehicle.mass_kg=7000", "hpm.gear_ratio=2.2"}, HHV_SOURCE_DIR "/data");
+  EXPECT_THROW(VehicleProblem(other_hpm, nedc, o, table), std::invalid_argument);
+  VehicleProblemOptions idle = o;
+  idle.engine_stop = EngineStopPolicy::Idle;
+  EXPECT_THROW(VehicleProblem(other_hpa, nedc, idle, table), std::invalid_argument);
 }
 
 }  // namespace
