@@ -14,8 +14,15 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HHV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HHV_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HHV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Tuned for the build machine's CPU (binaries not portable): ~15 % faster DP on one thread here.
+# No FMA contraction, so results stay bitwise those of a default build; no AVX-512, whose GCC 12
+# intrinsics headers raise hundreds of false -Wmaybe-uninitialized warnings.
+option(HHV_NATIVE "Tune for this machine (-march=native -mno-avx512f -ffp-contract=off)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(HHV_NATIVE)
+  add_compile_options(-march=native -mno-avx512f -ffp-contract=off)
+endif()
 if(HHV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
