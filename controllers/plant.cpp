@@ -37,14 +37,13 @@ StepDemand Plant::demand(std::size_t k) const {
   const double fl = road_load_force(vp, vp.mass, d.speed);
   d.gears = gears_;
   for (std::size_t g = 0; g < gears_; ++g) {
-    const double dc = rotational_inertia_factor(vp, dl, vp.mass, g, true, hr);
-    const double dop = rotational_inertia_factor(vp, dl, vp.mass, g, false, hr);
-    const double dc0 = rotational_inertia_factor(vp, dl, vp.mass, g, true, 0.0);
-    const double dop0 = rotational_inertia_factor(vp, dl, vp.mass, g, false, 0.0);
-    d.torque_closed[g] = d.standstill ? 0.0 : (dc * vp.mass * d.accel + fl) * vp.wheel_radius;
-    d.torque_open[g] = d.standstill ? 0.0 : (dop * vp.mass * d.accel + fl) * vp.wheel_radius;
-    d.torque_closed_x0[g] = d.standstill ? 0.0 : (dc0 * vp.mass * d.accel + fl) * vp.wheel_radius;
-    d.torque_open_x0[g] = d.standstill ? 0.0 : (dop0 * vp.mass * d.accel + fl) * vp.wheel_radius;
+    const auto demand = [&](bool engine, double hpm_ratio) {
+      return d.standstill ? 0.0 : wheel_torque_demand(vp, dl, vp.mass, g, engine, hpm_ratio, d.accel, fl);
+    };
+    d.torque_closed[g] = demand(true, hr);
+    d.torque_open[g] = demand(false, hr);
+    d.torque_closed_x0[g] = demand(true, 0.0);
+    d.torque_open_x0[g] = demand(false, 0.0);
   }
   d.envelope_force = envelope_force(d.speed);
   return d;

@@ -26,6 +26,12 @@ double rotational_inertia_factor(const VehicleParams& v, const DrivelineParams& 
   return 1.0 + j / (mass * v.wheel_radius * v.wheel_radius);
 }
 
+double wheel_torque_demand(const VehicleParams& v, const DrivelineParams& d, double mass, std::size_t gear,
+                           bool engine_engaged, double hpm_gear_ratio, double accel, double road_load) {
+  const double delta = rotational_inertia_factor(v, d, mass, gear, engine_engaged, hpm_gear_ratio);
+  return (delta * mass * accel + road_load) * v.wheel_radius;
+}
+
 double clutch_friction_torque(const ClutchParams& c, double normal_force, double slip_speed) {
   if (slip_speed == 0.0) return 0.0;
   const double magnitude = normal_force * c.friction_surfaces * c.friction_coefficient * c.mean_radius;

@@ -78,6 +78,12 @@ double road_load_force(const VehicleParams& v, double mass, double speed, double
 double rotational_inertia_factor(const VehicleParams& v, const DrivelineParams& d, double mass, std::size_t gear,
                                  bool engine_engaged, double hpm_gear_ratio);
 
+/// Wheel torque demand (N·m), eq (2.1)–(2.2): T_w = (δ M a + F_L) R_w, with δ of
+/// rotational_inertia_factor() for the gear and clutch states and F_L = road_load_force() at the
+/// step's speed (passed in: one per step, shared by the gears and clutch states).
+double wheel_torque_demand(const VehicleParams& v, const DrivelineParams& d, double mass, std::size_t gear,
+                           bool engine_engaged, double hpm_gear_ratio, double accel, double road_load);
+
 /// Torque that a slipping clutch transmits, eq (2.18): sign follows the slip speed (driving →
 /// driven); zero slip transmits no friction torque (the engaged clutch is a rigid link instead).
 double clutch_friction_torque(const ClutchParams& c, double normal_force, double slip_speed);

@@ -219,14 +219,13 @@ void VehicleProblem::compute_step(std::size_t k, StepCache& c) const {
   c.off_cost = stop_ == EngineStopPolicy::Idle ? c.idle_fuel_cost : 0.0;
   const Table2& fuel = engine_.fuel_table();
   for (std::size_t g = 0; g < ng_; ++g) {
-    const double dc = rotational_inertia_factor(vp, dl, M, g, true, hr);
-    const double dop = rotational_inertia_factor(vp, dl, M, g, false, hr);
-    const double dc0 = rotational_inertia_factor(vp, dl, M, g, true, 0.0);
-    const double dop0 = rotational_inertia_factor(vp, dl, M, g, false, 0.0);
-    c.tw_closed[g] = c.standstill ? 0.0 : (dc * M * c.a + fl) * vp.wheel_radius;
-    c.tw_open[g] = c.standstill ? 0.0 : (dop * M * c.a + fl) * vp.wheel_radius;
-    c.tw_closed_x0[g] = c.standstill ? 0.0 : (dc0 * M * c.a + fl) * vp.wheel_radius;
-    c.tw_open_x0[g] = c.standstill ? 0.0 : (dop0 * M * c.a + fl) * vp.wheel_radius;
+    const auto demand = [&](bool engine, double hpm_ratio) {
+      return c.standstill ? 0.0 : wheel_torque_demand(vp, dl, M, g, engine, hpm_ratio, c.a, fl);
+    };
+    c.tw_closed[g] = demand(true, hr);
+    c.tw_open[g] = demand(false, hr);
+    c.tw_closed_x0[g] = demand(true, 0.0);
+    c.tw_open_x0[g] = demand(false, 0.0);
     const double r = dl.gear_ratios[g] * dl.final_drive_ratio;
     const double eta = dl.gear_efficiencies[g] * dl.final_drive_efficiency;
     c.to_engine_pos[g] = 1.0 / (r * eta);
