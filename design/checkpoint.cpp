@@ -64,7 +64,7 @@ std::map<std::size_t, PointRecord> Checkpoint::read(const std::filesystem::path&
   const std::string want = header(fingerprint, width, timing_width);
   if (line + "\n" != want) {
     HHV_THROW_UNLESS(line.rfind(kMagic, 0) == 0, path.string() + ": not a sweep checkpoint; remove it or choose another -o");
-    throw InputError(path.string() + ": checkpoint of a different study (header '" + line + "', this study '" +
+    throw InputError(path.string() + ": checkpoint of a different study or hhv build (header '" + line + "', this study '" +
                      want.substr(0, want.size() - 1) + "'); remove it to start afresh or choose another -o");
   }
   PointRecord r;

@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/vehicle_config.hpp"
+#include "core/version.hpp"
 #include "controllers/shift_schedule.hpp"
 
 namespace hhv::design {
@@ -105,6 +106,8 @@ std::vector<std::string> Study::design_keys() const {
 
 std::string Study::fingerprint() const {
   std::ostringstream s;
+  // The build too: results of another hhv (other physics, perhaps) are never mixed into a sweep.
+  s << "build=" << git_commit() << "\n";
   s << "vehicle=" << to_toml(load_vehicle(vehicle, set, data_dir)) << "\nobjective=" << to_string(objective) << "\n";
   for (const auto& c : cases) s << "case " << c.cycle << " " << number_text(c.mass_kg) << " " << number_text(c.weight) << "\n";
   s << "dp " << dp.grid_pressure << " " << dp.grid_displacement << " " << number_text(dp.final_tolerance_MPa) << " "

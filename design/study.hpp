@@ -112,7 +112,7 @@ struct Study {
   /// Keys of the design vector: the axes' (sweeps) or the variables' (optimizations).
   std::vector<std::string> design_keys() const;
   /// 16 hex digits over everything that determines a point's results (vehicle, cases, DP and rule
-  /// settings, axes, objective, constraints; not threads): a checkpoint of another study is refused.
+  /// settings, axes, objective, constraints, the hhv build's git commit; not threads): a checkpoint of another study is refused.
   std::string fingerprint() const;
 };
 
