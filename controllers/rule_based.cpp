@@ -68,6 +68,9 @@ Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, doubl
       const double want = -alloc_.regen * wheel_radius_ * (1.0 - 1e-9);
       const double xt = plant.displacement_for_wheel_torque(d, p, want);
       x = std::min(0.0, std::max(xt, plant.max_pump_displacement(d, p)));
+      // At a small pump displacement the HPM can leak more than it pumps (volumetric losses): it
+      // would brake while the HPA loses oil — below P_min when it is empty. The brakes take it.
+      if (x < 0.0 && plant.pressure_after(d, p, x) < p) x = 0.0;
     }
   }
   int gf = feasible_gear(plant, d, p, x, g);

@@ -14,14 +14,14 @@
 //             never charges the HPA. The reserve (1 MPa above P_min, our choice) is for steps the
 //             engine alone cannot follow (a demand above its full load on a cycle that is not
 //             capped): there the HPM gives the least displacement that makes the step feasible,
-//             down to P_min. (With the idle HPM declutched, Table 4.1, 0.5 MPa also completes the
-//             capped UDDS at 7000 kg; 0 does not: the last motoring step lands 2 kPa below P_min.)
+//             down to P_min.
 //   braking   (wheel demand ≤ 0) braking force F_b = −T_w/R_w with the engine declutched; the
 //             rule splits it (z = F_b/G; the thesis defines z by the deceleration and takes
 //             F_b = z G, neglecting road load and rotating inertia — here z is the intensity of the
 //             force the brakes must actually give, so the split sums to it); the HPM takes F_brh
-//             as far as its torque at P and speed and a full HPA (P ≤ P_max) allow; the mechanical
-//             brakes take the rest.
+//             as far as its torque at P and speed and a full HPA (P ≤ P_max) allow, unless at
+//             that small a displacement it leaks more oil than it pumps (then it stays
+//             declutched); the mechanical brakes take the rest.
 //   standstill HPM valve closed, 1st gear.
 // The original vehicle (no hydraulics) runs the same code with the HPM absent: schedule only.
 #pragma once

@@ -13,6 +13,7 @@
 #include "core/units.hpp"
 #include "core/vehicle_config.hpp"
 #include "dp/solver.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace hhv::ctl {
 namespace {
@@ -152,6 +153,9 @@ TEST_F(RuleOnEce, TorqueAllocationRulesHoldStepByStep) {
     }
     if (o.wheel_torque < 0) {
       EXPECT_LE(o.hpm_displacement, 0.0) << k;  // braking never motors
+      if (o.hpm_displacement < 0) {
+        EXPECT_GE(r.pressure[k + 1], r.pressure[k]) << k;  // nor pumps at a net leak
+      }
     }
     EXPECT_GE(r.pressure[k + 1], plant.pressure_min());
     EXPECT_LE(r.pressure[k + 1], plant.pressure_max());
@@ -164,6 +168,21 @@ TEST_F(RuleOnEce, TorqueAllocationRulesHoldStepByStep) {
   EXPECT_LT(m.recovery_rate, 1.0);
   EXPECT_GT(m.hpm_eff_above_075_share, 0.0);
   EXPECT_NEAR(m.fuel_corrected, m.fuel - m.equivalent_fuel, 1e-15);
+}
+
+// With no pressure reserve the HPA runs down to exactly P_min; a small pump displacement there
+// leaks more than it pumps, and the rule must not choose it (it used to end UDDS step 543 at
+// 16.998 MPa, below P_min = 17).
+TEST_F(RuleOnEce, NoReserveRunsUddsWithinThePressureLimits) {
+  HHV_REQUIRE_SHARED_DATA("drive_cycles/udds.csv");
+  const DriveCycle udds = load_drive_cycle((hhv::test::shared_data_dir() / "drive_cycles/udds.csv").string());
+  const dp::VehicleProblem pb(vehicle("phhv"), udds, coarse());
+  const Plant plant(pb);
+  RuleBasedStrategy s(schedule(plant), RegenBrakingRule{}, 0.0);
+  const ctl::Run r = simulate(plant, s);
+  const auto lowest = *std::min_element(r.pressure.begin(), r.pressure.end());
+  EXPECT_GE(lowest, plant.pressure_min());
+  EXPECT_LT(lowest, plant.pressure_min() + 0.05e6);  // it does run the HPA down to its minimum
 }
 
 TEST_F(RuleOnEce, DpIsALowerBoundOnTheSamePlant) {
