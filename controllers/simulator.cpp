@@ -153,7 +153,7 @@ RunMetrics evaluate_run(const Plant& plant, const Run& run) {
       m.braking_energy += -pw;
       // the HPM can brake here (its clutch can close: moving, below its maximum speed), whether or
       // not this run's control engaged it
-      if (hyd && plant.demand(k).hpm_engaged) m.braking_energy_hpm_range += -pw;
+      if (hyd && pb.hpm().clutch_engaged(o.hpm_speed)) m.braking_energy_hpm_range += -pw;
       if (hyd) m.recovered_energy += std::max(0.0, pb.hpa().energy(run.pressure[k + 1]) - pb.hpa().energy(run.pressure[k]));
     }
   }

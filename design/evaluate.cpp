@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <optional>
 
 #include "core/accumulator.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/hpm.hpp"
 #include "core/units.hpp"
 #include "core/vehicle.hpp"
@@ -21,17 +21,10 @@ namespace {
 constexpr double kSteelDensity = 7850.0;     // kg/m³
 constexpr double kShellAllowableStress = 300e6;  // Pa, our choice (see evaluate.hpp)
 
-std::string number_text(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-constexpr std::size_t kTablesPerCase = 4;  // step tables kept per case (a few distinct non-HPA vehicles)
 
 // The per-strategy columns of a case, their units and values.
 constexpr const char* kStrategyColumns[] = {"feasible", "fuel_g", "fuel_corrected_g", "fuel_L_per_100km", "p_final_MPa",
@@ -98,20 +91,14 @@ Evaluator::Evaluator(const Study& study)
   }
 }
 
-std::shared_ptr<const dp::VehicleProblem::StepTable> Evaluator::cached_table(std::size_t c, const std::string& key) const {
+std::shared_ptr<const dp::VehicleProblem::StepTable> Evaluator::shared_table(std::size_t c) const {
   const std::lock_guard<std::mutex> lock(tables_mutex_);
-  for (const auto& t : tables_[c])
-    if (t->key == key) return t;
-  return nullptr;
+  return tables_[c];
 }
 
 void Evaluator::keep_table(std::size_t c, std::shared_ptr<const StepTable> table) const {
   const std::lock_guard<std::mutex> lock(tables_mutex_);
-  auto& v = tables_[c];
-  for (const auto& t : v)
-    if (t->key == table->key) return;  // another thread built the same one meanwhile
-  if (v.size() == kTablesPerCase) v.erase(v.begin());
-  v.push_back(std::move(table));
+  if (!tables_[c]) tables_[c] = std::move(table);  // else another thread built the same one meanwhile
 }
 
 CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int threads) const {
@@ -122,8 +109,7 @@ CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int thr
   if (v.has_hydraulics() && !(p0 >= v.hpa.pressure_min && p0 <= v.hpa.pressure_max))
     return m;  // the start pressure lies outside [P0, P_max] of this design: infeasible
   const auto t0 = std::chrono::steady_clock::now();
-  const auto po = ctl::problem_options(o);
-  auto table = share_tables_ ? cached_table(c, dp::VehicleProblem::step_table_key(v, po)) : nullptr;
+  auto table = share_tables_ ? shared_table(c) : nullptr;
   const bool fresh = table == nullptr;
   ctl::EmsCase ec(v, cycle, o, std::move(table));
   if (share_tables_ && fresh) {
@@ -131,7 +117,8 @@ CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int thr
     ++tables_built_;
   }
   m.setup_seconds = seconds_since(t0);
-  if (ec.problem.capability_check()) return m;  // the powertrain cannot follow the cycle
+  // A cycle beyond the powertrain's capability makes both runs throw InfeasibleError (solve_dp
+  // checks it first): the design is infeasible.
   const double distance = cycle.statistics().distance_m;
   std::optional<ctl::EvaluatedRun> dp_run;
   if (runs_dp() || (runs_rule() && o.schedule == "dp")) {
@@ -156,8 +143,8 @@ CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int thr
 
 VehicleConfig Evaluator::vehicle(std::span<const double> x, double mass_kg) const {
   std::vector<std::string> ov = study_.set;
-  for (std::size_t i = 0; i < keys_.size(); ++i) ov.push_back(keys_[i] + "=" + number_text(x[i]));
-  ov.push_back("vehicle.mass_kg=" + number_text(mass_kg));
+  for (std::size_t i = 0; i < keys_.size(); ++i) ov.push_back(keys_[i] + "=" + format_number(x[i]));
+  ov.push_back("vehicle.mass_kg=" + format_number(mass_kg));
   return load_vehicle(study_.vehicle, ov, study_.data_dir);
 }
 

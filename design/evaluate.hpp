@@ -10,8 +10,8 @@
 // Reuse: the per-step precomputation of the DP problem (the engine's fuel rows per gear, wheel
 // demands, capped accelerations: dp::VehicleProblem::StepTable) depends on the case and on every
 // vehicle key but the accumulators'; when every design key is an accumulator's (hpa.*, lpa.*) the
-// Evaluator keeps the last few tables of each case, so such a sweep builds one per case instead of
-// recomputing them in every pass of every point (same bits).
+// Evaluator keeps one table per case, so such a sweep builds one per case instead of recomputing
+// it in every pass of every point (same bits).
 //
 // The HPA of core/accumulator.hpp (eq 2.16) is parameterized exactly as the thesis's design
 // variables: hpa.pressure_min_MPa is the pre-charge P0 = the minimum working pressure, and
@@ -117,7 +117,7 @@ class Evaluator {
  private:
   using StepTable = dp::VehicleProblem::StepTable;
   CaseMetrics solve_case(std::size_t c, const VehicleConfig& v, int threads) const;
-  std::shared_ptr<const StepTable> cached_table(std::size_t c, const std::string& key) const;
+  std::shared_ptr<const StepTable> shared_table(std::size_t c) const;
   void keep_table(std::size_t c, std::shared_ptr<const StepTable> table) const;
   bool runs_dp() const { return study_.objective != ObjectiveKind::Rule; }
   bool runs_rule() const { return study_.objective != ObjectiveKind::Dp; }
@@ -128,7 +128,9 @@ class Evaluator {
   bool share_tables_ = false;
   mutable std::atomic<std::size_t> tables_built_{0};
   mutable std::mutex tables_mutex_;
-  mutable std::vector<std::vector<std::shared_ptr<const StepTable>>> tables_;  // per case, newest last
+  // Per case (null until its first point): with only accumulator keys swept, every point of a case
+  // has the same table key (VehicleProblem checks it).
+  mutable std::vector<std::shared_ptr<const StepTable>> tables_;
 };
 
 }  // namespace hhv::design

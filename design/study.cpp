@@ -40,13 +40,7 @@ std::vector<std::pair<toml::table, std::string>> take_tables(toml::table& root, 
   return out;
 }
 
-std::string number_text(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
-
-std::string override_text(const std::string& key, double v) { return key + "=" + number_text(v); }
+std::string override_text(const std::string& key, double v) { return key + "=" + format_number(v); }
 
 // Checks that key=value makes a valid vehicle together with the fixed overrides.
 void check_vehicle_key(const Study& s, const std::string& key, double value, const std::string& where) {
@@ -109,19 +103,19 @@ std::string Study::fingerprint() const {
   // The build too: results of another hhv (other physics, perhaps) are never mixed into a sweep.
   s << "build=" << git_commit() << "\n";
   s << "vehicle=" << to_toml(load_vehicle(vehicle, set, data_dir)) << "\nobjective=" << to_string(objective) << "\n";
-  for (const auto& c : cases) s << "case " << c.cycle << " " << number_text(c.mass_kg) << " " << number_text(c.weight) << "\n";
-  s << "dp " << dp.grid_pressure << " " << dp.grid_displacement << " " << number_text(dp.final_tolerance_MPa) << " "
-    << (dp.p0_MPa ? number_text(*dp.p0_MPa) : "-") << " " << dp.cap_demand << "\n";
+  for (const auto& c : cases) s << "case " << c.cycle << " " << format_number(c.mass_kg) << " " << format_number(c.weight) << "\n";
+  s << "dp " << dp.grid_pressure << " " << dp.grid_displacement << " " << format_number(dp.final_tolerance_MPa) << " "
+    << (dp.p0_MPa ? format_number(*dp.p0_MPa) : "-") << " " << dp.cap_demand << "\n";
   if (objective != ObjectiveKind::Dp)
-    s << "rule " << rule.schedule << " " << rule.schedule_hash << " " << number_text(rule.hysteresis_kmh) << " "
-      << number_text(rule.pressure_reserve_MPa) << "\n";
+    s << "rule " << rule.schedule << " " << rule.schedule_hash << " " << format_number(rule.hysteresis_kmh) << " "
+      << format_number(rule.pressure_reserve_MPa) << "\n";
   for (const auto& a : axes) {
     s << "axis " << a.key;
-    for (double v : a.values) s << " " << number_text(v);
+    for (double v : a.values) s << " " << format_number(v);
     s << "\n";
   }
-  s << "constraints " << number_text(constraints.braking_intensity) << " " << number_text(constraints.braking_speed_kmh)
-    << " " << number_text(constraints.gas_volume_max_L) << " " << number_text(constraints.accumulator_mass_max_kg) << "\n";
+  s << "constraints " << format_number(constraints.braking_intensity) << " " << format_number(constraints.braking_speed_kmh)
+    << " " << format_number(constraints.gas_volume_max_L) << " " << format_number(constraints.accumulator_mass_max_kg) << "\n";
   return fnv1a_hex(s.str());
 }
 

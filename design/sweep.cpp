@@ -102,6 +102,10 @@ int default_cores(const MpiContext& mpi) {
   return std::max(1, hw / std::max(1, mpi.local_size()));
 }
 
+int resolve_cores(int requested, const Study& study, int available) {
+  return requested > 0 ? requested : (study.threads > 0 ? study.threads : available);
+}
+
 std::vector<PointMetrics> evaluate_parallel(const Evaluator& ev, const std::vector<std::vector<double>>& xs, int cores) {
   int outer = 1, inner = 1;
   split_threads(cores, xs.size(), outer, inner);
@@ -181,7 +185,7 @@ SweepOutcome run_sweep(const Study& study, const std::filesystem::path& output, 
   for (std::size_t j = 0; j < remaining.size(); ++j)
     if (static_cast<int>(j % static_cast<std::size_t>(mpi.size())) == mpi.rank()) mine.push_back(remaining[j]);
 
-  const int cores = options.cores > 0 ? options.cores : (study.threads > 0 ? study.threads : default_cores(mpi));
+  const int cores = resolve_cores(options.cores, study, default_cores(mpi));
   split_threads(cores, mine.size(), out.outer, out.inner);
 
   std::unique_ptr<Checkpoint> cp;

@@ -48,6 +48,8 @@ void split_threads(int cores, std::size_t points, int& outer, int& inner);
 
 /// The cores one rank uses by default: hardware threads / ranks on this machine.
 int default_cores(const MpiContext& mpi);
+/// The cores to use: `requested` (--threads) if > 0, else study.threads if > 0, else `available`.
+int resolve_cores(int requested, const Study& study, int available);
 
 /// Runs or resumes the sweep into `output` (rank 0 writes it). @throws InputError.
 SweepOutcome run_sweep(const Study& study, const std::filesystem::path& output, const std::string& command_line,

@@ -37,8 +37,8 @@ void add_optimize_command(CLI::App& app) {
   c->callback([cmd] {
     check_output_path(cmd->output);
     const design::Study study = design::load_study(cmd->study, "optimize");
-    const int cores = cmd->threads > 0 ? cmd->threads
-                                       : (study.threads > 0 ? study.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    const int cores =
+        design::resolve_cores(cmd->threads, study, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
     const Summary sm = design::run_optimize(study, cmd->output, command_line(), cores);
     print_summary(std::cout, sm, cmd->json);
   });

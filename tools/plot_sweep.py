@@ -28,9 +28,9 @@ def table(f, group):
     return {c: g[c][()] for c in cols.split(",")}
 
 
-def study_keys(f):
-    """The design keys: the columns between `point` and `objective_L_per_100km`."""
-    cols = list(table(f, "/points").keys())
+def study_keys(t):
+    """The design keys of a /points table: the columns between `point` and `objective_L_per_100km`."""
+    cols = list(t.keys())
     return cols[1:cols.index("objective_L_per_100km")]
 
 
@@ -152,7 +152,7 @@ def main():
                 print(plot_optimization(f, name, args.outdir))
             elif "/points" in f:
                 t = table(f, "/points")
-                keys = study_keys(f)
+                keys = study_keys(t)
                 if len(keys) >= 2:
                     print(plot_two_axes(t, keys[:2], name, args.outdir))
                 else:
