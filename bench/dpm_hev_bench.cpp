@@ -1,4 +1,4 @@
-// DPM's standard HEV example (experiments/dpm_hev.hpp) on the DP engine: one whole solve (engine
+// DPM's standard HEV example (dp/problems/dpm_hev.hpp) on the DP engine: one whole solve (engine
 // setup, backward pass with the boundary line, forward pass) at DPM's grid 61 × 21 and at 961 × 321,
 // with 1 and 2 threads. DPM needs 25.2 s and 105 s on this machine (PROBLEM.md); issue 7 targets
 // ≤ 0.25 s and ≤ 1 s. Each case reports the mean, median and spread of 5 repetitions.
@@ -8,11 +8,11 @@
 #include <memory>
 #include <optional>
 
-#include "experiments/dpm_hev.hpp"
+#include "dp/problems/dpm_hev.hpp"
 
 namespace {
 
-using namespace hhv::experiments;
+using namespace hhv::dp;
 
 const DpmHevData* data() {
   static std::optional<DpmHevData> d = []() -> std::optional<DpmHevData> {

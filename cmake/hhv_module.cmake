@@ -21,10 +21,10 @@ function(hhv_add_module name)
   endif()
 endfunction()
 
-# hhv_add_tests(core LIBS hhv_core): one GoogleTest executable per module, from tests/<module>/*_test.cpp.
+# hhv_add_tests(core LIBS hhv_core): one GoogleTest executable per module, from tests/<module>/**/*_test.cpp.
 function(hhv_add_tests module)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
   if(NOT sources)
     return()
   endif()

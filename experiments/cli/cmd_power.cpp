@@ -9,9 +9,9 @@
 #include "core/result_file.hpp"
 #include "core/units.hpp"
 #include "design/power_analysis.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/options.hpp"
-#include "experiments/report.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
+#include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
 namespace {

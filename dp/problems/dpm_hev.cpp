@@ -1,4 +1,4 @@
-#include "experiments/dpm_hev.hpp"
+#include "dp/problems/dpm_hev.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,7 +14,7 @@
 #include <emmintrin.h>
 #endif
 
-namespace hhv::experiments {
+namespace hhv::dp {
 namespace {
 
 // hev.m's constants.
@@ -41,7 +41,7 @@ std::string fmt(double v) {
 }
 
 Table1 column_table(const CsvTable& csv, const std::string& x, const std::string& y, Extrapolate policy) {
-  return Table1(csv.source() + ":" + y, {Axis(x, csv.numeric_column(x))}, csv.numeric_column(y), policy);
+  return Table1(csv.source() + ":" + y, {hhv::Axis(x, csv.numeric_column(x))}, csv.numeric_column(y), policy);
 }
 
 // The motor map is stored long (one row per (ω, |T|) point, ω-major); rebuild its grid and check
@@ -63,7 +63,7 @@ Table2 motor_map(const CsvTable& csv) {
                          fmt(ts[i % ts.size()]) + " (full grid, speed-major)");
     HHV_THROW_UNLESS(e[i] > 0.0 && e[i] <= 1.0, csv.where(i) + ": efficiency = " + fmt(e[i]) + " must be in (0, 1]");
   }
-  return Table2(csv.source(), {Axis("speed_rad_s", ws), Axis("torque_abs_Nm", ts)}, e, Extrapolate::Clamp);
+  return Table2(csv.source(), {hhv::Axis("speed_rad_s", ws), hhv::Axis("torque_abs_Nm", ts)}, e, Extrapolate::Clamp);
 }
 
 // One control row of the hot loop: I = e (V − √(V² − 4 R P)) / (2 R) = 2 e P / (V + √(V² − 4 R P))
@@ -206,8 +206,8 @@ DpmHevProblem::Drive DpmHevProblem::drive(std::size_t k, double u) const {
   if ((te > 0 && w < kEngineMinSpeed_rad_s) || (ttot < 0 && tm > 0)) r.feasible = false;
   if (te > data_.engine_max_torque_Nm(w)) r.feasible = false;
   r.fuel_rate_kg_s = te * w / (data_.engine_efficiency(w) * kFuelHeatingValue_J_kg);
-  const Axis& mw = data_.motor_efficiency.axis(0);
-  const Axis& mt = data_.motor_efficiency.axis(1);
+  const hhv::Axis& mw = data_.motor_efficiency.axis(0);
+  const hhv::Axis& mt = data_.motor_efficiency.axis(1);
   const double ta = std::abs(tm);
   double eta = 1.0;
   if (w < mw.front() || w > mw.back() || ta < mt.front() || ta > mt.back())
@@ -344,4 +344,4 @@ DpmHevRun solve_dpm_hev(const DpmHevProblem& problem, DpmHevFinalState mode, int
   return run;
 }
 
-}  // namespace hhv::experiments
+}  // namespace hhv::dp

@@ -5,8 +5,8 @@
 #include <iostream>
 #include <memory>
 
-#include "experiments/cli.hpp"
-#include "experiments/options.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
 
 namespace hhv::cli {
 

@@ -41,7 +41,7 @@
 #include "dp/problem.hpp"
 #include "dp/solver.hpp"
 
-namespace hhv::experiments {
+namespace hhv::dp {
 
 /// The example's data, read from the folder of PROBLEM.md (never copied into the repository).
 struct DpmHevData {
@@ -158,4 +158,4 @@ struct DpmHevRun {
 /// @throws InfeasibleError when no control sequence meets the constraints.
 DpmHevRun solve_dpm_hev(const DpmHevProblem& problem, DpmHevFinalState mode, int threads);
 
-}  // namespace hhv::experiments
+}  // namespace hhv::dp

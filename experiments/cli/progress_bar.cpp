@@ -1,4 +1,4 @@
-#include "experiments/progress_bar.hpp"
+#include "experiments/cli/progress_bar.hpp"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-// Options shared by the driveline-vibration commands (experiments/cmd_vibration.cpp,
+// Options shared by the driveline-vibration commands (experiments/cli/cmd_vibration.cpp,
 // cmd_excitation.cpp, cmd_quarter_car.cpp): which network in which state, and which excitation
 // source at which operating point. All of chapter 4 and §7.5 registers through
 // add_vibration_command() (cli.hpp), which calls the add_*_commands below.
@@ -74,7 +74,7 @@ ExcitationSignal compute_excitation(const std::string& source, double speed_rpm,
 /// cylinders or pistons), or 0 if there is none.
 double lowest_order(const vibration::OrderSpectrum& spectrum);
 
-void add_excitation_commands(CLI::App& app);   // experiments/cmd_excitation.cpp
-void add_quarter_car_commands(CLI::App& app);  // experiments/cmd_quarter_car.cpp
+void add_excitation_commands(CLI::App& app);   // experiments/cli/cmd_excitation.cpp
+void add_quarter_car_commands(CLI::App& app);  // experiments/cli/cmd_quarter_car.cpp
 
 }  // namespace hhv::cli

@@ -1,5 +1,5 @@
 // `hhv dp-example dpm-hev [--grid-soc N] [--grid-u N] [--final-state line|window|none] [--threads N]
-// [--data-dir DIR] [--json] [-o FILE.h5]`: DPM's standard HEV example (experiments/dpm_hev.hpp)
+// [--data-dir DIR] [--json] [-o FILE.h5]`: DPM's standard HEV example (dp/problems/dpm_hev.hpp)
 // solved with the generic DP engine; docs/porting-from-dpm.md walks through it.
 #include <CLI/CLI.hpp>
 
@@ -10,23 +10,23 @@
 #include "core/error.hpp"
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/dpm_hev.hpp"
-#include "experiments/options.hpp"
-#include "experiments/report.hpp"
+#include "experiments/cli/cli.hpp"
+#include "dp/problems/dpm_hev.hpp"
+#include "experiments/cli/options.hpp"
+#include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
 namespace {
 
 struct DpmHevCommand {
-  experiments::DpmHevSetup setup;
+  dp::DpmHevSetup setup;
   std::string final_state = "line";
   int threads = 0;
   std::string data_dir;
   OutputOptions output;
 };
 
-std::string config_toml(const experiments::DpmHevSetup& s, const std::string& final_state, const std::string& folder) {
+std::string config_toml(const dp::DpmHevSetup& s, const std::string& final_state, const std::string& folder) {
   std::ostringstream o;
   o.precision(17);
   o << "[dpm_hev]\n"
@@ -37,8 +37,8 @@ std::string config_toml(const experiments::DpmHevSetup& s, const std::string& fi
   return o.str();
 }
 
-void write_result(const std::string& path, const std::string& config, const experiments::DpmHevProblem& problem,
-                  const experiments::DpmHevRun& run, const Summary& summary) {
+void write_result(const std::string& path, const std::string& config, const dp::DpmHevProblem& problem,
+                  const dp::DpmHevRun& run, const Summary& summary) {
   ResultFile file(path, command_line(), config);
   const dp::DpTrajectory& tr = run.result.trajectory;
   const std::size_t n = tr.steps;
@@ -78,11 +78,11 @@ void run_dpm_hev(const DpmHevCommand& c) {
   if (!c.output.output.empty()) check_output_path(c.output.output);
   HHV_THROW_UNLESS(c.threads >= 0, "threads = " + std::to_string(c.threads) + " must be >= 0 (0 = all cores)");
   c.setup.validate();
-  const experiments::DpmHevFinalState mode = experiments::parse_dpm_hev_final_state(c.final_state);
-  const auto folder = experiments::find_dpm_hev_folder(c.data_dir);
-  const experiments::DpmHevData data = experiments::load_dpm_hev_data(folder);
-  const experiments::DpmHevProblem problem(data, c.setup);
-  const experiments::DpmHevRun run = experiments::solve_dpm_hev(problem, mode, c.threads);
+  const dp::DpmHevFinalState mode = dp::parse_dpm_hev_final_state(c.final_state);
+  const auto folder = dp::find_dpm_hev_folder(c.data_dir);
+  const dp::DpmHevData data = dp::load_dpm_hev_data(folder);
+  const dp::DpmHevProblem problem(data, c.setup);
+  const dp::DpmHevRun run = dp::solve_dpm_hev(problem, mode, c.threads);
   const dp::DpResult& r = run.result;
   Summary summary("dp-example dpm-hev");
   summary.add("fuel_kg", run.fuel_kg, "kg")
@@ -90,7 +90,7 @@ void run_dpm_hev(const DpmHevCommand& c) {
       .add("solve_seconds", run.solve_seconds, "s")
       .add("grid", NamedValues{{"soc", static_cast<double>(c.setup.soc_points)}, {"u", static_cast<double>(c.setup.u_points)}},
            "points")
-      .add("final_state", experiments::to_string(mode))
+      .add("final_state", dp::to_string(mode))
       .add("threads", r.threads)
       .add("backward_seconds", r.backward_seconds, "s")
       .add("forward_seconds", r.forward_seconds, "s")

@@ -13,8 +13,8 @@
 #include "design/optimize.hpp"
 #include "design/study.hpp"
 #include "design/sweep.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/report.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
 namespace {

@@ -13,10 +13,10 @@
 #include "core/error.hpp"
 #include "core/table.hpp"
 #include "core/units.hpp"
-#include "experiments/cli.hpp"
+#include "experiments/cli/cli.hpp"
 #include "experiments/ems_study.hpp"
-#include "experiments/options.hpp"
-#include "experiments/report.hpp"
+#include "experiments/cli/options.hpp"
+#include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
 namespace {

@@ -17,9 +17,9 @@
 #include "core/error.hpp"
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/report.hpp"
-#include "experiments/vibration_options.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/report.hpp"
+#include "experiments/cli/vibration_options.hpp"
 
 namespace hhv::cli {
 namespace {

@@ -25,10 +25,10 @@
 #include "core/units.hpp"
 #include "dp/problems/vehicle_problem.hpp"
 #include "dp/solver.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/options.hpp"
-#include "experiments/progress_bar.hpp"
-#include "experiments/report.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
+#include "experiments/cli/progress_bar.hpp"
+#include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
 namespace {

@@ -1,4 +1,4 @@
-#include "experiments/vibration_options.hpp"
+#include "experiments/cli/vibration_options.hpp"
 
 #include <CLI/CLI.hpp>
 

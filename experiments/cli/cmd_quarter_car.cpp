@@ -18,9 +18,9 @@
 
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/report.hpp"
-#include "experiments/vibration_options.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/report.hpp"
+#include "experiments/cli/vibration_options.hpp"
 #include "vibration/modal.hpp"
 #include "vibration/quarter_car.hpp"
 

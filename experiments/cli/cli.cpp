@@ -1,4 +1,4 @@
-#include "experiments/cli.hpp"
+#include "experiments/cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -31,7 +31,7 @@ int run(int argc, char** argv) {
   CLI::App app{"hhv: design and optimal energy management of hydraulic hybrid vehicles"};
   app.set_version_flag("--version", std::string("hhv ") + kToolVersion + " (" + git_commit() + ")");
   app.require_subcommand(1);
-  // commands: one line per experiments/cmd_*.cpp
+  // commands: one line per experiments/cli/cmd_*.cpp
   add_cycle_command(app);
   add_vehicle_command(app);
   add_power_command(app);

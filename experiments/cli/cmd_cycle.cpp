@@ -10,8 +10,8 @@
 #include "core/drive_cycle.hpp"
 #include "core/summary.hpp"
 #include "core/units.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/report.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
 namespace {

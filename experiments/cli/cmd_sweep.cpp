@@ -11,8 +11,8 @@
 #include "design/mpi_context.hpp"
 #include "design/study.hpp"
 #include "design/sweep.hpp"
-#include "experiments/cli.hpp"
-#include "experiments/report.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
 namespace {

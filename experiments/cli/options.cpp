@@ -1,4 +1,4 @@
-#include "experiments/options.hpp"
+#include "experiments/cli/options.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/units.hpp"
-#include "experiments/progress_bar.hpp"
+#include "experiments/cli/progress_bar.hpp"
 
 namespace hhv::cli {
 

@@ -1,4 +1,4 @@
-// `hhv simulate` and `hhv compare` (experiments/cmd_simulate.cpp, cmd_compare.cpp): JSON keys and
+// `hhv simulate` and `hhv compare` (experiments/cli/cmd_simulate.cpp, cmd_compare.cpp): JSON keys and
 // their relations on the ECE-15 with coarse DP grids, the result file's groups, schedule export
 // and reload, the mass sweep, DP below rule-based on the same plant, and the exit codes.
 #include <gmock/gmock.h>

@@ -1,4 +1,4 @@
-#include "experiments/report.hpp"
+#include "experiments/cli/report.hpp"
 
 #include <cstdio>
 #include <ostream>
