@@ -38,6 +38,7 @@ find_package(CLI11 REQUIRED)
 include(cmake/hhv_module.cmake)
 
 add_subdirectory(core)
+add_subdirectory(core/plant)
 add_subdirectory(dp)
 add_subdirectory(controllers)
 add_subdirectory(vibration)

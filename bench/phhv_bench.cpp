@@ -30,11 +30,13 @@ DriveCycle udds() {
 void BM_PhhvUdds(benchmark::State& st) {
   static const DriveCycle cycle = udds();
   const VehicleConfig v = load_vehicle("phhv", {"vehicle.mass_kg=7000"});
+  plant::PlantOptions plant_options;
+  plant_options.cap_demand = true;  // UDDS asks more than this 7 t truck's engine gives at a few steps
+  const plant::VehiclePlant plant(v, cycle, plant_options);
   VehicleProblemOptions po;
   po.pressure_points = static_cast<std::size_t>(st.range(1));
   po.displacement_points = 101;
-  po.cap_demand = true;  // UDDS asks more than this 7 t truck's engine gives at a few steps
-  const VehicleProblem p(v, cycle, po);
+  const VehicleProblem p(plant, po);
   DpOptions opt;
   opt.threads = static_cast<int>(st.range(0));
   opt.boundary = BoundaryMethod::kLine;
@@ -74,9 +76,10 @@ BENCHMARK(BM_PhhvUdds)
 void BM_OriginalUdds(benchmark::State& st) {
   static const DriveCycle cycle = udds();
   const VehicleConfig v = load_vehicle("original", {"vehicle.mass_kg=7000"});
-  VehicleProblemOptions po;
-  po.cap_demand = true;
-  const VehicleProblem p(v, cycle, po);
+  plant::PlantOptions plant_options;
+  plant_options.cap_demand = true;
+  const plant::VehiclePlant plant(v, cycle, plant_options);
+  const VehicleProblem p(plant);
   DpSolver<VehicleProblem> s(p, DpOptions{});
   const std::vector<double> x0{0.0};
   for (auto _ : st) benchmark::DoNotOptimize(s.solve(x0).cost);

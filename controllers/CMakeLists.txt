@@ -1,1 +1,1 @@
-hhv_add_module(controllers DEPENDS hhv_core hhv_dp)
+hhv_add_module(controllers DEPENDS hhv_plant hhv_core hhv_dp)

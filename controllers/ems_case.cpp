@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <stdexcept>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -12,77 +13,82 @@
 
 namespace hhv::ctl {
 
-dp::VehicleProblemOptions problem_options(const EmsOptions& o) {
-  dp::VehicleProblemOptions po;
-  po.pressure_points = o.grid_pressure;
-  po.displacement_points = o.grid_displacement;
-  po.cap_demand = o.cap_demand;
-  po.validate();
-  return po;
+void RuleOptions::validate() const {
+  HHV_THROW_UNLESS(std::isfinite(hysteresis_kmh) && hysteresis_kmh >= 0,
+                   "hysteresis_kmh = " + format_number(hysteresis_kmh) + " must be >= 0");
+  HHV_THROW_UNLESS(std::isfinite(pressure_reserve) && pressure_reserve >= 0,
+                   "pressure_reserve = " + format_number(pressure_reserve / 1e6) + " MPa must be >= 0");
 }
 
 EmsCase::EmsCase(const VehicleConfig& v, const DriveCycle& cycle, const EmsOptions& o,
-                 std::shared_ptr<const dp::VehicleProblem::StepTable> table)
-    : vehicle(v), problem(v, cycle, problem_options(o), std::move(table)), plant(problem) {
-  if (problem.has_hydraulics()) {
+                 std::shared_ptr<const plant::VehiclePlant::StepTable> table)
+    : vehicle(v), plant(v, cycle, o.plant, std::move(table)), problem(plant, o.problem) {
+  if (plant.has_hydraulics()) {
     p0 = o.p0.value_or(v.hpa.pressure_initial);
     HHV_THROW_UNLESS(p0 >= plant.pressure_min() && p0 <= plant.pressure_max(),
-                     "--p0-MPa = " + format_number(p0 / 1e6) + " lies outside [" +
+                     "p0 = " + format_number(p0 / 1e6) + " MPa lies outside [" +
                          format_number(plant.pressure_min() / 1e6) + ", " + format_number(plant.pressure_max() / 1e6) +
                          "] MPa");
   }
 }
 
-EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> lo, std::optional<double> hi) {
-  dp::VehicleProblem& pb = c.problem;
-  if (auto why = pb.capability_check())
-    throw InfeasibleError("vehicle " + c.vehicle.name + " cannot follow the cycle: " + *why);
+EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> window_lo) {
+  const dp::VehicleProblem& pb = c.problem;
+  EvaluatedRun e;
+  e.run.source = "dp";
+  const auto infeasible = [&](std::size_t step, const std::string& why) {
+    e.run.status = RunStatus::kInfeasible;
+    e.run.infeasible_step = step;
+    e.run.message = "vehicle " + c.vehicle.name + " cannot follow the cycle: " + why;
+    return e;
+  };
+  if (auto why = c.plant.capability_check()) return infeasible(0, *why);
   dp::DpOptions opt;
   opt.threads = o.threads;
-  if (pb.has_hydraulics()) {
-    // the window holds at least one grid node (a coarse grid's spacing may exceed the tolerance)
-    const auto& ax = pb.state_grid().axis(0);
-    const double h = 1.01 * (ax.hi() - ax.lo()) / static_cast<double>(ax.size() - 1);
-    double wlo = lo.value_or(c.p0);
-    double whi = std::max(hi.value_or(wlo + o.final_tolerance), wlo + h);
-    if (whi > ax.hi()) {
-      whi = ax.hi();
-      wlo = std::min(wlo, whi - h);
-    }
+  opt.progress = o.dp_progress;
+  if (c.plant.has_hydraulics()) {
+    e.dp.window = pb.final_window(window_lo.value_or(c.p0));
     opt.boundary = dp::BoundaryMethod::kLine;
-    opt.final_state.window_lo = {std::min(wlo, whi)};
-    opt.final_state.window_hi = {whi};
+    opt.final_state.window_lo = {e.dp.window.lo};
+    opt.final_state.window_hi = {e.dp.window.hi};
   }
-  const std::size_t total = 2 * pb.num_steps();
-  pb.reset_progress();
-  struct ProgressScope {  // the callback refers to `o`: never leave it behind, even on a throw
-    dp::VehicleProblem& pb;
-    ~ProgressScope() { pb.set_progress({}); }
-  } scope{pb};
-  if (o.dp_progress) pb.set_progress([&o, total](std::size_t k) { o.dp_progress(k, total); });
   dp::DpSolver<dp::VehicleProblem> solver(pb, opt);
-  const std::vector<double> x0{pb.has_hydraulics() ? c.p0 : 0.0};
+  const std::vector<double> x0{pb.initial_state(c.p0)};
   const dp::DpResult& r = solver.solve(x0);
-  if (o.dp_progress) o.dp_progress(total, total);
-  if (!r.ok())
-    throw InfeasibleError("vehicle " + c.vehicle.name + ": " +
-                          pb.describe_step(std::min(r.infeasible_step, pb.num_steps() - 1)) + ": " + r.message);
-  EvaluatedRun e;
-  e.run = run_from_dp(c.plant, r.trajectory);
+  if (o.dp_progress) o.dp_progress(2 * pb.num_steps(), 2 * pb.num_steps());
+  if (!r.ok()) {
+    const std::size_t k = std::min(r.infeasible_step, pb.num_steps() - 1);
+    return infeasible(k, c.plant.describe_step(k) + ": " + r.message +
+                             (c.plant.has_hydraulics() ? " (the HPA cannot supply the energy the engine lacks)" : ""));
+  }
+  const dp::DpTrajectory& tr = r.trajectory;
+  std::vector<double> stage_fuel(tr.steps);
+  for (std::size_t k = 0; k < tr.steps; ++k) stage_fuel[k] = pb.fuel_of_stage(tr.stage_cost[k], tr.x(k), tr.x(k + 1));
+  e.run = run_from_dp(c.plant, tr, stage_fuel);
   e.metrics = evaluate_run(c.plant, e.run);
   e.solve_seconds = r.backward_seconds + r.forward_seconds;
+  e.dp.evaluations = r.evaluations;
+  e.dp.threads = r.threads;
+  e.dp.memory_bytes = r.memory_bytes;
+  if (o.keep_cost_to_go) {
+    const std::size_t nodes = pb.state_grid().size(), n = pb.num_steps();
+    e.dp.cost_to_go.resize((n + 1) * nodes);
+    for (std::size_t k = 0; k <= n; ++k)
+      for (std::size_t i = 0; i < nodes; ++i) e.dp.cost_to_go[k * nodes + i] = solver.cost_to_go(k, i);
+  }
   return e;
 }
 
-std::vector<GearSample> gear_samples(const Plant& plant, const Run& run) {
+std::vector<GearSample> gear_samples(const VehiclePlant& plant, const Run& run) {
   std::vector<GearSample> s;
+  StepPhysics d;
   for (std::size_t k = 0; k < run.points.size(); ++k) {
-    const dp::OperatingPoint& o = run.points[k];
-    if (!o.engine_coupled || o.engine_torque <= 0.0 || o.mode == dp::DriveMode::Standstill) continue;
-    const StepDemand d = plant.demand(k);
+    const OperatingPoint& o = run.points[k];
+    if (!o.engine_coupled || o.engine_torque <= 0.0 || o.mode == DriveMode::Standstill) continue;
+    plant.step(k, d);
     GearSample q{o.speed, plant.pedal(d, o.gear), d.dt, o.gear, {}};
     for (int g = 1; g <= static_cast<int>(plant.gears()); ++g) {
-      const dp::OperatingPoint a = plant.point(k, run.pressure[k], o.hpm_displacement, g);
+      const OperatingPoint a = plant.operating_point(d, run.pressure[k], o.hpm_displacement, g);
       q.fuel_by_gear.push_back(a.feasible ? a.cost : kInf);
     }
     s.push_back(std::move(q));
@@ -91,33 +97,31 @@ std::vector<GearSample> gear_samples(const Plant& plant, const Run& run) {
 }
 
 ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const EvaluatedRun* dp_run) {
+  o.rule.validate();
   ScheduleOptions so;
-  HHV_THROW_UNLESS(std::isfinite(o.hysteresis_kmh) && o.hysteresis_kmh >= 0,
-                   "--hysteresis-kmh = " + format_number(o.hysteresis_kmh) + " must be >= 0");
-  so.hysteresis = units::kmh_to_mps(o.hysteresis_kmh);
-  if (o.schedule == "economic") return economic_schedule(c.plant, so);
-  if (o.schedule == "dynamic") return dynamic_schedule(c.plant, so);
-  if (o.schedule == "dp") {
-    if (dp_run) return schedule_from_samples(c.plant, gear_samples(c.plant, dp_run->run), so);
-    const EvaluatedRun r = solve_dp(c, o);
-    return schedule_from_samples(c.plant, gear_samples(c.plant, r.run), so);
+  so.hysteresis = units::kmh_to_mps(o.rule.hysteresis_kmh);
+  const std::string& name = o.rule.schedule;
+  if (name == "economic") return economic_schedule(c.plant, so);
+  if (name == "dynamic") return dynamic_schedule(c.plant, so);
+  if (name == "dp") {
+    if (!dp_run || !dp_run->ok()) throw std::logic_error("make_schedule: the \"dp\" schedule needs a completed DP run");
+    return schedule_from_samples(c.plant, gear_samples(c.plant, dp_run->run), so);
   }
-  HHV_THROW_UNLESS(std::filesystem::exists(o.schedule),
-                   "--schedule = " + o.schedule + ": not economic, dynamic, dp or an existing CSV file");
-  return ShiftSchedule::read_csv(o.schedule);
+  HHV_THROW_UNLESS(std::filesystem::exists(name),
+                   "schedule = " + name + ": not economic, dynamic, dp or an existing CSV file");
+  return ShiftSchedule::read_csv(name);
 }
 
 EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule& schedule) {
-  HHV_THROW_UNLESS(std::isfinite(o.pressure_reserve) && o.pressure_reserve >= 0,
-                   "--pressure-reserve-MPa must be >= 0");
-  RuleBasedStrategy strategy(schedule, RegenBrakingRule{}, o.pressure_reserve);
+  o.rule.validate();
+  RuleBasedStrategy strategy(schedule, RegenBrakingRule{}, o.rule.pressure_reserve);
   SimOptions so;
-  if (c.problem.has_hydraulics()) so.initial_pressure = c.p0;
+  if (c.plant.has_hydraulics()) so.initial_pressure = c.p0;
   EvaluatedRun e;
   const auto t0 = std::chrono::steady_clock::now();
   e.run = simulate(c.plant, strategy, so);
   e.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  e.metrics = evaluate_run(c.plant, e.run);
+  if (e.run.ok()) e.metrics = evaluate_run(c.plant, e.run);
   return e;
 }
 

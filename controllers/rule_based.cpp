@@ -13,7 +13,7 @@ RuleBasedStrategy::RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule br
   HHV_THROW_UNLESS(std::isfinite(reserve_) && reserve_ >= 0, "HPA pressure reserve must be >= 0");
 }
 
-void RuleBasedStrategy::reset(const Plant& plant) {
+void RuleBasedStrategy::reset(const VehiclePlant& plant) {
   HHV_THROW_UNLESS(schedule_.gears() == plant.gears(), "shift schedule " + schedule_.name() + " has " +
                                                            std::to_string(schedule_.gears()) + " gears, the vehicle " +
                                                            std::to_string(plant.gears()));
@@ -23,17 +23,17 @@ void RuleBasedStrategy::reset(const Plant& plant) {
   forced_ = 0;
 }
 
-int RuleBasedStrategy::feasible_gear(const Plant& plant, const StepDemand& d, double p, double x, int g) const {
+int RuleBasedStrategy::feasible_gear(const VehiclePlant& plant, const StepPhysics& d, double p, double x, int g) const {
   const int n = static_cast<int>(plant.gears());
-  if (plant.point(d.k, p, x, g).feasible) return g;
+  if (plant.operating_point(d, p, x, g).feasible) return g;
   for (int c = g - 1; c >= 1; --c)
-    if (plant.point(d.k, p, x, c).feasible) return c;
+    if (plant.operating_point(d, p, x, c).feasible) return c;
   for (int c = g + 1; c <= n; ++c)
-    if (plant.point(d.k, p, x, c).feasible) return c;
+    if (plant.operating_point(d, p, x, c).feasible) return c;
   return 0;
 }
 
-Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, double p) {
+Control RuleBasedStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, double p) {
   alloc_ = BrakeAllocation{};
   braking_ = false;
   forced_now_ = false;
@@ -46,15 +46,15 @@ Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, doubl
   int g = schedule_.next_gear(gear_, d.speed, pedal_);
   const std::size_t gi = static_cast<std::size_t>(g - 1);
   double x = 0.0;
-  if (d.torque_open[gi] > 0.0 || d.torque_closed[gi] > 0.0) {  // traction
-    if (plant.has_hydraulics() && d.hpm_engaged) {
+  if (d.wheel_demand(gi, false, true) > 0.0 || d.wheel_demand(gi, true, true) > 0.0) {  // traction
+    if (plant.has_hydraulics() && d.hpm_can_engage) {
       const double xmax = plant.max_motor_displacement(d, p, plant.pressure_min() + reserve_);
       bool sat = true;
       // a hair above the demand so that the plant's "HPM covers it" test holds despite rounding
-      const double want = d.torque_open[gi] * (1.0 + 1e-9) + 1e-6;
+      const double want = d.wheel_demand(gi, false, true) * (1.0 + 1e-9) + 1e-6;
       const double xneed = plant.displacement_for_wheel_torque(d, p, want, &sat);
       if (!sat && xneed > 0.0 && xneed <= xmax) {
-        const dp::OperatingPoint o = plant.point(d.k, p, xneed, g);
+        const OperatingPoint o = plant.operating_point(d, p, xneed, g);
         x = (o.feasible && !o.engine_coupled) ? xneed : xmax;
       } else {
         x = xmax;
@@ -62,9 +62,9 @@ Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, doubl
     }
   } else {  // braking: engine declutched
     braking_ = true;
-    const double fb = -d.torque_open[gi] / wheel_radius_;
+    const double fb = -d.wheel_demand(gi, false, true) / wheel_radius_;
     alloc_ = allocate_braking(rule_, plant.braking(), fb);
-    if (plant.has_hydraulics() && d.hpm_engaged && alloc_.regen > 0.0) {
+    if (plant.has_hydraulics() && d.hpm_can_engage && alloc_.regen > 0.0) {
       const double want = -alloc_.regen * wheel_radius_ * (1.0 - 1e-9);
       const double xt = plant.displacement_for_wheel_torque(d, p, want);
       x = std::min(0.0, std::max(xt, plant.max_pump_displacement(d, p)));
@@ -74,7 +74,7 @@ Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, doubl
     }
   }
   int gf = feasible_gear(plant, d, p, x, g);
-  if (gf == 0 && !braking_ && plant.has_hydraulics() && d.hpm_engaged) {
+  if (gf == 0 && !braking_ && plant.has_hydraulics() && d.hpm_can_engage) {
     // beyond engine + HPM within the reserve: the least displacement that makes it feasible
     double lo = x, hi = plant.max_motor_displacement(d, p);
     if (hi > lo && feasible_gear(plant, d, p, hi, g) != 0) {
@@ -95,7 +95,7 @@ Control RuleBasedStrategy::decide(const Plant& plant, const StepDemand& d, doubl
   return {x, gf};
 }
 
-void RuleBasedStrategy::observe(const dp::OperatingPoint& o) {
+void RuleBasedStrategy::observe(const OperatingPoint& o) {
   regen_actual_ = braking_ ? std::max(0.0, -o.hpm_wheel_torque / wheel_radius_) : 0.0;
   shortfall_ = braking_ ? std::max(0.0, alloc_.regen - regen_actual_) : 0.0;
 }

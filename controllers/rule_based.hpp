@@ -37,9 +37,9 @@ class RuleBasedStrategy final : public Strategy {
   RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking = {}, double pressure_reserve = 1.0e6);
 
   std::string name() const override { return "rule"; }
-  void reset(const Plant& plant) override;
-  Control decide(const Plant& plant, const StepDemand& d, double pressure) override;
-  void observe(const dp::OperatingPoint& point) override;
+  void reset(const VehiclePlant& plant) override;
+  Control decide(const VehiclePlant& plant, const StepPhysics& d, double pressure) override;
+  void observe(const OperatingPoint& point) override;
   /// pedal, braking_intensity, brake_force_demand_N, brake_front_mech_N, brake_rear_mech_N,
   /// regen_force_demand_N, regen_force_N, brake_segment, rear_lock_limited, gear_forced.
   std::vector<std::string> signal_names() const override;
@@ -51,7 +51,7 @@ class RuleBasedStrategy final : public Strategy {
 
  private:
   // First feasible gear at displacement x: g, then g−1 … 1, then g+1 … n; 0 if none.
-  int feasible_gear(const Plant& plant, const StepDemand& d, double p, double x, int g) const;
+  int feasible_gear(const VehiclePlant& plant, const StepPhysics& d, double p, double x, int g) const;
 
   ShiftSchedule schedule_;
   RegenBrakingRule rule_;

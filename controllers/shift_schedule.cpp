@@ -20,18 +20,18 @@ std::string pair_name(const char* dir, std::size_t i) {
 }
 
 // m/s at which the engine in gear (1-based) turns at engine speed w.
-double speed_at(const Plant& p, int gear, double w) {
+double speed_at(const VehiclePlant& p, int gear, double w) {
   const auto& c = p.vehicle();
   return w * c.vehicle.wheel_radius / (c.driveline.final_drive_ratio * c.driveline.gear_ratios[static_cast<std::size_t>(gear - 1)]);
 }
 
 // Fuel rate (kg/s) in gear at speed v delivering wheel force f, engine coupled; +inf if the engine
 // cannot (below idle, above max speed or above full load).
-double fuel_in_gear(const Plant& p, int gear, double v, double f) {
+double fuel_in_gear(const VehiclePlant& p, int gear, double v, double f) {
   const auto& c = p.vehicle();
   const auto& dl = c.driveline;
   const std::size_t g = static_cast<std::size_t>(gear - 1);
-  const EngineModel& e = p.problem().engine();
+  const EngineModel& e = p.engine();
   const double w = v / c.vehicle.wheel_radius * dl.final_drive_ratio * dl.gear_ratios[g];
   if (w < e.idle_speed() || w > e.max_speed()) return kInf;
   const double t = wheel_to_machine_torque(f * c.vehicle.wheel_radius, dl.gear_ratios[g] * dl.final_drive_ratio,
@@ -41,11 +41,11 @@ double fuel_in_gear(const Plant& p, int gear, double v, double f) {
 }
 
 // Acceleration (eq 3.16) in gear at speed v and throttle a; -inf if the engine would overspeed.
-double accel_in_gear(const Plant& p, int gear, double v, double a) {
+double accel_in_gear(const VehiclePlant& p, int gear, double v, double a) {
   const auto& c = p.vehicle();
   const auto& dl = c.driveline;
   const std::size_t g = static_cast<std::size_t>(gear - 1);
-  const EngineModel& e = p.problem().engine();
+  const EngineModel& e = p.engine();
   const double w = v / c.vehicle.wheel_radius * dl.final_drive_ratio * dl.gear_ratios[g];
   if (w > e.max_speed()) return -kInf;
   const double t = a * e.max_torque(std::max(w, e.idle_speed()));
@@ -75,9 +75,9 @@ double interp_pairs(std::vector<std::pair<double, double>> xy, double x) {
 // Boundaries b[i][j] (m/s) → a drivable schedule: up/down around b by `up_off`/`down_off`, the
 // downshift speed never below gear i+2's idle speed, the upshift below gear i+1's max speed
 // where the hysteresis allows, upshift − downshift ≥ hysteresis.
-ShiftSchedule make_schedule(const Plant& p, std::string name, const ScheduleOptions& o,
+ShiftSchedule make_schedule(const VehiclePlant& p, std::string name, const ScheduleOptions& o,
                             const std::vector<std::vector<double>>& b, double up_off, double down_off) {
-  const EngineModel& e = p.problem().engine();
+  const EngineModel& e = p.engine();
   const std::size_t pairs = b.size();
   std::vector<std::vector<double>> up(pairs), down(pairs);
   for (std::size_t i = 0; i < pairs; ++i) {
@@ -209,8 +209,8 @@ ShiftSchedule ShiftSchedule::read_csv(const std::filesystem::path& file) {
   }
 }
 
-ShiftSchedule economic_schedule(const Plant& p, const ScheduleOptions& o) {
-  const EngineModel& e = p.problem().engine();
+ShiftSchedule economic_schedule(const VehiclePlant& p, const ScheduleOptions& o) {
+  const EngineModel& e = p.engine();
   const std::size_t pairs = p.gears() - 1;
   std::vector<std::vector<double>> b(pairs);
   for (std::size_t i = 0; i < pairs; ++i) {
@@ -232,8 +232,8 @@ ShiftSchedule economic_schedule(const Plant& p, const ScheduleOptions& o) {
   return make_schedule(p, "economic", o, b, 0.0, o.hysteresis);
 }
 
-ShiftSchedule dynamic_schedule(const Plant& p, const ScheduleOptions& o) {
-  const EngineModel& e = p.problem().engine();
+ShiftSchedule dynamic_schedule(const VehiclePlant& p, const ScheduleOptions& o) {
+  const EngineModel& e = p.engine();
   const std::size_t pairs = p.gears() - 1;
   std::vector<std::vector<double>> b(pairs);
   for (std::size_t i = 0; i < pairs; ++i) {
@@ -257,7 +257,7 @@ ShiftSchedule dynamic_schedule(const Plant& p, const ScheduleOptions& o) {
   return make_schedule(p, "dynamic", o, b, 0.0, o.hysteresis);
 }
 
-ShiftSchedule schedule_from_samples(const Plant& p, const std::vector<GearSample>& samples, const ScheduleOptions& o) {
+ShiftSchedule schedule_from_samples(const VehiclePlant& p, const std::vector<GearSample>& samples, const ScheduleOptions& o) {
   const std::size_t pairs = p.gears() - 1, np = o.pedal.size();
   const ShiftSchedule eco = economic_schedule(p, o);
   std::vector<std::vector<double>> b(pairs, std::vector<double>(np, 0.0));

@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "controllers/plant.hpp"
+#include "controllers/plant_names.hpp"
 
 namespace hhv::ctl {
 
@@ -76,8 +76,8 @@ struct ScheduleOptions {
   double speed_step = 0.05 / 3.6; ///< m/s resolution of the economic/dynamic scans
 };
 
-ShiftSchedule economic_schedule(const Plant& plant, const ScheduleOptions& options = {});
-ShiftSchedule dynamic_schedule(const Plant& plant, const ScheduleOptions& options = {});
+ShiftSchedule economic_schedule(const VehiclePlant& plant, const ScheduleOptions& options = {});
+ShiftSchedule dynamic_schedule(const VehiclePlant& plant, const ScheduleOptions& options = {});
 
 /// One sample of a gear distribution (a DP step with the engine driving).
 struct GearSample {
@@ -92,7 +92,7 @@ struct GearSample {
 /// gear g or g+1 that it puts on the other side: the extra fuel the other gear would burn in that
 /// step (fuel_by_gear; an impossible gear costs 10 g), or the sample's weight when fuel is
 /// unknown. Pairs with no sample on either side take the economic schedule's line.
-ShiftSchedule schedule_from_samples(const Plant& plant, const std::vector<GearSample>& samples,
+ShiftSchedule schedule_from_samples(const VehiclePlant& plant, const std::vector<GearSample>& samples,
                                     const ScheduleOptions& options = {});
 
 }  // namespace hhv::ctl

@@ -45,6 +45,7 @@ struct AccumulatorParams {
   /// @throws InputError naming the key, its value and the rule, e.g.
   ///         "hpa.gas_volume_L = -2 must be > 0".
   void validate() const;
+  bool operator==(const AccumulatorParams&) const = default;
 };
 
 /// The HPA gas model: pure functions of pressure and oil volume (state belongs to the caller).
@@ -112,6 +113,7 @@ struct LpaParams {
 
   /// @throws InputError naming the key, its value and the rule.
   void validate() const;
+  bool operator==(const LpaParams&) const = default;
 };
 
 /// The LPA: pressure as a function of the oil volume held by the HPA.

@@ -30,6 +30,7 @@ struct BrakingParams {
 
   /// @throws InputError naming the key and the rule (list lengths, order, 0 < L_a < wheelbase, ...).
   void validate(double wheelbase) const;
+  bool operator==(const BrakingParams&) const = default;
 };
 
 /// The geometry at one mass: everything eq (3.8)–(3.15) need.

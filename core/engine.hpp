@@ -107,6 +107,7 @@ struct EngineParams {
   /// @throws InputError naming the TOML key, its value (in the key's units) and the rule broken,
   /// e.g. "engine.idle_speed_rpm = -5 must be > 0".
   void validate() const;
+  bool operator==(const EngineParams&) const = default;
 };
 
 /// Millington–Hartles motored friction mean effective pressure (Pa), scaled by

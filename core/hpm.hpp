@@ -27,7 +27,7 @@
 //   x = 0   with isolate_at_zero_displacement (default) the unit's isolation valve is closed: no
 //           flow, no pressure-driven loss, only the viscous drag −sgn(ω)·Cv·μ·d·|ω| while it spins.
 //           Without it the unit stays connected: leakage flows and Coulomb friction acts.
-//           In the vehicle (dp/problems/vehicle_problem.hpp, controllers/plant.hpp) the HPM clutch
+//           In the vehicle (core/plant/vehicle_plant.hpp) the HPM clutch
 //           is open at x = 0 (Table 4.1), so there the unit is not even spinning and this choice
 //           only matters for the bare Hpm (maps, excitation).
 //   ω = 0   no flow is displaced; leakage still flows. Coulomb friction is static: it opposes the
@@ -89,6 +89,7 @@ struct HpmParams {
   /// @throws InputError naming the TOML key, its value (in the key's unit) and the rule broken,
   ///         e.g. "hpm.displacement_cc = -3 must be > 0".
   void validate() const;
+  bool operator==(const HpmParams&) const = default;
 };
 
 /// Which way energy flows through the unit.

@@ -37,6 +37,7 @@ struct VehicleParams {
   // Six wheels with 7.50R16-class tyres, about 6.5 kg·m² each (wheel + tyre ≈ 60 kg at 0.44 m,
   // radius of gyration ≈ 0.75 R): our choice; the thesis gives no wheel inertia.
   double wheels_inertia = 39.0;         // vehicle.wheels_inertia_kgm2
+  bool operator==(const VehicleParams&) const = default;
 };
 
 /// Gearbox, final drive and the rotating inertias that enter δ. TOML section [driveline].
@@ -58,6 +59,7 @@ struct DrivelineParams {
   double hpm_inertia = 0.126;           // driveline.hpm_inertia_kgm2 (J_h)
 
   std::size_t gear_count() const { return gear_ratios.size(); }
+  bool operator==(const DrivelineParams&) const = default;
 };
 
 /// Dry engine clutch, eq (2.18). TOML section [clutch]. Values: a 350 mm medium-duty single-plate
@@ -68,6 +70,7 @@ struct ClutchParams {
   double friction_coefficient = 0.3;    // clutch.friction_coefficient (μ_c)
   double mean_radius = 0.14;            // clutch.mean_radius_m (R_c)
   double max_normal_force = 13500.0;    // clutch.max_normal_force_N (F_c at full engagement): 1134 N·m
+  bool operator==(const ClutchParams&) const = default;
 };
 
 /// Road-load force (N) at speed v (m/s) on slope φ (rad): eq (2.2) divided by R_w.

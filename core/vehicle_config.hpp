@@ -32,6 +32,7 @@ struct VehicleConfig {
   LpaParams lpa;
 
   bool has_hydraulics() const { return kind == VehicleKind::Phhv; }
+  bool operator==(const VehicleConfig&) const = default;
 };
 
 /// Loads a preset name (data/vehicles/NAME.toml along the data path) or a TOML file, applies the

@@ -35,14 +35,14 @@ std::vector<double> strategy_values(const StrategyMetrics& m) {
   return {m.feasible ? 1.0 : 0.0, m.fuel_g, m.fuel_corrected_g, m.fuel_L_per_100km, m.p_final_MPa, m.recovery_rate};
 }
 
-StrategyMetrics metrics_of(const ctl::EvaluatedRun& r, const dp::VehicleProblem& problem, double distance_m) {
+StrategyMetrics metrics_of(const ctl::EvaluatedRun& r, const plant::VehiclePlant& plant, double distance_m) {
   const ctl::RunMetrics& m = r.metrics;
   StrategyMetrics s;
   s.feasible = true;
   s.fuel_g = m.fuel * 1e3;
   s.fuel_corrected_g = m.fuel_corrected * 1e3;
   s.fuel_L_per_100km = units::fuel_L_per_100km(m.fuel_corrected, distance_m);
-  s.p_final_MPa = problem.has_hydraulics() ? m.p_final / 1e6 : NAN;
+  s.p_final_MPa = plant.has_hydraulics() ? m.p_final / 1e6 : NAN;
   s.recovery_rate = m.recovery_rate;
   s.seconds = r.solve_seconds;
   return s;
@@ -50,15 +50,15 @@ StrategyMetrics metrics_of(const ctl::EvaluatedRun& r, const dp::VehicleProblem&
 
 ctl::EmsOptions ems_options(const Study& st, int threads) {
   ctl::EmsOptions o;
-  o.grid_pressure = st.dp.grid_pressure;
-  o.grid_displacement = st.dp.grid_displacement;
+  o.problem.pressure_points = st.dp.grid_pressure;
+  o.problem.displacement_points = st.dp.grid_displacement;
+  o.problem.final_tolerance = units::MPa_to_Pa(st.dp.final_tolerance_MPa);
   o.threads = threads;
-  o.cap_demand = st.dp.cap_demand;
+  o.plant.cap_demand = st.dp.cap_demand;
   if (st.dp.p0_MPa) o.p0 = units::MPa_to_Pa(*st.dp.p0_MPa);
-  o.final_tolerance = units::MPa_to_Pa(st.dp.final_tolerance_MPa);
-  o.schedule = st.rule.schedule;
-  o.hysteresis_kmh = st.rule.hysteresis_kmh;
-  o.pressure_reserve = units::MPa_to_Pa(st.rule.pressure_reserve_MPa);
+  o.rule.schedule = st.rule.schedule;
+  o.rule.hysteresis_kmh = st.rule.hysteresis_kmh;
+  o.rule.pressure_reserve = units::MPa_to_Pa(st.rule.pressure_reserve_MPa);
   return o;
 }
 
@@ -91,7 +91,7 @@ Evaluator::Evaluator(const Study& study)
   }
 }
 
-std::shared_ptr<const dp::VehicleProblem::StepTable> Evaluator::shared_table(std::size_t c) const {
+std::shared_ptr<const plant::VehiclePlant::StepTable> Evaluator::shared_table(std::size_t c) const {
   const std::lock_guard<std::mutex> lock(tables_mutex_);
   return tables_[c];
 }
@@ -113,30 +113,23 @@ CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int thr
   const bool fresh = table == nullptr;
   ctl::EmsCase ec(v, cycle, o, std::move(table));
   if (share_tables_ && fresh) {
-    keep_table(c, ec.problem.make_step_table());
+    keep_table(c, ec.plant.step_table());
     ++tables_built_;
   }
   m.setup_seconds = seconds_since(t0);
-  // A cycle beyond the powertrain's capability makes both runs throw InfeasibleError (solve_dp
-  // checks it first): the design is infeasible.
+  // A cycle beyond the powertrain's capability, or one the HPA of this design cannot support, makes
+  // the run infeasible: so is the design.
   const double distance = cycle.statistics().distance_m;
   std::optional<ctl::EvaluatedRun> dp_run;
-  if (runs_dp() || (runs_rule() && o.schedule == "dp")) {
-    try {
-      dp_run = ctl::solve_dp(ec, o);
-      if (runs_dp()) m.dp = metrics_of(*dp_run, ec.problem, distance);
-      m.dp.seconds = dp_run->solve_seconds;  // also when the DP only gives the rule its schedule
-    } catch (const InfeasibleError&) {
-      // no control sequence follows the cycle within the pressure limits: infeasible design
-    }
+  if (runs_dp() || (runs_rule() && ctl::schedule_needs_dp(o))) {
+    dp_run = ctl::solve_dp(ec, o);
+    if (runs_dp() && dp_run->ok()) m.dp = metrics_of(*dp_run, ec.plant, distance);
+    m.dp.seconds = dp_run->solve_seconds;  // also when the DP only gives the rule its schedule
   }
-  if (runs_rule() && (o.schedule != "dp" || dp_run)) {
-    try {
-      const ctl::ShiftSchedule schedule = ctl::make_schedule(ec, o, dp_run ? &*dp_run : nullptr);
-      m.rule = metrics_of(ctl::simulate_rule(ec, o, schedule), ec.problem, distance);
-    } catch (const InfeasibleError&) {
-      // the rules cannot follow the cycle with this design (e.g. the HPA runs out): infeasible
-    }
+  if (runs_rule() && (!ctl::schedule_needs_dp(o) || dp_run->ok())) {
+    const ctl::ShiftSchedule schedule = ctl::make_schedule(ec, o, dp_run ? &*dp_run : nullptr);
+    const ctl::EvaluatedRun rule = ctl::simulate_rule(ec, o, schedule);
+    if (rule.ok()) m.rule = metrics_of(rule, ec.plant, distance);
   }
   return m;
 }

@@ -8,7 +8,7 @@
 // divided by the braking energy at the wheels (§3.5).
 //
 // Reuse: the per-step precomputation of the DP problem (the engine's fuel rows per gear, wheel
-// demands, capped accelerations: dp::VehicleProblem::StepTable) depends on the case and on every
+// demands, capped accelerations: plant::VehiclePlant::StepTable) depends on the case and on every
 // vehicle key but the accumulators'; when every design key is an accumulator's (hpa.*, lpa.*) the
 // Evaluator keeps one table per case, so such a sweep builds one per case instead of recomputing
 // it in every pass of every point (same bits).
@@ -44,7 +44,7 @@
 #include "core/drive_cycle.hpp"
 #include "core/vehicle_config.hpp"
 #include "design/study.hpp"
-#include "dp/problems/vehicle_problem.hpp"
+#include "core/plant/vehicle_plant.hpp"
 
 namespace hhv::design {
 
@@ -74,7 +74,7 @@ struct StrategyMetrics {
 
 struct CaseMetrics {
   StrategyMetrics dp, rule;  ///< each only when the objective asks for it
-  double setup_seconds = 0;  ///< the plant (VehicleProblem, step table)
+  double setup_seconds = 0;  ///< the plant (VehiclePlant, step table)
 };
 
 struct PointMetrics {
@@ -115,7 +115,7 @@ class Evaluator {
   std::size_t step_tables_built() const { return tables_built_; }
 
  private:
-  using StepTable = dp::VehicleProblem::StepTable;
+  using StepTable = plant::VehiclePlant::StepTable;
   CaseMetrics solve_case(std::size_t c, const VehicleConfig& v, int threads) const;
   std::shared_ptr<const StepTable> shared_table(std::size_t c) const;
   void keep_table(std::size_t c, std::shared_ptr<const StepTable> table) const;
@@ -129,7 +129,7 @@ class Evaluator {
   mutable std::atomic<std::size_t> tables_built_{0};
   mutable std::mutex tables_mutex_;
   // Per case (null until its first point): with only accumulator keys swept, every point of a case
-  // has the same table key (VehicleProblem checks it).
+  // has the same step physics (VehiclePlant checks it).
   mutable std::vector<std::shared_ptr<const StepTable>> tables_;
 };
 

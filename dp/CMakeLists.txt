@@ -1,1 +1,1 @@
-hhv_add_module(dp SUBDIRS problems DEPENDS hhv_core OpenMP::OpenMP_CXX)
+hhv_add_module(dp SUBDIRS problems DEPENDS hhv_plant hhv_core OpenMP::OpenMP_CXX)

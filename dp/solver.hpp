@@ -55,6 +55,10 @@ struct DpOptions {
   std::size_t slab_states = 0;  ///< nodes per slab; 0 = automatic (working set ~192 KiB)
   bool store_policy = false;    ///< keep the argmin control of every node and step
   FinalStateOptions final_state;
+  /// Called from the master thread each time a step's per-step invariants are prepared, with
+  /// (steps prepared, 2 · steps): the backward pass prepares every step, the forward pass every step
+  /// again. For progress bars; must not throw. Empty (default): no call.
+  std::function<void(std::size_t, std::size_t)> progress;
   /// @throws InputError naming the option and the rule it broke.
   void validate(std::size_t state_dims) const;
 };
@@ -337,6 +341,7 @@ class DpSolver {
     result_.status = DpStatus::kOptimal;
     result_.message = "optimal";
     result_.infeasible_step = 0;
+    prepared_ = 0;
     const auto t0 = std::chrono::steady_clock::now();
     if (opt_.storage == CostToGoStorage::kFloat)
       backward(Jf_.data(), nt);
@@ -435,6 +440,11 @@ class DpSolver {
 
   bool use_lines() const { return opt_.boundary == BoundaryMethod::kLine; }
 
+  void prepare(std::size_t k, typename P::StepCache& cache) {
+    p_.prepare_step(k, cache);
+    if (opt_.progress) opt_.progress(++prepared_, 2 * N_);
+  }
+
   // Calls fn(interp) with the fastest interpolator of J_k (its boundary line L with kLine).
   template <class T, class Fn>
   decltype(auto) with_interp(const T* J, const detail::Line& L, Fn&& fn) const {
@@ -519,7 +529,7 @@ class DpSolver {
   void backward(T* J, int nt) {
     terminal(J + N_ * ns_);
     const StateGrid& sg = p_.state_grid();
-    p_.prepare_step(N_ - 1, caches_[(N_ - 1) % 3]);
+    prepare(N_ - 1, caches_[(N_ - 1) % 3]);
     std::uint64_t line_evaluations = 0;
 #pragma omp parallel num_threads(nt)
     {
@@ -531,7 +541,7 @@ class DpSolver {
         const std::size_t k = kk;
         const typename P::StepCache& cache = caches_[k % 3];
 #pragma omp master
-        if (k > 0) p_.prepare_step(k - 1, caches_[(k - 1) % 3]);
+        if (k > 0) prepare(k - 1, caches_[(k - 1) % 3]);
         T* Jk = J + k * ns_;
         const T* Jn = J + (k + 1) * ns_;
         double* rmax = use_lines() ? reach_max_.data() + (k & 1) * ns_ : nullptr;
@@ -708,7 +718,7 @@ class DpSolver {
     double total = 0.0;
     for (std::size_t d = 0; d < D_; ++d) tr.state[d] = x[d];
     for (std::size_t k = 0; k < N_; ++k) {
-      p_.prepare_step(k, caches_[0]);
+      prepare(k, caches_[0]);
       std::int32_t arg = -1;
       point_min(J, k, caches_[0], x.data(), use_lines() ? lines_[k + 1] : detail::Line{}, point_, result_.evaluations,
                 arg);
@@ -755,6 +765,7 @@ class DpSolver {
 
   const P& p_;
   DpOptions opt_;
+  std::size_t prepared_ = 0;  // prepare_step() calls of this solve (progress)
   std::size_t D_ = 0, N_ = 0, ns_ = 0, nc_ = 0, S_ = 0, nblocks_ = 0;
   std::size_t scratch_slab_ = 0, scratch_point_ = 0;
   std::size_t first_all_inf_ = 0;

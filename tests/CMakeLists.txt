@@ -10,7 +10,7 @@ target_link_libraries(hhv_test_support PUBLIC GTest::gtest GTest::gmock)
 target_compile_definitions(hhv_test_support PUBLIC HHV_BINARY="$<TARGET_FILE:hhv>"
                            HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-hhv_add_tests(core LIBS hhv_core)
+hhv_add_tests(core LIBS hhv_plant hhv_core)
 hhv_add_tests(dp LIBS hhv_dp)
 hhv_add_tests(controllers LIBS hhv_controllers)
 hhv_add_tests(vibration LIBS hhv_vibration)

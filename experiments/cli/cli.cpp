@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <string>
+#include <utility>
 #include <iostream>
 
 #include "core/error.hpp"
@@ -18,6 +20,31 @@ std::string shell_quote(const std::string& arg) {
   std::string quoted = "'";
   for (char c : arg) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";
+}
+
+// Library options (their validate() messages begin "<option> = …") and the flag that sets each:
+// the one place where library terms become command-line terms.
+constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
+    {"pressure_points", "--grid-pressure"},         {"displacement_points", "--grid-displacement"},
+    {"final_tolerance", "--final-tolerance-MPa"},   {"shift_penalty", "--shift-penalty-g"},
+    {"gear_state", "--gear-state"},                 {"pressure_min", "--p-min-MPa"},
+    {"pressure_max", "--p-max-MPa"},                {"p0", "--p0-MPa"},
+    {"initial_pressure", "--p0-MPa"},               {"hysteresis_kmh", "--hysteresis-kmh"},
+    {"pressure_reserve", "--pressure-reserve-MPa"}, {"schedule", "--schedule"},
+};
+
+// The message with every library option named as its flag ("pressure_points = 1 must be >= 2" →
+// "--grid-pressure = 1 must be >= 2"). A name counts at the start or after a space, followed by " ".
+std::string in_flag_terms(std::string message) {
+  for (const auto& [option, flag] : kFlagOfOption) {
+    const std::string key = std::string(option) + " ";
+    for (std::size_t at = message.find(key); at != std::string::npos; at = message.find(key, at + 1)) {
+      if (at > 0 && message[at - 1] != ' ') continue;
+      message.replace(at, key.size() - 1, flag);
+      at += std::string(flag).size() - 1;
+    }
+  }
+  return message;
 }
 
 }  // namespace
@@ -57,7 +84,7 @@ int run(int argc, char** argv) {
     std::cerr << "hhv: error: " << e.what() << " (see hhv --help)\n";
     return kExitInput;
   } catch (const InputError& e) {
-    std::cerr << "hhv: error: " << e.what() << "\n";
+    std::cerr << "hhv: error: " << in_flag_terms(e.what()) << "\n";
     return kExitInput;
   } catch (const InfeasibleError& e) {
     std::cerr << "hhv: infeasible: " << e.what() << "\n";

@@ -14,7 +14,7 @@
 #include "core/table.hpp"
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
-#include "experiments/ems_study.hpp"
+#include "experiments/run_output.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 
@@ -57,16 +57,16 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   const VehicleConfig original = ov.load();
   auto co = std::make_unique<ctl::EmsCase>(original, cycle, cmd.ems);
   auto ch = std::make_unique<ctl::EmsCase>(hybrid, cycle, cmd.ems);
-  HHV_THROW_UNLESS(ch->problem.has_hydraulics(), "--vehicle " + cmd.vehicle.vehicle + " has no hydraulic drive");
-  HHV_THROW_UNLESS(!co->problem.has_hydraulics(), "--original " + cmd.original + " must be a vehicle of kind 'original'");
-  ctl::EvaluatedRun odp = ctl::solve_dp(*co, cmd.ems);
+  HHV_THROW_UNLESS(ch->plant.has_hydraulics(), "--vehicle " + cmd.vehicle.vehicle + " has no hydraulic drive");
+  HHV_THROW_UNLESS(!co->plant.has_hydraulics(), "--original " + cmd.original + " must be a vehicle of kind 'original'");
+  ctl::EvaluatedRun odp = require_completed(ctl::solve_dp(*co, cmd.ems));
   const ctl::ShiftSchedule os = ctl::make_schedule(*co, cmd.ems, &odp);
-  ctl::EvaluatedRun orule = ctl::simulate_rule(*co, cmd.ems, os);
-  ctl::EvaluatedRun hdp = ctl::solve_dp(*ch, cmd.ems);
+  ctl::EvaluatedRun orule = require_completed(ctl::simulate_rule(*co, cmd.ems, os));
+  ctl::EvaluatedRun hdp = require_completed(ctl::solve_dp(*ch, cmd.ems));
   const ctl::ShiftSchedule hs = ctl::make_schedule(*ch, cmd.ems, &hdp);
-  ctl::EvaluatedRun hrule = ctl::simulate_rule(*ch, cmd.ems, hs);
+  ctl::EvaluatedRun hrule = require_completed(ctl::simulate_rule(*ch, cmd.ems, hs));
   const double pend = hrule.metrics.p_final;
-  const ctl::EvaluatedRun same = ctl::solve_dp(*ch, cmd.ems, pend, pend + cmd.ems.final_tolerance);
+  const ctl::EvaluatedRun same = require_completed(ctl::solve_dp(*ch, cmd.ems, pend));
 
   Point p;
   p.mass = hybrid.vehicle.mass;
@@ -170,15 +170,15 @@ void add_compare_command(CLI::App& app) {
       const Point p = compare_at(*cmd, cycle, std::nullopt, cmd->output.output.empty() ? nullptr : &keep);
       if (!cmd->output.output.empty()) {
         ResultFile f(cmd->output.output, command_line(), to_toml(keep.phhv->vehicle));
-        write_run(f, *keep.orig, keep.orig_dp.run, cycle, "/original/dp");
-        write_run(f, *keep.orig, keep.orig_rule.run, cycle, "/original/rule");
-        write_run(f, *keep.phhv, keep.phhv_dp.run, cycle, "/phhv/dp");
-        write_run(f, *keep.phhv, keep.phhv_rule.run, cycle, "/phhv/rule");
-        write_schedule(f, *keep.orig_schedule, "/original/schedule");
-        write_schedule(f, *keep.phhv_schedule, "/phhv/schedule");
-        write_braking_curves(f, *keep.phhv, "/phhv/braking_rule");
-        write_gear_distribution(f, *keep.orig, keep.orig_dp.run, "/original/dp/gear_distribution");
-        write_gear_distribution(f, *keep.phhv, keep.phhv_dp.run, "/phhv/dp/gear_distribution");
+        experiments::write_run(f, keep.orig->plant, keep.orig_dp.run, cycle, "/original/dp");
+        experiments::write_run(f, keep.orig->plant, keep.orig_rule.run, cycle, "/original/rule");
+        experiments::write_run(f, keep.phhv->plant, keep.phhv_dp.run, cycle, "/phhv/dp");
+        experiments::write_run(f, keep.phhv->plant, keep.phhv_rule.run, cycle, "/phhv/rule");
+        experiments::write_schedule(f, *keep.orig_schedule, "/original/schedule");
+        experiments::write_schedule(f, *keep.phhv_schedule, "/phhv/schedule");
+        experiments::write_braking_curves(f, keep.phhv->plant, "/phhv/braking_rule");
+        experiments::write_gear_distribution(f, keep.orig->plant, keep.orig_dp.run, "/original/dp/gear_distribution");
+        experiments::write_gear_distribution(f, keep.phhv->plant, keep.phhv_dp.run, "/phhv/dp/gear_distribution");
         f.write_attribute("/original", "config_toml", to_toml(keep.orig->vehicle));
         f.write_summary(p.summary);
         f.commit();

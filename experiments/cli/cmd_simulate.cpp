@@ -7,11 +7,12 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
-#include "experiments/ems_study.hpp"
+#include "experiments/run_output.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 
@@ -44,18 +45,21 @@ void add_simulate_command(CLI::App& app) {
     const VehicleConfig vehicle = cmd->vehicle.load();
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
     ctl::EmsCase c(vehicle, cycle, ems);
-    const ctl::ShiftSchedule schedule = ctl::make_schedule(c, ems, nullptr);
-    const ctl::EvaluatedRun r = ctl::simulate_rule(c, ems, schedule);
+    std::optional<ctl::EvaluatedRun> dp_run;
+    if (ctl::schedule_needs_dp(ems)) dp_run = require_completed(ctl::solve_dp(c, ems));
+    const ctl::ShiftSchedule schedule = ctl::make_schedule(c, ems, dp_run ? &*dp_run : nullptr);
+    const ctl::EvaluatedRun r = require_completed(ctl::simulate_rule(c, ems, schedule));
     Summary s("simulate");
     s.add("vehicle", vehicle.name).add("cycle", cycle.name()).add("mass_kg", vehicle.vehicle.mass, "kg");
     s.add("strategy", cmd->strategy).add("schedule", schedule.name());
-    add_run_summary(s, c, r, cycle);
+    ctl::add_run_summary(s, r.metrics, c.plant.has_hydraulics());
+    s.add("seconds", r.solve_seconds, "s");
     if (!cmd->schedule_out.empty()) schedule.write_csv(cmd->schedule_out);
     if (!cmd->output.output.empty()) {
       ResultFile f(cmd->output.output, command_line(), to_toml(vehicle));
-      write_run(f, c, r.run, cycle, "");
-      write_schedule(f, schedule, "/schedule");
-      write_braking_curves(f, c, "/braking_rule");
+      experiments::write_run(f, c.plant, r.run, cycle, "");
+      experiments::write_schedule(f, schedule, "/schedule");
+      experiments::write_braking_curves(f, c.plant, "/braking_rule");
       f.write_summary(s);
       f.commit();
     }

@@ -55,31 +55,36 @@ void OutputOptions::add_to(CLI::App& command, bool output_required) {
 
 void EmsCliOptions::add_to(CLI::App& command) {
   command
-      .add_option("--schedule", ems.schedule,
+      .add_option("--schedule", ems.rule.schedule,
                   "shift schedule of the rule-based EMS: economic, dynamic, dp (extracted from a DP run of the same "
                   "vehicle and cycle) or a CSV file")
       ->capture_default_str();
-  command.add_option("--hysteresis-kmh", ems.hysteresis_kmh, "upshift - downshift speed offset [km/h]")
+  command.add_option("--hysteresis-kmh", ems.rule.hysteresis_kmh, "upshift - downshift speed offset [km/h]")
       ->capture_default_str();
   command
       .add_option("--pressure-reserve-MPa", reserve_MPa,
                   "HPA pressure above its minimum the rule keeps for steps the engine alone cannot follow [MPa]")
       ->capture_default_str();
   command.add_option("--p0-MPa", p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
-  command.add_flag("--cap-demand", ems.cap_demand,
+  command.add_flag("--cap-demand", ems.plant.cap_demand,
                    "lower the acceleration of steps beyond the engine's capability (as hhv dp --cap-demand)");
-  command.add_option("--grid-pressure", ems.grid_pressure, "DP pressure grid")->capture_default_str();
-  command.add_option("--grid-displacement", ems.grid_displacement, "DP displacement grid (odd)")->capture_default_str();
+  command.add_option("--grid-pressure", ems.problem.pressure_points, "DP pressure grid")->capture_default_str();
+  command.add_option("--grid-displacement", ems.problem.displacement_points, "DP displacement grid (odd)")->capture_default_str();
   command.add_option("--threads", ems.threads, "OpenMP threads of the DP (0 = OpenMP default)")->capture_default_str();
 }
 
 ctl::EmsOptions EmsCliOptions::resolved() const {
   ctl::EmsOptions o = ems;
   if (p0_MPa) o.p0 = units::MPa_to_Pa(*p0_MPa);
-  o.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
+  o.rule.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
   auto bar = std::make_shared<ProgressBar>("hhv dp");
   o.dp_progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
   return o;
+}
+
+const ctl::EvaluatedRun& require_completed(const ctl::EvaluatedRun& run) {
+  if (!run.ok()) throw InfeasibleError(run.run.message);
+  return run;
 }
 
 }  // namespace hhv::cli

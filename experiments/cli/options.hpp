@@ -9,6 +9,7 @@
 
 #include "controllers/ems_case.hpp"
 #include "core/drive_cycle.hpp"
+#include "core/units.hpp"
 #include "core/vehicle_config.hpp"
 
 namespace CLI {
@@ -50,7 +51,7 @@ struct OutputOptions {
 struct EmsCliOptions {
   ctl::EmsOptions ems;
   std::optional<double> p0_MPa;
-  double reserve_MPa = 1.0;
+  double reserve_MPa = units::Pa_to_MPa(ctl::RuleOptions{}.pressure_reserve);
 
   /// Adds --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --p0-MPa, --cap-demand,
   /// --grid-pressure, --grid-displacement and --threads.
@@ -58,5 +59,8 @@ struct EmsCliOptions {
   /// The options in SI units, with a DP progress bar on stderr.
   ctl::EmsOptions resolved() const;
 };
+
+/// The run if it completed; @throws InfeasibleError with its message (exit 3) otherwise.
+const ctl::EvaluatedRun& require_completed(const ctl::EvaluatedRun& run);
 
 }  // namespace hhv::cli

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "controllers/rule_based.hpp"
+#include "controllers/run_evaluation.hpp"
 #include "controllers/shift_schedule.hpp"
 #include "controllers/simulator.hpp"
 #include "core/error.hpp"
@@ -19,13 +20,7 @@ namespace {
 
 struct Fixture {
   VehicleConfig v = load_vehicle("phhv", {}, HHV_SOURCE_DIR "/data");
-  dp::VehicleProblem pb{v, ece15_cycle(), [] {
-                          dp::VehicleProblemOptions o;
-                          o.pressure_points = 8;
-                          o.displacement_points = 5;
-                          return o;
-                        }()};
-  Plant plant{pb};
+  VehiclePlant plant{v, ece15_cycle()};
 };
 
 double kmh(double v) { return units::mps_to_kmh(v); }
@@ -62,11 +57,7 @@ TEST(ShiftSchedule, SimulatorOnASlowSpeedRampShiftsOnlyUp) {
   const DriveCycle ramp("ramp", t, v);
   for (const char* name : {"original", "phhv"}) {
     const VehicleConfig cfg = load_vehicle(name, {}, HHV_SOURCE_DIR "/data");
-    dp::VehicleProblemOptions o;
-    o.pressure_points = 8;
-    o.displacement_points = 5;
-    const dp::VehicleProblem pb(cfg, ramp, o);
-    const Plant plant(pb);
+    const VehiclePlant plant(cfg, ramp);
     RuleBasedStrategy s(economic_schedule(plant));
     const ctl::Run r = simulate(plant, s);
     int top = 1;
@@ -83,7 +74,7 @@ TEST(ShiftSchedule, EconomicUpshiftIsWhereTheHigherGearBurnsLess) {
   Fixture f;
   const ShiftSchedule s = economic_schedule(f.plant);
   const auto& dl = f.v.driveline;
-  const EngineModel& e = f.pb.engine();
+  const EngineModel& e = f.plant.engine();
   const auto fuel = [&](int g, double v, double force) {
     const double w = v / f.v.vehicle.wheel_radius * dl.final_drive_ratio * dl.gear_ratios[g - 1];
     const double t = force * f.v.vehicle.wheel_radius /
@@ -122,7 +113,7 @@ TEST(ShiftSchedule, DynamicUpshiftIsWhereTheHigherGearAcceleratesMore) {
   Fixture f;
   const ShiftSchedule s = dynamic_schedule(f.plant);
   const auto& dl = f.v.driveline;
-  const EngineModel& e = f.pb.engine();
+  const EngineModel& e = f.plant.engine();
   const auto accel = [&](int g, double v) {
     const double w = v / f.v.vehicle.wheel_radius * dl.final_drive_ratio * dl.gear_ratios[g - 1];
     if (w > e.max_speed()) return -kInf;

@@ -1,17 +1,21 @@
 // The forward simulator and the rule-based EMS (controllers/simulator.hpp, rule_based.hpp; thesis
-// §3.3–3.5) on the DP's plant: the plant's demands and signals agree with the DP problem's own,
-// the energy balance closes, the torque-allocation rules hold step by step, eq (3.17) with the
-// thesis's numbers, and DP is a lower bound of the rule-based fuel on the same plant.
+// §3.3–3.5) on the DP's plant: every simulated step's wheel torque is eq (2.1)–(2.2) with the δ of
+// the clutch states it reports, the energy balance closes, the torque-allocation rules hold step by
+// step, eq (3.17) with the thesis's numbers, the run evaluation's shift and gear definitions, and
+// DP is a lower bound of the rule-based fuel on the same plant.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "controllers/rule_based.hpp"
+#include "controllers/run_evaluation.hpp"
 #include "controllers/simulator.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/units.hpp"
+#include "core/vehicle.hpp"
 #include "core/vehicle_config.hpp"
+#include "dp/problems/vehicle_problem.hpp"
 #include "dp/solver.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -24,16 +28,28 @@ VehicleConfig vehicle(const char* name, double mass = 7000) {
 
 dp::VehicleProblemOptions coarse(std::size_t np = 61, std::size_t nd = 21) {
   dp::VehicleProblemOptions o;
-  o.cap_demand = true;  // the NEDC's 120 km/h is beyond this 7000 kg truck
   o.pressure_points = np;
   o.displacement_points = nd;
   return o;
 }
 
-// A DP trajectory on the problem: PHHV end window [lo, lo + 0.2 MPa].
+// The plant (capped: the NEDC's 120 km/h is beyond this 7000 kg truck) and a DP problem over it.
+struct Case {
+  VehiclePlant plant;
+  dp::VehicleProblem problem;
+  explicit Case(const VehicleConfig& v, const DriveCycle& c, dp::VehicleProblemOptions o = coarse())
+      : plant(v, c, [] {
+          plant::PlantOptions po;
+          po.cap_demand = true;
+          return po;
+        }()),
+        problem(plant, o) {}
+};
+
+// A DP trajectory on the problem: PHHV end window [lo, lo + 0.2 MPa], and its stage fuel.
 dp::DpTrajectory solve(const dp::VehicleProblem& pb, double p0, double lo) {
   dp::DpOptions o;
-  if (pb.has_hydraulics()) {
+  if (pb.plant().has_hydraulics()) {
     o.boundary = dp::BoundaryMethod::kLine;
     o.final_state.window_lo = {lo};
     o.final_state.window_hi = {std::min(lo + 0.2e6, pb.state_grid().axis(0).hi())};
@@ -44,40 +60,52 @@ dp::DpTrajectory solve(const dp::VehicleProblem& pb, double p0, double lo) {
   return r.trajectory;
 }
 
-TEST(Plant, DemandsAndSignalsAreTheDpProblemsOwn) {
-  const DriveCycle ece = ece15_cycle();
-  const dp::VehicleProblem pb(vehicle("phhv"), ece, coarse(24, 11));
-  const Plant plant(pb);
-  const auto names = pb.signal_names();
-  std::vector<double> mine(names.size()), theirs(names.size());
-  dp::VehicleProblem::StepCache cache;
-  int checked = 0;
-  for (std::size_t k = 0; k < pb.num_steps(); k += 7) {
-    const StepDemand d = plant.demand(k);
-    pb.prepare_step(k, cache);
-    for (std::size_t ci = 0; ci < pb.control_grid().size(); ci += 3) {
-      const double x = pb.control_grid().values(0)[pb.control_grid().index(0, ci)];
-      const int g = static_cast<int>(pb.control_grid().index(1, ci)) + 1;
-      const dp::OperatingPoint o = plant.point(k, 25e6, x, g);
-      if (!o.feasible) continue;
-      const double* closed = x == 0.0 ? d.torque_closed_x0 : d.torque_closed;  // HPM declutched at x = 0
-      const double* open = x == 0.0 ? d.torque_open_x0 : d.torque_open;
-      const double expect = o.engine_coupled ? closed[g - 1] : open[g - 1];
-      EXPECT_NEAR(o.wheel_torque, expect, 1e-9 * (1 + std::abs(expect))) << k << " " << g;
-      pb.signals_of(o, mine);
-      pb.signals(k, cache, std::vector<double>{25e6}, ci, theirs);
-      for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(mine[i], theirs[i]) << names[i];
+// The DP's run from p0 to the window [lo, lo + 0.2 MPa], as the one evaluation sees it.
+Run dp_run(const dp::VehicleProblem& pb, double p0, double lo) {
+  const dp::DpTrajectory tr = solve(pb, p0, lo);
+  std::vector<double> fuel(tr.steps);
+  for (std::size_t k = 0; k < tr.steps; ++k) fuel[k] = pb.fuel_of_stage(tr.stage_cost[k], tr.x(k), tr.x(k + 1));
+  return run_from_dp(pb.plant(), tr, fuel);
+}
+
+// Eq (2.1)–(2.2) from the component functions, independent of the plant's step tables: every
+// simulated step's wheel torque is (δ M a + F_L(v)) R_w with δ of the clutch states the step
+// reports (engine coupled or not, HPM engaged or not) and a the (capped) acceleration.
+TEST(Simulator, EveryStepsWheelTorqueIsEq21WithTheReportedClutchStates) {
+  for (const char* name : {"phhv", "original"}) {
+    const VehicleConfig v = vehicle(name);
+    const Case c(v, nedc_cycle());
+    RuleBasedStrategy s(economic_schedule(c.plant));
+    const ctl::Run r = simulate(c.plant, s);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const auto& steps = c.plant.steps();
+    int checked = 0;
+    for (std::size_t k = 0; k < r.points.size(); ++k) {
+      const OperatingPoint& o = r.points[k];
+      if (steps[k].v0_mps < kStandstillSpeedMps && steps[k].v1_mps < kStandstillSpeedMps) {
+        EXPECT_EQ(o.wheel_torque, 0.0) << k;
+        continue;
+      }
+      const double a = c.plant.accel(k);
+      const double delta = rotational_inertia_factor(v.vehicle, v.driveline, v.vehicle.mass,
+                                                     static_cast<std::size_t>(o.gear - 1), o.engine_coupled,
+                                                     o.hpm_engaged ? v.hpm.gear_ratio : 0.0);
+      const double v_mean = 0.5 * (steps[k].v0_mps + steps[k].v1_mps);
+      const double expect = (delta * v.vehicle.mass * a + road_load_force(v.vehicle, v.vehicle.mass, v_mean)) *
+                            v.vehicle.wheel_radius;
+      EXPECT_NEAR(o.wheel_torque, expect, 1e-9 * std::abs(expect) + 1e-9) << name << " step " << k;
+      EXPECT_EQ(o.delta, delta) << name << " step " << k;
       ++checked;
     }
+    EXPECT_GT(checked, 800) << name;
   }
-  EXPECT_GT(checked, 100);
 }
 
 TEST(Plant, DisplacementLimitsKeepThePressureInItsRange) {
-  const dp::VehicleProblem pb(vehicle("phhv"), ece15_cycle(), coarse());
-  const Plant plant(pb);
-  const StepDemand d = plant.demand(20);  // 15 km/h
-  ASSERT_TRUE(d.hpm_engaged);
+  const Case c(vehicle("phhv"), ece15_cycle());
+  const VehiclePlant& plant = c.plant;
+  const StepPhysics d = plant.step(20);  // 15 km/h
+  ASSERT_TRUE(d.hpm_can_engage);
   const double xm = plant.max_motor_displacement(d, 17.05e6);
   EXPECT_GT(xm, 0.0);
   EXPECT_LT(xm, 1.0);
@@ -98,18 +126,17 @@ TEST(EquivalentFuel, ThesisNumbersEq317) {
   EXPECT_NEAR(units::J_to_kWh(e), 0.0553, 0.0001);
   const double g = 1e3 * equivalent_fuel(e, 0.77, 232.9 * units::kGramPerKWhToKgPerJ);
   EXPECT_NEAR(g, 9.9, 0.05);
-  EXPECT_NEAR(581.7 - g, 571.8, 0.05);  // Table 3.1's rule-based PHHV
 }
 
 class RuleOnEce : public ::testing::Test {
  protected:
-  static ShiftSchedule schedule(const Plant& p) { return economic_schedule(p); }
+  static ShiftSchedule schedule(const VehiclePlant& p) { return economic_schedule(p); }
 };
 
 TEST_F(RuleOnEce, EnergyBalanceClosesForBothVehicles) {
   for (const char* name : {"phhv", "original"}) {
-    const dp::VehicleProblem pb(vehicle(name), nedc_cycle(), coarse());
-    const Plant plant(pb);
+    const Case c(vehicle(name), nedc_cycle(), coarse());
+    const VehiclePlant& plant = c.plant;
     RuleBasedStrategy s(schedule(plant));
     const ctl::Run r = simulate(plant, s);
     const RunMetrics m = evaluate_run(plant, r);
@@ -119,7 +146,7 @@ TEST_F(RuleOnEce, EnergyBalanceClosesForBothVehicles) {
     EXPECT_GT(b.mesh_losses, 0.0);
     // wheel work = kinetic energy at the end (0) + road load + rotating inertia: positive
     EXPECT_GT(b.wheel, 0.0);
-    if (pb.has_hydraulics()) {
+    if (plant.has_hydraulics()) {
       EXPECT_GT(b.hpm_losses, 0.0);
       // the plant's Δp·q·Δt at the start-of-step pressure vs the exact change of stored energy
       double thru = 0;
@@ -132,24 +159,24 @@ TEST_F(RuleOnEce, EnergyBalanceClosesForBothVehicles) {
 }
 
 TEST_F(RuleOnEce, TorqueAllocationRulesHoldStepByStep) {
-  const dp::VehicleProblem pb(vehicle("phhv"), nedc_cycle(), coarse());
-  const Plant plant(pb);
+  const Case c(vehicle("phhv"), nedc_cycle(), coarse());
+  const VehiclePlant& plant = c.plant;
   RuleBasedStrategy s(schedule(plant));
   const ctl::Run r = simulate(plant, s);
   int hpm_only = 0, hybrid = 0, regen = 0;
   for (std::size_t k = 0; k < r.points.size(); ++k) {
-    const dp::OperatingPoint& o = r.points[k];
-    const StepDemand d = plant.demand(k);
-    EXPECT_NE(o.mode, dp::DriveMode::EngineCharging) << k;  // no engine charging
-    if (o.mode == dp::DriveMode::HpmOnly) ++hpm_only;
-    if (o.mode == dp::DriveMode::RegenerativeBraking) ++regen;
-    if (o.engine_coupled && o.engine_torque > 0 && d.hpm_engaged) {
+    const OperatingPoint& o = r.points[k];
+    const StepPhysics d = plant.step(k);
+    EXPECT_NE(o.mode, DriveMode::EngineCharging) << k;  // no engine charging
+    if (o.mode == DriveMode::HpmOnly) ++hpm_only;
+    if (o.mode == DriveMode::RegenerativeBraking) ++regen;
+    if (o.engine_coupled && o.engine_torque > 0 && d.hpm_can_engage) {
       // the engine helps only when the HPM at its largest allowed displacement (the HPA kept
       // 1 MPa above its minimum) cannot do it alone
       const double xmax = plant.max_motor_displacement(d, r.pressure[k], plant.pressure_min() + 1.0e6);
       EXPECT_NEAR(o.hpm_displacement, xmax, 1e-12) << k;
       if (xmax > 0) ++hybrid;
-      EXPECT_GT(d.torque_open[o.gear - 1], plant.hpm_wheel_torque(d, r.pressure[k], xmax) - 1e-6) << k;
+      EXPECT_GT(d.wheel_demand(static_cast<std::size_t>(o.gear - 1), false, true), plant.hpm_wheel_torque(d, r.pressure[k], xmax) - 1e-6) << k;
     }
     if (o.wheel_torque < 0) {
       EXPECT_LE(o.hpm_displacement, 0.0) << k;  // braking never motors
@@ -176,8 +203,8 @@ TEST_F(RuleOnEce, TorqueAllocationRulesHoldStepByStep) {
 TEST_F(RuleOnEce, NoReserveRunsUddsWithinThePressureLimits) {
   HHV_REQUIRE_SHARED_DATA("drive_cycles/udds.csv");
   const DriveCycle udds = load_drive_cycle((hhv::test::shared_data_dir() / "drive_cycles/udds.csv").string());
-  const dp::VehicleProblem pb(vehicle("phhv"), udds, coarse());
-  const Plant plant(pb);
+  const Case c(vehicle("phhv"), udds, coarse());
+  const VehiclePlant& plant = c.plant;
   RuleBasedStrategy s(schedule(plant), RegenBrakingRule{}, 0.0);
   const ctl::Run r = simulate(plant, s);
   const auto lowest = *std::min_element(r.pressure.begin(), r.pressure.end());
@@ -188,35 +215,36 @@ TEST_F(RuleOnEce, NoReserveRunsUddsWithinThePressureLimits) {
 TEST_F(RuleOnEce, DpIsALowerBoundOnTheSamePlant) {
   const DriveCycle ece = ece15_cycle();
   for (const char* name : {"phhv", "original"}) {
-    const dp::VehicleProblem pb(vehicle(name), ece, coarse(121, 41));
-    const Plant plant(pb);
+    const Case c(vehicle(name), ece, coarse(121, 41));
+    const VehiclePlant& plant = c.plant;
     RuleBasedStrategy s(schedule(plant));
     const ctl::Run r = simulate(plant, s);
     const RunMetrics rule = evaluate_run(plant, r);
-    const double p0 = pb.has_hydraulics() ? 30e6 : 0.0;
+    const double p0 = plant.has_hydraulics() ? 30e6 : 0.0;
     // the DP to (at least) the rule's end pressure
-    const RunMetrics dp = evaluate_run(plant, run_from_dp(plant, solve(pb, p0, rule.p_final)));
+    const RunMetrics dp = evaluate_run(plant, dp_run(c.problem, p0, rule.p_final));
     EXPECT_LE(dp.fuel, rule.fuel) << name;
     EXPECT_GE(dp.p_final, rule.p_final - 1.0) << name;
     EXPECT_GT(dp.fuel, 0.5 * rule.fuel) << name;  // and not absurdly lower
   }
 }
 
-TEST(Simulator, InfeasibleChoiceNamesTheStep) {
+TEST(Simulator, InfeasibleChoiceEndsTheRunNamingTheStep) {
   struct Stuck final : Strategy {
     std::string name() const override { return "stuck"; }
-    void reset(const Plant&) override {}
-    Control decide(const Plant&, const StepDemand&, double) override { return {0.0, 6}; }  // launch in 6th
+    void reset(const VehiclePlant&) override {}
+    Control decide(const VehiclePlant&, const StepPhysics&, double) override { return {0.0, 6}; }  // launch in 6th
   } stuck;
-  const dp::VehicleProblem pb(vehicle("original"), ece15_cycle(), coarse());
-  const Plant plant(pb);
-  try {
-    simulate(plant, stuck);
-    FAIL() << "expected InfeasibleError";
-  } catch (const InfeasibleError& e) {
-    EXPECT_NE(std::string(e.what()).find("strategy stuck"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("step"), std::string::npos) << e.what();
-  }
+  const Case c(vehicle("original"), ece15_cycle(), coarse());
+  const VehiclePlant& plant = c.plant;
+  const ctl::Run r = simulate(plant, stuck);
+  EXPECT_EQ(r.status, RunStatus::kInfeasible);
+  std::size_t launch = 0;  // 6th gear is feasible at standstill (declutched), not at the launch
+  while (plant.steps()[launch].v1_mps < kStandstillSpeedMps) ++launch;
+  EXPECT_EQ(r.infeasible_step, launch);
+  EXPECT_EQ(r.points.size(), launch);
+  EXPECT_NE(r.message.find("strategy stuck"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("step " + std::to_string(launch) + " "), std::string::npos) << r.message;
 }
 
 }  // namespace

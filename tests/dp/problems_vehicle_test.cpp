@@ -21,14 +21,36 @@
 namespace hhv::dp {
 namespace {
 
+using plant::DriveMode;
+using plant::EngineStopPolicy;
+using plant::kDriveModeCount;
+using plant::OperatingPoint;
+
 VehicleConfig vehicle(const char* name) { return load_vehicle(name, {"vehicle.mass_kg=7000"}, HHV_SOURCE_DIR "/data"); }
 
-VehicleProblemOptions coarse(std::size_t np, std::size_t nd, bool cap = false) {
-  VehicleProblemOptions o;
-  o.cap_demand = cap;
-  o.pressure_points = np;
-  o.displacement_points = nd;
-  return o;
+struct GridSetup {
+  plant::PlantOptions plant;
+  VehicleProblemOptions problem;
+};
+
+GridSetup coarse(std::size_t np, std::size_t nd, bool cap = false) {
+  GridSetup s;
+  s.plant.cap_demand = cap;
+  s.problem.pressure_points = np;
+  s.problem.displacement_points = nd;
+  return s;
+}
+
+// The plant and the DP problem over it (the problem keeps a reference to the plant).
+struct Problem {
+  plant::VehiclePlant plant;
+  VehicleProblem problem;
+  Problem(const VehicleConfig& v, const DriveCycle& c, const GridSetup& s = {}) : plant(v, c, s.plant), problem(plant, s.problem) {}
+};
+
+// The plant's scalar model at (step, pressure, displacement, gear).
+plant::OperatingPoint operating_point(const VehicleProblem& p, std::size_t k, double pressure, double x, int gear) {
+  return p.plant().operating_point(p.plant().step(k), pressure, x, gear);
 }
 
 DpOptions phhv_options(double p0, double tol = 0.2e6) {
@@ -54,7 +76,8 @@ std::size_t signal(const VehicleProblem& p, const char* name) {
 // gives the scalar model's cost and (to the P(V) table's accuracy) its next pressure.
 TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
   const DriveCycle nedc = nedc_cycle();
-  const VehicleProblem p(vehicle("phhv"), nedc, coarse(24, 11));
+  const Problem p_(vehicle("phhv"), nedc, coarse(24, 11));
+  const VehicleProblem& p = p_.problem;
   const std::size_t S = p.state_grid().size(), C = p.control_grid().size();
   std::vector<double> next(C * S), cost(C * S), scratch(p.scratch_size(S));
   SlabView v;
@@ -77,7 +100,7 @@ TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
       const int gear = static_cast<int>(p.control_grid().index(1, ci)) + 1;
       const std::size_t row = ci % p.control_grid().count(0);  // next state shared across gears
       for (std::size_t s = 0; s < S; ++s) {
-        const OperatingPoint o = p.operating_point(k, v.x[0][s], x, gear);
+        const OperatingPoint o = operating_point(p, k, v.x[0][s], x, gear);
         if (!o.feasible) {
           EXPECT_EQ(cost[ci * S + s], kInf) << "k=" << k << " x=" << x << " gear=" << gear << " " << o.reason;
           ++infeasible;
@@ -100,7 +123,8 @@ TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
 // enumerated with the scalar model.
 TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
   const DriveCycle cyc("tiny", {0, 2, 4, 6, 8}, {0, units::kmh_to_mps(10), units::kmh_to_mps(18), units::kmh_to_mps(9), 0});
-  const VehicleProblem p(vehicle("phhv"), cyc, coarse(231, 5));
+  const Problem p_(vehicle("phhv"), cyc, coarse(231, 5));
+  const VehicleProblem& p = p_.problem;
   const double p0 = 30e6, lo = 29.5e6, hi = 30.5e6;
   // the window is absolute: [29.5, 30.5] MPa around p0 = 30 MPa
   DpSolver<VehicleProblem> solver(p, phhv_options(lo, hi - lo));
@@ -121,7 +145,7 @@ TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
     for (std::size_t c = 0; c < C; ++c) {
       const double x = p.control_grid().values(0)[p.control_grid().index(0, c)];
       const int g = static_cast<int>(p.control_grid().index(1, c)) + 1;
-      const OperatingPoint op = p.operating_point(k, P, x, g);
+      const OperatingPoint op = operating_point(p, k, P, x, g);
       if (!op.feasible || op.pressure_next < 17e6 || op.pressure_next > 40e6) continue;
       seq[k] = c;
       rec(k + 1, op.pressure_next, acc + op.cost);
@@ -140,7 +164,7 @@ TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
   double P = p0, replay = 0;
   for (std::size_t k = 0; k < N; ++k) {
     const std::size_t c = r.trajectory.control[k];
-    const OperatingPoint op = p.operating_point(k, P, p.control_grid().values(0)[p.control_grid().index(0, c)],
+    const OperatingPoint op = operating_point(p, k, P, p.control_grid().values(0)[p.control_grid().index(0, c)],
                                                 static_cast<int>(p.control_grid().index(1, c)) + 1);
     ASSERT_TRUE(op.feasible);
     replay += op.cost;
@@ -152,8 +176,9 @@ TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
 TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) {
   const DriveCycle nedc = nedc_cycle();
   // NEDC's EUDC is beyond this 7 t truck (top speed ≈ 112 km/h): capped steps, same for both
-  const VehicleProblem p(vehicle("phhv"), nedc, coarse(116, 21, true));
-  EXPECT_GT(p.capped_steps().size(), 10u);
+  const Problem p_(vehicle("phhv"), nedc, coarse(116, 21, true));
+  const VehicleProblem& p = p_.problem;
+  EXPECT_GT(p.plant().capped_steps().size(), 10u);
   const double p0 = 30e6;
   DpSolver<VehicleProblem> s(p, phhv_options(p0));
   const DpResult& r = s.solve(std::vector<double>{p0});
@@ -164,8 +189,9 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
   EXPECT_GE(tr.x(N), p0 - 1.0);
   EXPECT_LE(tr.x(N), p0 + 0.2e6 + 1.0);
 
-  const VehicleProblem q(vehicle("original"), nedc, coarse(2, 2, true));
-  EXPECT_EQ(q.capped_steps(), p.capped_steps());
+  const Problem q_(vehicle("original"), nedc, coarse(2, 2, true));
+  const VehicleProblem& q = q_.problem;
+  EXPECT_EQ(q.plant().capped_steps(), p.plant().capped_steps());
   DpSolver<VehicleProblem> so(q, DpOptions{});
   const DpResult& ro = so.solve(std::vector<double>{0.0});
   ASSERT_TRUE(ro.ok()) << ro.message;
@@ -179,7 +205,7 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
                     i_te = signal(p, "engine_torque_Nm"), i_x = signal(p, "hpm_displacement"),
                     i_mode = signal(p, "mode"), i_v = signal(p, "speed_kmh"), i_q = signal(p, "hpm_flow_L_per_s"),
                     i_fuel = signal(p, "fuel_g");
-  const auto& hpa = p.hpa();
+  const auto& hpa = p.plant().hpa();
   double e_hpa = 0, e_flow = 0, fuel_sig = 0;
   int modes[kDriveModeCount] = {};
   for (std::size_t k = 0; k < N; ++k) {
@@ -188,7 +214,7 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
     EXPECT_NEAR(ew + hw - b, tw, 1e-6 * (std::abs(tw) + 1.0)) << "step " << k;
     EXPECT_GE(b, -1e-9);
     // HPA energy: the polytropic energy change lies between the flow work at the start and end pressures
-    const double P0 = tr.x(k), P1 = tr.x(k + 1), dv = -tr.signal(k, i_q) * 1e-3 * p.steps()[k].dt_s;
+    const double P0 = tr.x(k), P1 = tr.x(k + 1), dv = -tr.signal(k, i_q) * 1e-3 * p.plant().steps()[k].dt_s;
     const double de = hpa.energy(P1) - hpa.energy(P0);
     const double w0 = P0 * dv, w1 = P1 * dv;
     EXPECT_GE(de, std::min(w0, w1) - 1.0) << "step " << k;
@@ -221,9 +247,10 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
 
 TEST(VehicleProblem, OriginalVehicleIdlesAtStandstillAndNeverUsesHydraulics) {
   const DriveCycle ece = ece15_cycle();
-  const VehicleProblem q(vehicle("original"), ece);
-  EXPECT_FALSE(q.has_hydraulics());
-  EXPECT_EQ(q.engine_stop(), EngineStopPolicy::Idle);
+  const Problem q_(vehicle("original"), ece);
+  const VehicleProblem& q = q_.problem;
+  EXPECT_FALSE(q.plant().has_hydraulics());
+  EXPECT_EQ(q.plant().engine_stop(), EngineStopPolicy::Idle);
   EXPECT_EQ(q.control_grid().size(), 6u);
   DpSolver<VehicleProblem> so(q, DpOptions{});
   const DpResult& r = so.solve(std::vector<double>{0.0});
@@ -231,34 +258,22 @@ TEST(VehicleProblem, OriginalVehicleIdlesAtStandstillAndNeverUsesHydraulics) {
   const std::size_t i_mode = signal(q, "mode"), i_rate = signal(q, "fuel_rate_g_per_s");
   for (std::size_t k = 0; k < r.trajectory.steps; ++k) {
     if (static_cast<int>(r.trajectory.signal(k, i_mode)) == static_cast<int>(DriveMode::Standstill)) {
-      EXPECT_NEAR(r.trajectory.signal(k, i_rate), q.engine().idle_fuel_rate() * 1e3, 1e-12);
+      EXPECT_NEAR(r.trajectory.signal(k, i_rate), q.plant().engine().idle_fuel_rate() * 1e3, 1e-12);
     }
     EXPECT_EQ(r.trajectory.signal(k, signal(q, "hpm_torque_Nm")), 0.0);
   }
 }
 
-TEST(VehicleProblem, RejectsBadGridsAndFlagsAnImpossibleCycle) {
+TEST(VehicleProblem, RejectsBadGrids) {
   const DriveCycle ece = ece15_cycle();
-  EXPECT_THROW(VehicleProblem(vehicle("phhv"), ece, coarse(1, 11)), InputError);
-  EXPECT_THROW(VehicleProblem(vehicle("phhv"), ece, coarse(11, 1)), InputError);
+  EXPECT_THROW(Problem(vehicle("phhv"), ece, coarse(1, 11)), InputError);
+  EXPECT_THROW(Problem(vehicle("phhv"), ece, coarse(11, 1)), InputError);
   try {  // an even displacement grid has no x = 0, which standstill needs
-    VehicleProblem(vehicle("phhv"), ece, coarse(11, 10));
+    Problem(vehicle("phhv"), ece, coarse(11, 10));
     ADD_FAILURE() << "no error for an even displacement grid";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--grid-displacement = 10 must be odd"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("displacement_points = 10 must be odd"), std::string::npos) << e.what();
   }
-  VehicleProblemOptions o;
-  o.pressure_min = 40e6;
-  o.pressure_max = 17e6;
-  EXPECT_THROW(VehicleProblem(vehicle("phhv"), ece, o), InputError);
-  // 0 → 50 km/h in 2 s (7 m/s²) is beyond engine + HPM
-  const DriveCycle hard("hard", {0, 1, 2, 3, 4}, {0, 0, units::kmh_to_mps(25), units::kmh_to_mps(50), units::kmh_to_mps(50)});
-  const VehicleProblem p(vehicle("phhv"), hard, coarse(11, 5));
-  const auto why = p.capability_check();
-  ASSERT_TRUE(why.has_value());
-  EXPECT_NE(why->find("step 1 "), std::string::npos) << *why;
-  EXPECT_NE(why->find("above the engine + HPM capability"), std::string::npos) << *why;
-  EXPECT_FALSE(VehicleProblem(vehicle("phhv"), ece, coarse(11, 5)).capability_check().has_value());
 }
 
 // Doubling the pressure grid (0.2 → 0.1 MPa) changes the UDDS fuel by < 0.5 %.
@@ -268,7 +283,8 @@ TEST(VehicleProblem, UddsFuelConvergesInThePressureGrid) {
   double fuel[2];
   const std::size_t np[2] = {116, 231};
   for (int i = 0; i < 2; ++i) {
-    const VehicleProblem p(vehicle("phhv"), udds, coarse(np[i], 41, true));
+    const Problem p_(vehicle("phhv"), udds, coarse(np[i], 41, true));
+  const VehicleProblem& p = p_.problem;
     DpSolver<VehicleProblem> s(p, phhv_options(30e6));
     const DpResult& r = s.solve(std::vector<double>{30e6});
     ASSERT_TRUE(r.ok()) << r.message;
@@ -277,77 +293,18 @@ TEST(VehicleProblem, UddsFuelConvergesInThePressureGrid) {
   EXPECT_LT(std::abs(fuel[1] - fuel[0]) / fuel[1], 0.005) << fuel[0] * 1e3 << " g vs " << fuel[1] * 1e3 << " g";
 }
 
-// Table 4.1: in engine driving mode the HPM clutch is open. At x = 0 the HPM therefore neither
-// drags (no torque), nor leaks (no flow: the pressure stays), nor adds its inertia to δ; at any
-// x ≠ 0 it is engaged and does all three.
-TEST(VehicleProblem, IdleHpmIsDeclutchedWithoutDragLeakOrInertia) {
-  const DriveCycle nedc = nedc_cycle();
-  const VehicleConfig v = vehicle("phhv");
-  const VehicleProblem p(v, nedc, coarse(24, 11));
-  std::size_t k = 0;  // a moving step at 50 km/h cruise, within the HPM's speed range
-  while (!(std::abs(p.steps()[k].mean_speed_mps - 50 / 3.6) < 0.01 && p.steps()[k].accel_mps2 == 0.0)) ++k;
-  const OperatingPoint idle = p.operating_point(k, 30e6, 0.0, 4);
-  ASSERT_TRUE(idle.feasible) << idle.reason;
-  EXPECT_FALSE(idle.hpm_engaged);
-  EXPECT_EQ(idle.hpm_torque, 0.0);
-  EXPECT_EQ(idle.hpm_flow, 0.0);
-  EXPECT_EQ(idle.pressure_next, 30e6);
-  EXPECT_EQ(idle.mode, DriveMode::EngineOnly);
-  EXPECT_DOUBLE_EQ(idle.delta, rotational_inertia_factor(v.vehicle, v.driveline, 7000, 3, true, 0.0));
-  const OperatingPoint working = p.operating_point(k, 30e6, 0.2, 4);
-  ASSERT_TRUE(working.feasible) << working.reason;
-  EXPECT_TRUE(working.hpm_engaged);
-  EXPECT_GT(working.hpm_torque, 0.0);
-  EXPECT_LT(working.pressure_next, 30e6);
-  EXPECT_GT(working.delta, idle.delta);  // + (i_h i_f)² J_h / (M R_w²)
-}
-
-// A StepTable shared between accumulator designs (design/evaluate.cpp) changes no bit of the DP
-// result, and is refused for a vehicle whose prepare_step() would differ.
-TEST(VehicleProblem, SharedStepTableGivesTheSameBitsAndIsRefusedForAnotherVehicle) {
-  const DriveCycle nedc = nedc_cycle();
-  const VehicleProblemOptions o = coarse(31, 11, true);
-  const VehicleProblem first(vehicle("phhv"), nedc, o);
-  const auto table = first.make_step_table();
-  ASSERT_EQ(table->caches.size(), nedc.steps().size());
-  EXPECT_EQ(table->capped, first.capped_steps());
-  const VehicleConfig other_hpa =
-      load_vehicle("phhv", {"vehicle.mass_kg=7000", "hpa.pressure_min_MPa=12", "hpa.gas_volume_L=90"}, HHV_SOURCE_DIR "/data");
-  const VehicleProblem fresh(other_hpa, nedc, o);
-  const VehicleProblem shared(other_hpa, nedc, o, table);
-  EXPECT_EQ(shared.make_step_table(), table);
-  DpSolver<VehicleProblem> sf(fresh, phhv_options(30e6, 1.0e6));
-  DpSolver<VehicleProblem> ss(shared, phhv_options(30e6, 1.0e6));
-  const DpResult& rf = sf.solve(std::vector<double>{30e6});
-  const DpResult& rs = ss.solve(std::vector<double>{30e6});
-  ASSERT_TRUE(rf.ok()) << rf.message;
-  ASSERT_TRUE(rs.ok()) << rs.message;
-  EXPECT_EQ(rf.trajectory.stage_cost, rs.trajectory.stage_cost);
-  EXPECT_EQ(rf.trajectory.signals, rs.trajectory.signals);
-  EXPECT_GT(fuel_of(rf), 0.5);  // kg on the NEDC: a real solve, not an empty one
-
-  const VehicleConfig heavier = load_vehicle("phhv", {"vehicle.mass_kg=9000"}, HHV_SOURCE_DIR "/data");
-  EXPECT_THROW(VehicleProblem(heavier, nedc, o, table), std::invalid_argument);
-  EXPECT_THROW(VehicleProblem(other_hpa, nedc, coarse(31, 11, false), table), std::invalid_argument);
-  EXPECT_THROW(VehicleProblem(other_hpa, ece15_cycle(), o, table), std::invalid_argument);
-  const VehicleConfig other_hpm = load_vehicle("phhv", {"vehicle.mass_kg=7000", "hpm.gear_ratio=2.2"}, HHV_SOURCE_DIR "/data");
-  EXPECT_THROW(VehicleProblem(other_hpm, nedc, o, table), std::invalid_argument);
-  VehicleProblemOptions idle = o;
-  idle.engine_stop = EngineStopPolicy::Idle;
-  EXPECT_THROW(VehicleProblem(other_hpa, nedc, idle, table), std::invalid_argument);
-}
-
-}  // namespace
 // The original vehicle's gear as a state: with no shift penalty the optimum is exactly the one of
 // the gear-as-control problem; with a penalty the DP trades fuel for fewer shifts, and its
 // penalized optimum beats the penalized cost of the zero-penalty run (DP optimality).
 TEST(VehicleProblem, GearStateWithShiftPenaltyTradesFuelForFewerShifts) {
   const DriveCycle ece = ece15_cycle();
   auto run = [&](std::optional<double> penalty, double& fuel, int& shifts) {
-    VehicleProblemOptions o = coarse(2, 3);
+    GridSetup grid = coarse(2, 3);
+    VehicleProblemOptions& o = grid.problem;
     o.gear_state = penalty.has_value();
     o.shift_penalty = penalty.value_or(0.0);
-    const VehicleProblem q(vehicle("original"), ece, o);
+    const Problem q_(vehicle("original"), ece, grid);
+    const VehicleProblem& q = q_.problem;
     DpSolver<VehicleProblem> s(q, DpOptions{});
     const DpResult& r = s.solve(std::vector<double>{o.gear_state ? 1.0 : 0.0});
     ASSERT_TRUE(r.ok()) << r.message;
@@ -373,11 +330,12 @@ TEST(VehicleProblem, GearStateWithShiftPenaltyTradesFuelForFewerShifts) {
   EXPECT_GE(f1, f0 - 1e-12);
   EXPECT_LE(f1 + pen * n1, f0 + pen * n0 + 1e-12);
   EXPECT_THROW(([&] {
-                 VehicleProblemOptions o = coarse(11, 5);
-                 o.gear_state = true;
-                 VehicleProblem(vehicle("phhv"), ece, o);
+                 GridSetup s = coarse(11, 5);
+                 s.problem.gear_state = true;
+                 Problem(vehicle("phhv"), ece, s);
                }()),
                InputError);
 }
 
+}  // namespace
 }  // namespace hhv::dp

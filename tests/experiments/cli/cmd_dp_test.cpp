@@ -29,7 +29,8 @@ TEST(CmdDp, Ece15JsonHasTheFuelModesGearsAndFinalPressure) {
   EXPECT_NEAR(km, 0.994, 0.003);
   EXPECT_GT(fuel, 50.0);
   EXPECT_LT(fuel, 400.0);
-  EXPECT_NEAR(j["fuel_L_per_100km"].get<double>(), fuel / 1e3 / 0.835 / km * 100.0, 1e-9);
+  // controllers/run_evaluation.hpp: the eq (3.17)-corrected fuel as diesel volume per distance
+  EXPECT_NEAR(j["fuel_L_per_100km"].get<double>(), j["fuel_corrected_g"].get<double>() / 1e3 / 0.835 / km * 100.0, 1e-9);
   EXPECT_DOUBLE_EQ(j["p_initial_MPa"].get<double>(), 30.0);
   EXPECT_GE(j["p_final_MPa"].get<double>(), 30.0 - 1e-9);
   EXPECT_LE(j["p_final_MPa"].get<double>(), 30.2 + 1e-9);
@@ -45,6 +46,18 @@ TEST(CmdDp, Ece15JsonHasTheFuelModesGearsAndFinalPressure) {
   EXPECT_TRUE(std::filesystem::exists(out));
 }
 
+// 41 nodes on [17, 40] MPa are 0.575 MPa apart, none in [30, 30.2]: the window widens to one grid
+// spacing (dp::VehicleProblem::final_window), and the summary says so.
+TEST(CmdDp, FinalWindowWidensToOneGridSpacingOnACoarseGrid) {
+  const auto r = run_hhv("dp --vehicle phhv --cycle ece15 --grid-pressure 41 --grid-displacement 11 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["final_window_MPa"]["lo"].get<double>(), 30.0);
+  EXPECT_NEAR(j["final_window_MPa"]["hi"].get<double>(), 30.0 + 1.01 * 23.0 / 40.0, 1e-12);
+  EXPECT_GE(j["p_final_MPa"].get<double>(), 30.0 - 1e-9);
+  EXPECT_LE(j["p_final_MPa"].get<double>(), j["final_window_MPa"]["hi"].get<double>() + 1e-9);
+}
+
 TEST(CmdDp, CompareTablePrintsTheReduction) {
   const auto r = run_hhv("dp --vehicle phhv --compare-with original --cycle ece15 --grid-pressure 47 --grid-displacement 11");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -55,14 +68,12 @@ TEST(CmdDp, CompareTablePrintsTheReduction) {
 TEST(CmdDp, BadInputExitsTwoWithOneLine) {
   expect_failure("dp --vehicle phhv --cycle ece15 --grid-pressure 1", 2, "--grid-pressure = 1 must be >= 2");
   expect_failure("dp --vehicle phhv --cycle ece15 --grid-displacement 1", 2, "--grid-displacement = 1 must be >= 2");
-  expect_failure("dp --vehicle phhv --cycle ece15 --p-min-MPa 40 --p-max-MPa 17", 2, "must be < P_max");
+  expect_failure("dp --vehicle phhv --cycle ece15 --p-min-MPa 40 --p-max-MPa 17", 2,
+                 "--p-min-MPa = 40 MPa must be < --p-max-MPa = 17 MPa");
   expect_failure("dp --vehicle phhv --cycle ece15 --p0-MPa 45", 2, "--p0-MPa");
   expect_failure("dp --vehicle nosuchtruck --cycle ece15", 2, "nosuchtruck");
   expect_failure("dp --vehicle phhv --cycle nosuchcycle", 2, "nosuchcycle");
   expect_failure("dp --vehicle phhv --cycle ece15 --grid-displacement 10", 2, "must be odd");
-  // 41 nodes on [17, 40] MPa: 0.575 MPa apart, none in [30, 30.2]
-  expect_failure("dp --vehicle phhv --cycle ece15 --grid-pressure 41 --grid-displacement 11", 2,
-                 "holds no node of the pressure grid");
   expect_failure("dp --vehicle phhv --cycle ece15 --gear-state", 2, "--gear-state is for a vehicle without hydraulics");
   expect_failure("dp --vehicle original --cycle ece15 --gear-state --shift-penalty-g -1", 2, "--shift-penalty-g");
 }

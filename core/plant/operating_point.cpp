@@ -1,0 +1,135 @@
+// VehiclePlant's scalar model at one point (the header's step physics, from the core models
+// directly) and the Fig. 3.2 (b) classification of the point.
+#include <algorithm>
+
+#include "core/plant/vehicle_plant.hpp"
+#include "core/vehicle.hpp"
+
+namespace hhv::plant {
+
+const char* to_string(DriveMode m) {
+  switch (m) {
+    case DriveMode::Standstill: return "standstill";
+    case DriveMode::HpmOnly: return "hpm_only";
+    case DriveMode::EngineOnly: return "engine_only";
+    case DriveMode::Hybrid: return "hybrid";
+    case DriveMode::EngineCharging: return "engine_charging";
+    case DriveMode::RegenerativeBraking: return "regenerative_braking";
+    case DriveMode::MechanicalBraking: return "mechanical_braking";
+  }
+  return "?";
+}
+
+const char* drive_mode_codes() {
+  return "0=standstill,1=hpm_only,2=engine_only,3=hybrid,4=engine_charging,5=regenerative_braking,"
+         "6=mechanical_braking";
+}
+
+namespace {
+
+// Fig. 3.2 (b): which machines drive or brake.
+DriveMode classify(const OperatingPoint& o, bool standstill) {
+  const bool engine_drives = o.engine_coupled && o.engine_torque > 0.0;
+  const bool motoring = o.hpm_engaged && o.hpm_displacement * o.hpm_speed > 0.0;
+  const bool pumping = o.hpm_engaged && o.hpm_displacement * o.hpm_speed < 0.0;
+  if (standstill) return DriveMode::Standstill;
+  if (engine_drives && pumping) return DriveMode::EngineCharging;
+  if (engine_drives && motoring) return DriveMode::Hybrid;
+  if (engine_drives) return DriveMode::EngineOnly;
+  if (motoring && o.wheel_torque > 0.0) return DriveMode::HpmOnly;
+  if (pumping) return DriveMode::RegenerativeBraking;
+  return DriveMode::MechanicalBraking;
+}
+
+}  // namespace
+
+OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressure, double x, int gear) const {
+  OperatingPoint o;
+  const VehicleParams& vp = config_.vehicle;
+  const DrivelineParams& dl = config_.driveline;
+  o.speed = c.speed;
+  o.accel = c.accel;
+  o.pressure = hydraulics_ ? pressure : 0.0;
+  o.pressure_next = o.pressure;
+  o.gear = gear;
+  o.hpm_displacement = x;
+  o.hpm_speed = c.hpm_speed;
+  o.hpm_engaged = c.hpm_can_engage && x != 0.0;  // declutched at x = 0 (Table 4.1, engine driving mode)
+  if (x != 0.0 && !c.hpm_can_engage) {
+    o.reason = !hydraulics_ ? "no HPM"
+                            : (c.standstill ? "standstill: HPM valve closed" : "HPM clutch open above its maximum speed");
+    return o;
+  }
+  const std::size_t g = static_cast<std::size_t>(gear - 1);
+  if (hydraulics_) {
+    o.pressure_difference = pressure_difference(hpa_, lpa_, pressure);
+    if (o.hpm_engaged) {
+      const HpmPoint hp = hpm_.evaluate(x, o.pressure_difference, c.hpm_speed);
+      o.hpm_torque = hp.torque_shaft;
+      o.hpm_flow = hp.flow_from_hpa;
+      o.hpm_efficiency = hp.eta;
+      o.pressure_next = hpa_.pressure_after_oil_flow(pressure, -hp.flow_from_hpa * c.dt);
+    }
+    o.hpm_wheel_torque = machine_to_wheel_torque(o.hpm_torque, config_.hpm.gear_ratio * dl.final_drive_ratio,
+                                                 config_.hpm.gear_efficiency * dl.final_drive_efficiency);
+  }
+  const double hpm_ratio = o.hpm_engaged ? config_.hpm.gear_ratio : 0.0;
+  const double delta_coupled = rotational_inertia_factor(vp, dl, vp.mass, g, true, hpm_ratio);
+  const double delta_declutched = rotational_inertia_factor(vp, dl, vp.mass, g, false, hpm_ratio);
+  const double demand_coupled = c.wheel_demand(g, true, o.hpm_engaged);
+  const double demand_declutched = c.wheel_demand(g, false, o.hpm_engaged);
+  const double r = dl.gear_ratios[g] * dl.final_drive_ratio;
+  const double eta = dl.gear_efficiencies[g] * dl.final_drive_efficiency;
+  if (!c.gear_allowed[g]) {  // the AMT input would overspeed, clutch open or not
+    o.reason = "engine above its maximum speed in this gear";
+    o.wheel_torque = demand_coupled;
+    return o;
+  }
+  // (a) engine coupled
+  const double we = c.engine_speed[g];
+  double coupled_fuel = kInf, engine_torque = 0.0;
+  const char* why_not_coupled = "";
+  const double te = wheel_to_machine_torque(demand_coupled - o.hpm_wheel_torque, r, eta);
+  if (te > c.engine_torque_max[g]) {
+    why_not_coupled = hydraulics_ ? "demand above engine + HPM capability at this speed"
+                                  : "demand above the engine's capability at this speed";
+  } else {
+    engine_torque = std::max(te, c.engine_drag[g]);  // fuel cut below the drag torque; no drag while slipping
+    coupled_fuel = engine_.fuel_rate(we, engine_torque) * c.dt;
+  }
+  // (b) engine declutched
+  const bool declutched_ok = demand_declutched - o.hpm_wheel_torque <= 0.0;
+  const double idle_rate = engine_.idle_fuel_rate();
+  const double declutched_fuel =
+      declutched_ok ? (engine_stop_ == EngineStopPolicy::Idle ? idle_rate * c.dt : 0.0) : kInf;
+  if (!(declutched_fuel < kInf) && !(coupled_fuel < kInf)) {
+    o.reason = why_not_coupled;
+    o.wheel_torque = demand_coupled;
+    o.delta = delta_coupled;
+    return o;
+  }
+  o.feasible = true;
+  if (declutched_fuel <= coupled_fuel) {
+    o.cost = declutched_fuel;
+    o.delta = delta_declutched;
+    o.wheel_torque = demand_declutched;
+    o.engine_running = engine_stop_ == EngineStopPolicy::Idle;
+    o.engine_speed = o.engine_running ? engine_.idle_speed() : 0.0;
+    o.fuel_rate = o.engine_running ? idle_rate : 0.0;
+    o.brake_torque = o.hpm_wheel_torque - demand_declutched;
+  } else {
+    o.cost = coupled_fuel;
+    o.delta = delta_coupled;
+    o.wheel_torque = demand_coupled;
+    o.engine_running = o.engine_coupled = true;
+    o.engine_speed = we;
+    o.engine_torque = engine_torque;
+    o.fuel_rate = coupled_fuel / c.dt;
+    o.engine_wheel_torque = machine_to_wheel_torque(engine_torque, r, eta);
+    o.brake_torque = std::max(0.0, o.engine_wheel_torque + o.hpm_wheel_torque - demand_coupled);
+  }
+  o.mode = classify(o, c.standstill);
+  return o;
+}
+
+}  // namespace hhv::plant

@@ -1,0 +1,88 @@
+// VehiclePlant's scalar helpers for causal strategies: what the HPM can do at the actual pressure
+// without leaving [pressure_min, pressure_max], and the engine's full-load traction envelope (the
+// driver's pedal reference). Same core models as operating_point().
+#include <algorithm>
+
+#include "core/plant/vehicle_plant.hpp"
+#include "core/vehicle.hpp"
+
+namespace hhv::plant {
+
+double VehiclePlant::pressure_after(const StepPhysics& d, double p, double x) const {
+  if (!d.hpm_can_engage || x == 0.0) return p;  // declutched, valve closed
+  const double dp = pressure_difference(hpa_, lpa_, p);
+  const HpmPoint h = hpm_.evaluate(x, dp, d.hpm_speed);
+  return hpa_.pressure_after_oil_flow(p, -h.flow_from_hpa * d.dt);
+}
+
+double VehiclePlant::max_motor_displacement(const StepPhysics& d, double p, double floor) const {
+  if (!d.hpm_can_engage) return 0.0;
+  const double pf = std::max(floor, pressure_min_);
+  if (pressure_after(d, p, 1.0) >= pf) return 1.0;
+  double lo = 0.0, hi = 1.0;  // the next pressure decreases with x
+  if (!(pressure_after(d, p, 1e-9) >= pf)) return 0.0;
+  for (int i = 0; i < 60; ++i) {
+    const double m = 0.5 * (lo + hi);
+    (pressure_after(d, p, m) >= pf ? lo : hi) = m;
+  }
+  return lo;
+}
+
+double VehiclePlant::max_pump_displacement(const StepPhysics& d, double p) const {
+  if (!d.hpm_can_engage) return 0.0;
+  if (pressure_after(d, p, -1.0) <= pressure_max_) return -1.0;
+  double lo = -1.0, hi = 0.0;  // the next pressure increases as x goes down
+  if (!(pressure_after(d, p, -1e-9) <= pressure_max_)) return 0.0;
+  for (int i = 0; i < 60; ++i) {
+    const double m = 0.5 * (lo + hi);
+    (pressure_after(d, p, m) <= pressure_max_ ? hi : lo) = m;
+  }
+  return hi;
+}
+
+double VehiclePlant::hpm_wheel_torque(const StepPhysics& d, double p, double x) const {
+  if (!d.hpm_can_engage || x == 0.0) return 0.0;  // declutched
+  const DrivelineParams& dl = config_.driveline;
+  const double dp = pressure_difference(hpa_, lpa_, p);
+  const double t = hpm_.evaluate(x, dp, d.hpm_speed).torque_shaft;
+  return machine_to_wheel_torque(t, config_.hpm.gear_ratio * dl.final_drive_ratio,
+                                 config_.hpm.gear_efficiency * dl.final_drive_efficiency);
+}
+
+double VehiclePlant::displacement_for_wheel_torque(const StepPhysics& d, double p, double wheel_torque,
+                                                   bool* saturated) const {
+  if (saturated) *saturated = !d.hpm_can_engage;
+  if (!d.hpm_can_engage) return 0.0;
+  const DrivelineParams& dl = config_.driveline;
+  const double dp = pressure_difference(hpa_, lpa_, p);
+  const double t = wheel_to_machine_torque(wheel_torque, config_.hpm.gear_ratio * dl.final_drive_ratio,
+                                           config_.hpm.gear_efficiency * dl.final_drive_efficiency);
+  const HpmDisplacement r = hpm_.displacement_for_torque(t, dp, d.hpm_speed);
+  if (saturated) *saturated = r.saturated;
+  return r.x;
+}
+
+double VehiclePlant::gear_force_max(int gear, double v) const {
+  const DrivelineParams& dl = config_.driveline;
+  const std::size_t g = static_cast<std::size_t>(gear - 1);
+  const double we = dl.final_drive_ratio * v / config_.vehicle.wheel_radius * dl.gear_ratios[g];
+  if (we > engine_.max_speed()) return 0.0;
+  const double t = engine_.max_torque(std::max(we, engine_.idle_speed()));
+  return machine_to_wheel_torque(t, dl.gear_ratios[g] * dl.final_drive_ratio,
+                                 dl.gear_efficiencies[g] * dl.final_drive_efficiency) /
+         config_.vehicle.wheel_radius;
+}
+
+double VehiclePlant::envelope_force(double v) const {
+  double best = 0.0;
+  for (std::size_t g = 1; g <= gear_count_; ++g) best = std::max(best, gear_force_max(static_cast<int>(g), v));
+  return best;
+}
+
+double VehiclePlant::pedal(const StepPhysics& d, int gear) const {
+  if (d.standstill || d.envelope_force <= 0.0) return 0.0;
+  const double f = d.wheel_demand(static_cast<std::size_t>(gear - 1), true, true) / config_.vehicle.wheel_radius;
+  return std::clamp(f / d.envelope_force, 0.0, 1.0);
+}
+
+}  // namespace hhv::plant

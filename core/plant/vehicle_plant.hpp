@@ -1,0 +1,236 @@
+// The vehicle plant: the step physics of the PHHV of thesis §2.2–2.3 and §3.2 (and of the original
+// truck it was refitted from, the same engine and AMT with no hydraulics) over a drive cycle, in
+// one place for every strategy: the DP problem (dp/problems/vehicle_problem.hpp) calls its batched
+// form over a slab of pressures, the forward simulator and the causal strategies (controllers/) its
+// scalar form at the actual pressure. Both forms consume the same StepPhysics.
+//
+// Per step k (cycle step: mean speed v, acceleration a, length Δt):
+//   wheel demand   T_w = (δ M a + F_L(v)) R_w, eq (2.1)–(2.2). δ = rotational_inertia_factor() of
+//                  core/vehicle.hpp for the gear, with the HPM inertia while its clutch is closed
+//                  and the engine inertia only while the engine clutch is closed: four demands per
+//                  gear, one per (engine clutch, HPM clutch) state.
+//   speeds         ω_d = i_f v / R_w (driveshaft), ω_h = i_h ω_d (HPM; its clutch cannot close
+//                  above hpm.speed_max: T_h = 0, no flow, only x = 0 allowed), ω_e = i_g ω_d.
+//   HPM clutch     closed only while the HPM works (x ≠ 0): at x = 0 (valve closed) it is open, as
+//                  in the engine driving mode of Table 4.1, so an idle HPM costs neither its drag
+//                  nor its inertia and leaks no oil. Closing it costs nothing in this quasi-static
+//                  model (no synchronization loss).
+//   HPM            T_h, q_hpa from core Hpm at Δp = P − P_LPA(P) (eq 2.14–2.15 with the loss model,
+//                  volumetric efficiency in q_hpa); at the wheel through i_h i_f with the HPM-gear
+//                  and final-drive efficiencies (convention of core/vehicle.hpp).
+//   pressure       P' from the oil volume ΔV = −q_hpa Δt through the polytropic HPA (eq 2.16).
+//   engine         two options, the cheaper wins (ties: engine off):
+//                   (a) clutch closed in gear g: T_e = the rest of the demand through i_g i_f with
+//                       efficiencies. ω_e ≤ max speed; below idle speed the clutch slips and the
+//                       engine runs at idle (launch), delivering T_e ≥ 0 only. T_e ≤ T_max(ω_e);
+//                       below T_drag(ω_e) the engine motors at T_drag (fuel cut) and the
+//                       mechanical brakes take the rest. Fuel ṁ_f(ω_e, T_e) (core EngineModel).
+//                   (b) engine declutched: possible when the HPM (or nothing) covers the demand,
+//                       the brakes taking any excess. Fuel 0 with EngineStopPolicy::StartStop (the
+//                       PHHV default: the thesis's strategy stops the engine while the HPM drives
+//                       alone), idle fuel with ::Idle (the original vehicle's default).
+//   fuel           ṁ_f Δt (kg), the stage cost of eq (3.1).
+//   standstill     a step whose both ends are below 0.01 km/h: demand 0, HPM valve closed (x = 0
+//                  only), engine by the stop policy.
+//
+// The batched form tabulates per step (StepPhysics) the wheel demands, speeds, engine limits and
+// the fuel row ṁ_f(ω_e, ·) of every gear on the engine map's own torque axis (the lookup is the
+// map's bilinear value); per slab the HPM's torque and flow are linear in x on each side of 0 at
+// fixed Δp and ω (hpm_linear_coefficients), the next pressure comes from a fine uniform P(V_oil)
+// table (relative error < 1e-8). No allocation, exception or virtual call in the batched calls.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/accumulator.hpp"
+#include "core/braking.hpp"
+#include "core/drive_cycle.hpp"
+#include "core/engine.hpp"
+#include "core/hpm.hpp"
+#include "core/plant/operating_point.hpp"
+#include "core/vehicle_config.hpp"
+
+namespace hhv::plant {
+
+inline constexpr std::size_t kMaxGears = 8;
+inline constexpr std::size_t kMaxFuelPoints = 256;
+
+struct PlantOptions {
+  std::optional<double> pressure_min;  ///< Pa, lowest HPA pressure allowed; default hpa.pressure_min
+  std::optional<double> pressure_max;  ///< Pa, highest; default hpa.pressure_max
+  /// Default: StartStop for the PHHV, Idle for the original vehicle.
+  std::optional<EngineStopPolicy> engine_stop;
+  /// Off (default): a step beyond the powertrain's capability is infeasible. On: a step beyond what
+  /// the engine alone can deliver in its best gear gets the acceleration the engine at full load
+  /// gives (negative beyond the vehicle's top speed): the vehicle falls behind the trace there, as
+  /// a driver flooring the pedal would. Engine alone, so that a PHHV and its original vehicle
+  /// follow the same capped trace. capped_steps() lists them.
+  bool cap_demand = false;
+  std::size_t pressure_table_points = 8192;  ///< P(V_oil) table of the batched form; >= 16
+  /// @throws InputError naming the option and the rule.
+  void validate() const;
+};
+
+/// Everything about step k that does not depend on the state or the control.
+struct StepPhysics {
+  std::size_t k = 0;
+  double dt = 1, speed = 0, accel = 0;  ///< s, m/s (mean over the step), m/s² (capped if so)
+  double wheel_speed = 0, driveshaft_speed = 0, hpm_speed = 0;  ///< rad/s
+  bool standstill = true;
+  bool hpm_can_engage = false;  ///< moving and within the HPM's speed limit (it closes for x ≠ 0 only)
+  double declutched_fuel = 0;   ///< kg over the step with the engine declutched (stop policy)
+  double idle_fuel = 0;         ///< kg over the step idling
+  double envelope_force = 0;    ///< N, engine full-load traction at this speed, best gear
+  /// N·m at the wheels per [engine clutch closed][HPM clutch closed][gear]; wheel_demand() reads it.
+  double demand[2][2][kMaxGears] = {};
+  double wheel_to_engine_drive[kMaxGears] = {};    ///< engine torque per wheel torque ≥ 0: 1/(i η)
+  double wheel_to_engine_overrun[kMaxGears] = {};  ///< … per wheel torque < 0: η/i
+  double engine_speed[kMaxGears] = {};       ///< rad/s, at least idle (the clutch slips below it)
+  double engine_torque_max[kMaxGears] = {};  ///< N·m at engine_speed
+  double engine_drag[kMaxGears] = {};        ///< N·m (≤ 0) fuel-cut drag; 0 while the clutch slips
+  bool gear_allowed[kMaxGears] = {};         ///< the engine does not overspeed
+  bool clutch_slips[kMaxGears] = {};         ///< below idle speed: launch on the slipping clutch
+  double fuel_row_inverse_step = 0;          ///< 1 / torque step of fuel_row
+  double fuel_row[kMaxGears][kMaxFuelPoints] = {};  ///< kg per step at torque j·step, per gear
+  double hpm_to_wheel_drive = 0, hpm_to_wheel_overrun = 0;  ///< wheel torque per HPM torque
+
+  double wheel_demand(std::size_t gear_index, bool engine_coupled, bool hpm_engaged) const {
+    return demand[engine_coupled][hpm_engaged][gear_index];
+  }
+};
+
+/// The HPM's shaft torque and HPA flow per state of a slab as a + b·x, for x > 0 and for x < 0
+/// (exact: the loss model is linear in |x| at fixed Δp and ω > 0). Arrays of S, inside a buffer of
+/// 8 S doubles the caller owns.
+struct HpmLinear {
+  double *torque_a_pos, *torque_b_pos, *torque_a_neg, *torque_b_neg;
+  double *flow_a_pos, *flow_b_pos, *flow_a_neg, *flow_b_neg;
+  HpmLinear(double* buffer, std::size_t S);
+  static constexpr std::size_t kDoublesPerState = 8;
+};
+
+class VehiclePlant {
+ public:
+  /// StepPhysics of every step and the capped accelerations, computed once. They depend on the
+  /// cycle, the options and every vehicle parameter except the HPA's and the LPA's, so the points
+  /// of an accumulator sweep share one table per cycle. ~16 kB per step.
+  struct StepTable;
+
+  /// @throws InputError for invalid options, a cycle of < 2 samples or a vehicle with > kMaxGears.
+  /// With `table` (from step_table() of a plant whose vehicle differs at most in its accumulators,
+  /// on the same cycle and options; std::invalid_argument otherwise) step() copies its entries: the
+  /// results are bitwise those without it.
+  VehiclePlant(const VehicleConfig& vehicle, const DriveCycle& cycle, PlantOptions options = {},
+               std::shared_ptr<const StepTable> table = nullptr);
+  ~VehiclePlant();
+  VehiclePlant(const VehiclePlant&) = delete;
+  VehiclePlant& operator=(const VehiclePlant&) = delete;
+
+  /// This plant's StepTable (the one it was given, or a new one).
+  std::shared_ptr<const StepTable> step_table() const;
+
+  const VehicleConfig& vehicle() const { return config_; }
+  bool has_hydraulics() const { return hydraulics_; }
+  std::size_t num_steps() const { return steps_.size(); }
+  std::size_t gears() const { return gear_count_; }
+  const std::vector<CycleStep>& steps() const { return steps_; }
+  /// m/s², the cycle's acceleration of step k unless cap_demand lowered it.
+  double accel(std::size_t k) const { return accel_[k]; }
+  /// Steps whose acceleration cap_demand lowered.
+  const std::vector<std::size_t>& capped_steps() const { return capped_; }
+  EngineStopPolicy engine_stop() const { return engine_stop_; }
+  double pressure_min() const { return pressure_min_; }  ///< Pa (0 without hydraulics)
+  double pressure_max() const { return pressure_max_; }  ///< Pa (0 without hydraulics)
+  const EngineModel& engine() const { return engine_; }
+  const Hpm& hpm() const { return hpm_; }
+  const Accumulator& hpa() const { return hpa_; }
+  const LowPressureAccumulator& lpa() const { return lpa_; }
+  const BrakingGeometry& braking() const { return braking_; }
+
+  /// The state- and control-independent physics of step k.
+  void step(std::size_t k, StepPhysics& out) const;
+  StepPhysics step(std::size_t k) const;
+
+  // ---- scalar form ----
+
+  /// The plant at one point (gear 1-based; pressure ignored without hydraulics), from the core
+  /// models directly: the reference the batched form is tested against.
+  OperatingPoint operating_point(const StepPhysics& step, double pressure, double displacement, int gear) const;
+
+  /// Pa, HPA pressure after the step at displacement x (exact accumulator, as operating_point).
+  double pressure_after(const StepPhysics& step, double pressure, double x) const;
+  /// HPM wheel torque at displacement x (0 while declutched).
+  double hpm_wheel_torque(const StepPhysics& step, double pressure, double x) const;
+  /// Largest x ∈ [0, 1] whose step keeps the pressure ≥ floor (default pressure_min(); 0 if none).
+  double max_motor_displacement(const StepPhysics& step, double pressure, double floor = -1.0) const;
+  /// Most negative x ∈ [−1, 0] whose step keeps the pressure ≤ pressure_max() (0 if none).
+  double max_pump_displacement(const StepPhysics& step, double pressure) const;
+  /// x ∈ [−1, 1] giving `wheel_torque` at the wheels; `saturated` when out of reach (x = ±1 then).
+  double displacement_for_wheel_torque(const StepPhysics& step, double pressure, double wheel_torque,
+                                       bool* saturated = nullptr) const;
+  /// N, engine full-load traction in gear (1-based) at v [m/s]; 0 if the engine would overspeed.
+  double gear_force_max(int gear, double v) const;
+  /// N, the most traction the engine alone gives at v in any gear it can run in.
+  double envelope_force(double v) const;
+  /// Pedal ∈ [0, 1]: the traction demand (engine coupled in `gear`, HPM clutch closed) over the
+  /// envelope.
+  double pedal(const StepPhysics& step, int gear) const;
+
+  /// The first step no control can follow even with the HPA at its best pressure (a necessary
+  /// condition, checked before solving), with the reason; empty when every step can be followed.
+  std::optional<std::string> capability_check() const;
+  /// One line on step k: index, time, speeds, acceleration.
+  std::string describe_step(std::size_t k) const;
+
+  // ---- batched form ----
+
+  /// HPA oil volume [m³] and pressure difference Δp [Pa] of S pressures.
+  void accumulator_state(std::size_t S, const double* pressure, double* oil_volume, double* pressure_difference) const;
+  /// HpmLinear coefficients of S states at Δp (requires step.hpm_can_engage).
+  void hpm_linear_coefficients(const StepPhysics& step, std::size_t S, const double* pressure_difference,
+                               const HpmLinear& out) const;
+  /// Row of displacement x ≠ 0 (HPM engaged): HPM wheel torque and next pressure of S states from
+  /// their oil volumes. Next pressures outside [pressure_min, pressure_max] are pushed 1 MPa beyond
+  /// it where the table ends. Returns how many next pressures lie outside the range.
+  std::size_t hpm_row(const StepPhysics& step, double x, std::size_t S, const HpmLinear& coef, const double* oil_volume,
+                      double* hpm_wheel_torque, double* pressure_next) const;
+  /// Fuel [kg] of the cheaper engine option (coupled in gear, or declutched) for S HPM wheel
+  /// torques; +inf where neither can follow. `hpm_engaged`: the HPM clutch state (x ≠ 0).
+  void engine_fuel(const StepPhysics& step, std::size_t gear_index, bool hpm_engaged, std::size_t S,
+                   const double* hpm_wheel_torque, double* fuel) const;
+  /// HPA pressure after oil volume dv flows in from p, through the batched form's table.
+  double table_pressure_after(double p, double dv) const;
+
+ private:
+  void compute_step(std::size_t k, StepPhysics& out) const;
+  void cap_accelerations();
+  void build_pressure_table(std::size_t points);
+  void build_fuel_torque_axis();
+
+  VehicleConfig config_;
+  bool hydraulics_ = true;
+  EngineStopPolicy engine_stop_ = EngineStopPolicy::StartStop;
+  EngineModel engine_;
+  Hpm hpm_;
+  Accumulator hpa_;
+  LowPressureAccumulator lpa_;
+  BrakingGeometry braking_;
+  std::size_t gear_count_ = 0;
+  std::vector<CycleStep> steps_;
+  std::vector<double> accel_;
+  std::vector<std::size_t> capped_;
+  double pressure_min_ = 0, pressure_max_ = 0;
+  // P(V_oil) on a uniform oil-volume grid from table_volume_lo_ with spacing 1 / table_inverse_step_
+  std::vector<double> pressure_table_;
+  double table_volume_lo_ = 0, table_inverse_step_ = 0;
+  std::vector<double> fuel_torques_;  // uniform torque axis of the fuel rows
+  double fuel_torque_step_ = 0;
+  bool cap_demand_ = false;
+  std::shared_ptr<const StepTable> table_;
+};
+
+}  // namespace hhv::plant
