@@ -1,5 +1,8 @@
 #include "core/vehicle_config.hpp"
 
+#include <cmath>
+#include <optional>
+
 #include "core/config.hpp"
 #include "core/data_path.hpp"
 #include "core/error.hpp"
@@ -186,21 +189,70 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
                      source + ": engine.map = 'csv' needs engine.fuel_map_csv and engine.max_torque_csv");
     resolve_map_paths(config.engine, source);
   }
-  // The models' own cross-key rules (e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa).
   try {
-    config.braking.validate(config.vehicle.wheelbase);
-    config.engine.validate();
-    if (config.has_hydraulics()) {
-      config.hpm.validate();
-      config.hpa.validate();
-      config.lpa.validate();
-      validate_accumulator_pair(config.hpa, config.lpa);
-    }
+    check_vehicle(config);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }
   return config;
 }
+
+// set_numeric's visitor: walks the same bind() lists as the reader and sets the one key it looks
+// for, with the reader's unit factor and rule.
+// Without a value it only looks for the key (require_numeric_key).
+class NumericKeySetter {
+ public:
+  NumericKeySetter(std::string_view key, std::optional<double> value) : key_(key), value_(value.value_or(0.0)),
+                                                                          set_(value.has_value()) {}
+
+  void number(std::string_view key, double& si_value, double to_si, const config::Rule& rule) {
+    if (key != key_) return;
+    found_ = true;
+    if (!set_) return;
+    HHV_THROW_UNLESS(rule.admits(value_), key_ + " = " + format_number(value_) + " " + rule.describe());
+    si_value = value_ * to_si;
+  }
+  void integer(std::string_view key, int& value, int min, int max) {
+    if (key != key_) return;
+    found_ = true;
+    if (!set_) return;
+    HHV_THROW_UNLESS(std::isfinite(value_) && value_ == std::trunc(value_),
+                     key_ + " = " + format_number(value_) + " must be an integer");
+    HHV_THROW_UNLESS(value_ >= min && value_ <= max, key_ + " = " + format_number(value_) + " must be in [" +
+                                                         std::to_string(min) + ", " + std::to_string(max) + "]");
+    value = static_cast<int>(value_);
+  }
+  void numbers(std::string_view key, std::vector<double>&, double, const config::Rule&) {
+    refuse(key, "an array of numbers");
+  }
+  void text(std::string_view key, std::string&, const std::vector<std::string>& = {}) { refuse(key, "a string"); }
+  void flag(std::string_view key, bool&) { refuse(key, "true or false"); }
+
+  bool found() const { return found_; }
+
+ private:
+  void refuse(std::string_view key, const char* kind) {
+    HHV_THROW_UNLESS(key != key_, key_ + " is " + kind + ", not a single number" +
+                                      (set_ ? " (cannot be set to " + format_number(value_) + ")" : std::string()));
+  }
+
+  std::string key_;
+  double value_;
+  bool set_;
+  bool found_ = false;
+};
+
+// numeric_keys' visitor: the keys of number() and integer() fields.
+class NumericKeyLister {
+ public:
+  void number(std::string_view key, double&, double, const config::Rule&) { keys.emplace_back(key); }
+  void integer(std::string_view key, int&, int, int) { keys.emplace_back(key); }
+  void numbers(std::string_view, std::vector<double>&, double, const config::Rule&) {}
+  void text(std::string_view, std::string&, const std::vector<std::string>& = {}) {}
+  void flag(std::string_view, bool&) {}
+
+  std::vector<std::string> keys;
+};
 
 }  // namespace
 
@@ -225,6 +277,53 @@ std::string to_toml(const VehicleConfig& config) {
   VehicleConfig copy = config;
   bind(writer, copy);
   return writer.str();
+}
+
+namespace {
+
+// Finds `key` in the bind() lists and sets it to `value` when there is one; throws when the key is
+// not a numeric key of this vehicle.
+void find_numeric_key(VehicleConfig& config, std::string_view key, std::optional<double> value) {
+  NumericKeySetter setter(key, value);
+  bind(setter, config);
+  if (setter.found()) return;
+  const auto dot = key.find('.');
+  const std::string section(key.substr(0, dot == std::string_view::npos ? 0 : dot + 1));
+  if (!config.has_hydraulics() && (section == "hpm." || section == "hpa." || section == "lpa."))
+    throw InputError(std::string(key) + ": a vehicle of kind 'original' has no hydraulic drive");
+  std::string known;
+  for (const auto& k : numeric_keys(config))
+    if (!section.empty() && k.starts_with(section)) known += (known.empty() ? "" : ", ") + k.substr(section.size());
+  throw InputError("unknown key '" + std::string(key) + "'" +
+                   (known.empty() ? std::string(" (no numeric key in such a section)")
+                                  : " (numeric keys there: " + known + ")"));
+}
+
+}  // namespace
+
+void set_numeric(VehicleConfig& config, std::string_view key, double value) { find_numeric_key(config, key, value); }
+
+void require_numeric_key(const VehicleConfig& config, std::string_view key) {
+  VehicleConfig copy = config;
+  find_numeric_key(copy, key, std::nullopt);
+}
+
+std::vector<std::string> numeric_keys(const VehicleConfig& config) {
+  NumericKeyLister lister;
+  VehicleConfig copy = config;
+  bind(lister, copy);
+  return std::move(lister.keys);
+}
+
+void check_vehicle(const VehicleConfig& config) {
+  config.braking.validate(config.vehicle.wheelbase);
+  config.engine.validate();
+  if (config.has_hydraulics()) {
+    config.hpm.validate();
+    config.hpa.validate();
+    config.lpa.validate();
+    validate_accumulator_pair(config.hpa, config.lpa);
+  }
 }
 
 }  // namespace hhv

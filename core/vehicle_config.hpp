@@ -1,11 +1,17 @@
-// A whole vehicle as configuration (issue 2 §3): every parameter of the plant models in one TOML
-// file, units in the key names where not SI. Presets live in data/vehicles/ (phhv.toml, the
-// thesis's PHHV; original.toml, the truck it was refitted from); a name resolves along the data
-// path like a cycle does, a path is read as is. `--set section.key=value` overrides any key.
+// A whole vehicle as configuration: every parameter of the plant models in one TOML file, units in
+// the key names where not SI. Presets live in data/vehicles/ (phhv.toml, the thesis's PHHV;
+// original.toml, the truck it was refitted from); a name resolves along the data path like a cycle
+// does, a path is read as is. Overrides ("section.key=value") replace any key before it is read.
+//
+// A loaded config can be changed key by key without TOML text (design variables of a study):
+// set_numeric() takes a numeric key and a value in the key's external unit, converts and checks it
+// with the same rule the loader uses (both read one list of fields), and check_vehicle() checks the
+// rules between keys once every key is set.
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/accumulator.hpp"
@@ -46,5 +52,24 @@ VehicleConfig parse_vehicle(const std::string& toml_text, const std::string& sou
 
 /// The fully resolved configuration as TOML, every key written in its external unit.
 std::string to_toml(const VehicleConfig& config);
+
+/// Sets one numeric key of the TOML file ("hpa.gas_volume_L", "engine.cylinders") to `value` in
+/// the key's unit: converted to SI as load_vehicle converts it and checked against the same rule
+/// (an integer key takes only whole values). Checks only the key's own rule; the rules between
+/// keys are check_vehicle()'s, to be called once every key is set.
+/// @throws InputError naming the key: unknown for this vehicle (a csv engine map has no physics
+///         keys, an 'original' vehicle no hpm/hpa/lpa), not a single number, or outside its rule.
+void set_numeric(VehicleConfig& config, std::string_view key, double value);
+
+/// Checks that set_numeric() takes `key` for this vehicle (whatever the value's own rule).
+/// @throws InputError naming the key, as set_numeric() does.
+void require_numeric_key(const VehicleConfig& config, std::string_view key);
+
+/// The keys set_numeric() accepts for this vehicle, in file order.
+std::vector<std::string> numeric_keys(const VehicleConfig& config);
+
+/// The rules between keys that load_vehicle also checks after reading (the component models' own,
+/// e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa). @throws InputError naming the keys.
+void check_vehicle(const VehicleConfig& config);
 
 }  // namespace hhv
