@@ -76,7 +76,17 @@ bool DesignMetrics::meets_constraints(double tol) const {
 }
 
 Evaluator::Evaluator(const Study& study)
-    : study_(study), keys_(study.design_keys()), tables_(study.cases.size()) {
+    : study_(study),
+      keys_(study.design_keys()),
+      base_(load_vehicle(study.vehicle, study.set, study.data_dir)),
+      tables_(study.cases.size()) {
+  for (const auto& k : keys_) {
+    try {
+      require_numeric_key(base_, k);
+    } catch (const InputError& e) {
+      throw InputError(study_.source + ": design key " + k + ": " + e.what());
+    }
+  }
   // Tables are shared only when every design key is an accumulator's (what their key leaves out);
   // otherwise each point would build one that no other point uses.
   share_tables_ = std::all_of(keys_.begin(), keys_.end(), [](const std::string& k) {
@@ -142,10 +152,18 @@ CaseMetrics Evaluator::solve_case(std::size_t c, const VehicleConfig& v, int thr
 }
 
 VehicleConfig Evaluator::vehicle(std::span<const double> x, double mass_kg) const {
-  std::vector<std::string> ov = study_.set;
-  for (std::size_t i = 0; i < keys_.size(); ++i) ov.push_back(keys_[i] + "=" + format_number(x[i]));
-  ov.push_back("vehicle.mass_kg=" + format_number(mass_kg));
-  return load_vehicle(study_.vehicle, ov, study_.data_dir);
+  VehicleConfig v = base_;
+  try {
+    for (std::size_t i = 0; i < keys_.size(); ++i) set_numeric(v, keys_[i], x[i]);
+    set_numeric(v, "vehicle.mass_kg", mass_kg);
+    check_vehicle(v);
+  } catch (const InputError& e) {
+    std::string point;
+    for (std::size_t i = 0; i < keys_.size(); ++i) point += (i ? ", " : "") + keys_[i] + " = " + format_number(x[i]);
+    throw InputError(study_.source + ": design point " + point + " (vehicle.mass_kg = " + format_number(mass_kg) +
+                     "): " + e.what());
+  }
+  return v;
 }
 
 DesignMetrics Evaluator::design_metrics(std::span<const double> x) const {

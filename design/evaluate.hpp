@@ -1,4 +1,4 @@
-// One design point of a study: the vehicle with the point's overrides, its fuel over every case by
+// One design point of a study: the vehicle with the point's values, its fuel over every case by
 // the DP (thesis §3.2, eq 3.1–3.5) and/or the rule-based EMS (§3.3), both on one plant
 // (controllers/ems_case.hpp), and the design metrics of §2.3.2 that need no simulation.
 //
@@ -92,12 +92,17 @@ const std::vector<std::string>& constraint_names();
 
 class Evaluator {
  public:
-  /// Loads the cycles once. @throws InputError.
+  /// Loads the base vehicle (study.vehicle with study.set) and the cycles once, and checks that
+  /// every design key is a numeric key of that vehicle. @throws InputError.
   explicit Evaluator(const Study& study);
   const Study& study() const { return study_; }
   const std::vector<std::string>& keys() const { return keys_; }
+  /// The study's vehicle before any design variable is applied.
+  const VehicleConfig& base_vehicle() const { return base_; }
 
-  /// The vehicle of a design vector (keys() order) for a case's mass.
+  /// The vehicle of a design vector (keys() order, each value in its key's unit) for a case's
+  /// mass: the base vehicle with each key set by core/vehicle_config's set_numeric.
+  /// @throws InputError naming the design point when the values make no valid vehicle.
   VehicleConfig vehicle(std::span<const double> x, double mass_kg) const;
   /// The cheap metrics (no DP). @throws InputError for an invalid vehicle.
   DesignMetrics design_metrics(std::span<const double> x) const;
@@ -124,6 +129,7 @@ class Evaluator {
 
   Study study_;
   std::vector<std::string> keys_;
+  VehicleConfig base_;
   std::vector<DriveCycle> cycles_;
   bool share_tables_ = false;
   mutable std::atomic<std::size_t> tables_built_{0};

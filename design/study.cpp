@@ -40,14 +40,12 @@ std::vector<std::pair<toml::table, std::string>> take_tables(toml::table& root, 
   return out;
 }
 
-std::string override_text(const std::string& key, double v) { return key + "=" + format_number(v); }
-
-// Checks that key=value makes a valid vehicle together with the fixed overrides.
-void check_vehicle_key(const Study& s, const std::string& key, double value, const std::string& where) {
-  std::vector<std::string> ov = s.set;
-  ov.push_back(override_text(key, value));
+// Checks that the base vehicle with `key` set to `value` (in the key's unit) is a valid vehicle.
+void check_vehicle_key(const VehicleConfig& base, const std::string& key, double value, const std::string& where) {
+  VehicleConfig v = base;
   try {
-    (void)load_vehicle(s.vehicle, ov, s.data_dir);
+    set_numeric(v, key, value);
+    check_vehicle(v);
   } catch (const InputError& e) {
     throw InputError(where + ": " + key + " = " + format_number(value) + " does not make a valid vehicle: " + e.what());
   }
@@ -203,13 +201,14 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   r.numbers("optimize.front_gas_volume_max_L", s.optimize.front_gas_volume_max_L, 1.0, config::positive());
   r.finish();
 
-  // The base vehicle must load (fixed overrides included).
-  std::size_t gears = 0;
+  // The base vehicle must load (fixed overrides included); every design key is checked against it.
+  VehicleConfig base;
   try {
-    gears = load_vehicle(s.vehicle, s.set, s.data_dir).driveline.gear_count();
+    base = load_vehicle(s.vehicle, s.set, s.data_dir);
   } catch (const InputError& e) {
     throw InputError(r.where("study.vehicle") + ": study.vehicle = '" + s.vehicle + "' with study.set: " + e.what());
   }
+  const std::size_t gears = base.driveline.gear_count();
   HHV_THROW_UNLESS(s.rule.schedule_gears == 0 || s.rule.schedule_gears == gears,
                    r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule + "' schedules " +
                        std::to_string(s.rule.schedule_gears) + " gears, the vehicle has " + std::to_string(gears));
@@ -227,7 +226,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     } catch (const InputError& e) {
       throw InputError(cr.where("cycle") + ": case.cycle = '" + c.cycle + "': " + e.what());
     }
-    check_vehicle_key(s, "vehicle.mass_kg", c.mass_kg, cr.where("mass_kg"));
+    check_vehicle_key(base, "vehicle.mass_kg", c.mass_kg, cr.where("mass_kg"));
     char label[256];
     std::snprintf(label, sizeof label, "%s_%gkg", std::filesystem::path(c.cycle).stem().string().c_str(), c.mass_kg);
     c.label = label;
@@ -260,7 +259,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     ar.finish();
     HHV_THROW_UNLESS(a.key != "vehicle.mass_kg", ar.where("key") + ": axis key vehicle.mass_kg: sweep mass with [[case]] mass_kg");
     for (const auto& o : s.axes) HHV_THROW_UNLESS(o.key != a.key, ar.where("key") + ": axis " + a.key + " is listed twice");
-    for (double v : a.values) check_vehicle_key(s, a.key, v, ar.where("key"));
+    for (double v : a.values) check_vehicle_key(base, a.key, v, ar.where("key"));
     s.axes.push_back(std::move(a));
   }
 
@@ -282,7 +281,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
                          format_number(v.lower) + ", " + format_number(v.upper) + "]");
     for (const auto& o : s.variables)
       HHV_THROW_UNLESS(o.key != v.key, vr.where("key") + ": variable " + v.key + " is listed twice");
-    for (double x : {v.lower, v.upper, v.start}) check_vehicle_key(s, v.key, x, vr.where("key"));
+    for (double x : {v.lower, v.upper, v.start}) check_vehicle_key(base, v.key, x, vr.where("key"));
     s.variables.push_back(std::move(v));
   }
 

@@ -2,7 +2,9 @@
 // usable oil, the thin-shell mass proxy, z·M·g·R_w), the HPM's braking torque at P_min grows with
 // P_min and does not depend on the gas volume; a point evaluated with a shared step table is
 // bitwise the one evaluated afresh; objective "both" is exactly "dp" plus "rule"; a design whose
-// start pressure lies below its P_min is infeasible, not an error.
+// start pressure lies below its P_min is infeasible, not an error; a design key that is no single
+// number of the vehicle is refused when the Evaluator is made, and a point whose values make no
+// vehicle is an InputError naming the point.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
+
 #include "core/drive_cycle.hpp"
+#include "core/error.hpp"
 #include "core/units.hpp"
 #include "design/evaluate.hpp"
 #include "design/study.hpp"
@@ -123,6 +128,26 @@ TEST(Evaluator, StartPressureBelowTheDesignsMinimumIsInfeasibleNotAnError) {
   EXPECT_TRUE(std::isnan(high.rule_objective));
   EXPECT_FALSE(high.cases.at(0).dp.feasible);
   EXPECT_FALSE(high.cases.at(0).rule.feasible);
+}
+
+TEST(Evaluator, KeysAreCheckedOnceAndAPointThatMakesNoVehicleIsNamed) {
+  Study s = study("dp");
+  s.axes[1].key = "driveline.gear_ratios";
+  EXPECT_THAT([&] { const Evaluator ev(s); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+                  "e.toml: design key driveline.gear_ratios: driveline.gear_ratios is an array of numbers")));
+  const Evaluator ev(study("dp"));
+  EXPECT_THAT([&] { (void)ev.vehicle(std::vector<double>{45, 70}, 7000); },
+              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+                  "e.toml: design point hpa.pressure_min_MPa = 45, hpa.gas_volume_L = 70 (vehicle.mass_kg = 7000): "
+                  "hpa.pressure_max_MPa = 40 must be > hpa.pressure_min_MPa = 45")));
+  // The values go in by the loader's unit conversion: the same bits as an override would give.
+  const VehicleConfig v = ev.vehicle(std::vector<double>{17.3, 71.1}, 6500);
+  const VehicleConfig loaded = load_vehicle("phhv", {"hpa.pressure_min_MPa=17.3", "hpa.gas_volume_L=71.1",
+                                                     "vehicle.mass_kg=6500"}, HHV_SOURCE_DIR "/data");
+  EXPECT_EQ(to_toml(v), to_toml(loaded));
+  EXPECT_EQ(v.hpa.pressure_min, loaded.hpa.pressure_min);
+  EXPECT_EQ(v.hpa.gas_volume, loaded.hpa.gas_volume);
 }
 
 }  // namespace
