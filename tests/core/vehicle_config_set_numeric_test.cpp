@@ -4,11 +4,10 @@
 // unknown keys and the hydraulic keys of a vehicle without hydraulics are InputErrors naming the key.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -83,8 +82,8 @@ TEST(VehicleConfigSetNumeric, ConvertsFromTheKeysUnitLikeTheLoader) {
   set_numeric(v, "hpm.displacement_cc", 80);
   set_numeric(v, "engine.idle_speed_rpm", 850);
   set_numeric(v, "engine.cylinders", 4);
-  const VehicleConfig loaded = load_vehicle("phhv", {"hpa.gas_volume_L=55.5", "hpm.displacement_cc=80",
-                                                     "engine.idle_speed_rpm=850", "engine.cylinders=4"});
+  const VehicleConfig loaded = load_vehicle(
+      "phhv", {"hpa.gas_volume_L=55.5", "hpm.displacement_cc=80", "engine.idle_speed_rpm=850", "engine.cylinders=4"});
   EXPECT_EQ(v.hpa.gas_volume, loaded.hpa.gas_volume);
   EXPECT_EQ(v.hpm.displacement, loaded.hpm.displacement);
   EXPECT_EQ(v.engine.idle_speed, loaded.engine.idle_speed);
@@ -94,9 +93,11 @@ TEST(VehicleConfigSetNumeric, ConvertsFromTheKeysUnitLikeTheLoader) {
 
 TEST(VehicleConfigSetNumeric, RefusesWhatIsNotASingleNumberNamingTheKey) {
   const VehicleConfig phhv = load_vehicle("phhv");
-  EXPECT_THAT(error_of_set(phhv, "hpa.no_such_key", 1), HasSubstr("unknown key 'hpa.no_such_key' (numeric keys there: "));
+  EXPECT_THAT(error_of_set(phhv, "hpa.no_such_key", 1),
+              HasSubstr("unknown key 'hpa.no_such_key' (numeric keys there: "));
   EXPECT_THAT(error_of_set(phhv, "nosection.key", 1), HasSubstr("unknown key 'nosection.key'"));
-  EXPECT_THAT(error_of_set(phhv, "driveline.gear_ratios", 3), HasSubstr("driveline.gear_ratios is an array of numbers"));
+  EXPECT_THAT(error_of_set(phhv, "driveline.gear_ratios", 3),
+              HasSubstr("driveline.gear_ratios is an array of numbers"));
   EXPECT_THAT(error_of_set(phhv, "vehicle.name", 1), HasSubstr("vehicle.name is a string"));
   EXPECT_THAT(error_of_set(phhv, "hpm.isolate_at_zero_displacement", 1),
               HasSubstr("hpm.isolate_at_zero_displacement is true or false"));
