@@ -63,9 +63,11 @@ std::map<std::size_t, PointRecord> Checkpoint::read(const std::filesystem::path&
   if (!std::getline(in, line)) return out;  // empty file: a kill before the header was written
   const std::string want = header(fingerprint, width, timing_width);
   if (line + "\n" != want) {
-    HHV_THROW_UNLESS(line.rfind(kMagic, 0) == 0, path.string() + ": not a sweep checkpoint; remove it or choose another -o");
-    throw InputError(path.string() + ": checkpoint of a different study or hhv build (header '" + line + "', this study '" +
-                     want.substr(0, want.size() - 1) + "'); remove it to start afresh or choose another -o");
+    HHV_THROW_UNLESS(line.rfind(kMagic, 0) == 0,
+                     path.string() + ": not a sweep checkpoint; remove it or write the result elsewhere");
+    throw InputError(path.string() + ": checkpoint of a different study or hhv build (header '" + line +
+                     "', this study '" + want.substr(0, want.size() - 1) +
+                     "'); remove it to start afresh or write the result elsewhere");
   }
   PointRecord r;
   while (std::getline(in, line)) {

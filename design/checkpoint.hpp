@@ -1,8 +1,8 @@
 // Checkpoint of a running sweep: one line per finished point, appended and flushed to disk
-// (fdatasync) as each point finishes, beside the result file (OUT.h5.checkpoint). A killed sweep
-// leaves it behind; the same command reads it back and computes only the points not in it. The
-// final HDF5 file is written (atomically, core/result_file.hpp) only when every point is done, and
-// then the checkpoint is removed.
+// (fdatasync) as each point finishes, beside the result file (path_for: OUT.h5.checkpoint). A
+// killed sweep leaves it behind; read back, it gives the points not to compute again. The caller
+// writes the result file once every point is done and then removes the checkpoint (as `hhv sweep`
+// does, experiments/cli/sweep_files.hpp).
 //
 // Format (text, so that a torn write is detectable and a human can read it):
 //   hhv-sweep-checkpoint 1 <fingerprint> <row width> <timing width>
@@ -18,12 +18,9 @@
 #include <string>
 #include <vector>
 
-namespace hhv::design {
+#include "design/point_table.hpp"
 
-struct PointRecord {
-  std::size_t index = 0;
-  std::vector<double> row, timing;
-};
+namespace hhv::design {
 
 class Checkpoint {
  public:

@@ -12,6 +12,13 @@
 
 namespace hhv::design {
 
+/// One point of a sweep as a row: its index in the study (Study::point), the /points values
+/// (Evaluator::row, without the index) and the /timing values (Evaluator::timing_row).
+struct PointRecord {
+  std::size_t index = 0;
+  std::vector<double> row, timing;
+};
+
 struct PointTable {
   std::vector<std::string> columns, units;
   std::vector<std::vector<double>> values;  ///< per column
