@@ -2,7 +2,8 @@
 // Ipopt surrogate method end at a design that meets the braking and volume constraints and is at
 // least as good as the points around it of a sweep of the same box that meet them; the history has one
 // row per evaluation; the Pareto front's fuel does not rise as the volume limit grows; a box where
-// no design can brake at z = 0.1 exits 3 before any DP.
+// no design can brake at z = 0.1 exits 3 before any DP; a design NLopt asks for that makes no
+// valid vehicle exits 2 with the vehicle's own one-line message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -19,6 +20,7 @@ namespace hhv {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using test::quoted;
 using test::run_hhv;
 
@@ -170,6 +172,37 @@ method = "nlopt"
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_THAT(r.err, HasSubstr("no design within the variables' bounds meets the constraints"));
   EXPECT_THAT(r.err, HasSubstr("braking exceeded by"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Each bound makes a valid vehicle on its own (checked at load) and the start does too, but
+// COBYLA's first step raises P_min to 21 MPa, above the start pressure of 20.5 MPa.
+TEST(CmdOptimize, InvalidVehicleInsideTheNloptObjectiveExits2WithItsMessage) {
+  test::TempDir dir;
+  const auto f = dir.write("bad.toml", kHead + R"(
+[[variable]]
+key = "hpa.pressure_min_MPa"
+lower = 14
+upper = 24
+start = 20
+[[variable]]
+key = "hpa.pressure_initial_MPa"
+lower = 20
+upper = 35
+start = 20.5
+[optimize]
+method = "nlopt"
+algorithm = "LN_COBYLA"
+max_evaluations = 10
+)");
+  const auto out = dir.path() / "bad.h5";
+  const auto r = run_hhv("optimize " + quoted(f) + " -o " + quoted(out));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("hhv: error: "));
+  EXPECT_THAT(r.err, HasSubstr("bad.toml: design point hpa.pressure_min_MPa = 21, hpa.pressure_initial_MPa = 20.5"));
+  EXPECT_THAT(r.err, HasSubstr("hpa.pressure_initial_MPa = 20.5 must lie in [21, 40]"));
+  EXPECT_THAT(r.err, Not(HasSubstr("nlopt failure")));
+  EXPECT_EQ(r.out, "");
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
