@@ -287,10 +287,10 @@ Study parse_study(const std::string& text, const std::string& source, const std:
 
   if (kind == "sweep") {
     HHV_THROW_UNLESS(!s.axes.empty(), source + ": a sweep needs at least one [[axis]] (key, values or from/to/points)");
-    HHV_THROW_UNLESS(s.variables.empty(), source + ": [[variable]] belongs to `hhv optimize` studies, not sweeps");
+    HHV_THROW_UNLESS(s.variables.empty(), source + ": [[variable]] belongs to optimization studies, not sweeps");
   } else if (kind == "optimize") {
     HHV_THROW_UNLESS(!s.variables.empty(), source + ": an optimization needs at least one [[variable]] (key, lower, upper)");
-    HHV_THROW_UNLESS(s.axes.empty(), source + ": [[axis]] belongs to `hhv sweep` studies, not optimizations");
+    HHV_THROW_UNLESS(s.axes.empty(), source + ": [[axis]] belongs to sweep studies, not optimizations");
     if (s.optimize.method == "pareto") {
       HHV_THROW_UNLESS(!s.optimize.front_gas_volume_max_L.empty(),
                        source + ": optimize.method = 'pareto' needs optimize.front_gas_volume_max_L = [...]");
