@@ -1,5 +1,8 @@
 // HPM model: Table 2.2 figures, the loss model against an independent evaluation of the
 // Pourmovahed et al. (1992b) loss terms, power balance, edge cases, Fig. 2.7 trends, the inverse.
+// The loss-term reference values come from tests/core/generate_hpm_reference.py (NumPy, from the
+// equations and the coefficient file, not from the C++); regenerate them from the repository root:
+//   /usr/bin/python3 tests/core/generate_hpm_reference.py [DATA_DIR]
 #include "core/hpm.hpp"
 
 #include <cmath>
@@ -72,8 +75,8 @@ TEST(HpmParams, ValidateNamesKeyValueAndRule) {
   EXPECT_THROW(Hpm{p}, InputError);
 }
 
-// Reference values computed independently (python, straight from the loss terms as written in
-// ../shared/data/hydraulics/pump_motor_loss_coefficients.csv).
+// Reference values from generate_hpm_reference.py: the loss terms as written in
+// ../shared/data/hydraulics/pump_motor_loss_coefficients.csv, evaluated in NumPy.
 TEST(Hpm, MotorPointMatchesLossTerms) {
   const HpmPoint p = hpm().evaluate(0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0));
   EXPECT_EQ(p.mode, HpmMode::Motor);
@@ -244,7 +247,7 @@ TEST(Hpm, EfficiencyRisesWithDisplacement) {
       }
     }
   }
-  const double dp = MPa_to_Pa(20.0), w = rpm_to_rad_per_s(1500.0);
+  const double dp = MPa_to_Pa(20.0), w = rpm_to_rad_per_s(1500.0);  // generate_hpm_reference.py
   EXPECT_NEAR(hpm().efficiency(0.2, dp, w), 0.619, 0.001);
   EXPECT_NEAR(hpm().efficiency(0.6, dp, w), 0.845, 0.001);
   EXPECT_NEAR(hpm().efficiency(1.0, dp, w), 0.894, 0.001);
