@@ -1,10 +1,10 @@
-// DP engine benchmarks (issue 3 §4): synthetic problems of the reference sizes, standing in for the
-// plant until dp/problems/ lands. Thesis §3.2, eq (3.1)–(3.5).
+// DP engine benchmarks: synthetic problems of the reference sizes, which time the engine apart from
+// any plant model (bench/phhv_bench.cpp times the real PHHV problem). Thesis §3.2, eq (3.1)–(3.5).
 //  - Phhv1D: state HPA pressure 231 points on [17, 40] MPa, controls HPM displacement fraction
 //    101 points on [-1, 1] × gear 1–6, 1370 steps (UDDS length): 1.9e8 evaluations per solve. The
 //    model is cheap and analytic but shaped like the real one: the hydraulic side (HPM torque,
 //    flow, next pressure) depends on (pressure, displacement) only and is computed once per slab
-//    into scratch, then reused for the 6 gears (the control-subset trick of issue 3 §1).
+//    into scratch, then reused for the 6 gears (next_state_controls() of dp/problem.hpp).
 //  - Ihv2D: states SoC × pressure 101 × 101, 41 controls, 1800 steps: 7.4e8 evaluations. The
 //    control is the battery power; the HPM takes half of the rest within ±20 kW, fading towards
 //    the pressure bound it drives to; the engine the remainder, mechanical brakes any negative

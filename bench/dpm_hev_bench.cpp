@@ -1,7 +1,7 @@
 // DPM's standard HEV example (dp/problems/dpm_hev.hpp) on the DP engine: one whole solve (engine
 // setup, backward pass with the boundary line, forward pass) at DPM's grid 61 × 21 and at 961 × 321,
-// with 1 and 2 threads. DPM needs 25.2 s and 105 s on this machine (PROBLEM.md); issue 7 targets
-// ≤ 0.25 s and ≤ 1 s. Each case reports the mean, median and spread of 5 repetitions.
+// with 1 and 2 threads. DPM itself takes 25.2 s and 105 s in GNU Octave (PROBLEM.md); the targets
+// here are ≤ 0.25 s and ≤ 1 s. Each case reports the mean, median and spread of 5 repetitions.
 // The data are read from ../shared/data/dpm_hev_example (or $HHV_DATA_PATH); absent → skipped.
 #include <benchmark/benchmark.h>
 
@@ -40,7 +40,7 @@ void BM_DpmHev(benchmark::State& state, DpmHevFinalState mode) {
   for (auto _ : state) {
     const DpmHevRun run = solve_dpm_hev(problem, mode, threads);
     // The const overload: the non-const DoNotOptimize of Debian's Google Benchmark 1.7 ("+m,r")
-    // corrupts a double under GCC (google/benchmark#903; it printed soc_final = 6.9e-310).
+    // corrupts a double under GCC (google/benchmark#903).
     benchmark::DoNotOptimize(run.soc_final);
     soc = run.soc_final;
   }

@@ -1,4 +1,4 @@
-// The PHHV DP problem (dp/problems/vehicle_problem.hpp) at the reference size of issue 3 §4: UDDS
+// The PHHV DP problem (dp/problems/vehicle_problem.hpp) at the reference size of the DP engine: UDDS
 // (../shared/data/drive_cycles/udds.csv) at 7000 kg, 231 pressure points (0.1 MPa), 101
 // displacement points, 6 gears, boundary-line final window [30, 30.2] MPa; 1 and 2 threads,
 // median of 5. Also two smaller pressure grids for the linearity in states, and the original

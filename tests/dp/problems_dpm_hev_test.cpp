@@ -1,5 +1,5 @@
 // DPM's standard HEV example on the generic DP engine (dp/problems/dpm_hev.hpp): the
-// optimum against DPM's own result (PROBLEM.md, measured in Octave on this machine) and the
+// optimum against DPM's own result (GNU Octave 7.3, recorded in PROBLEM.md) and the
 // model's structure. Skipped when ../shared/data is absent.
 #include "dp/problems/dpm_hev.hpp"
 

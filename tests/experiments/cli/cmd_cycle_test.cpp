@@ -96,7 +96,7 @@ TEST(CycleInfo, UnknownNameListsTheSearchedPlacesAndAvailableNames) {
   EXPECT_THAT(r.err, HasSubstr("nedc"));
 }
 
-// Issue 2 §5: each malformed cycle CSV → exit 2, one line naming file (and line) and the rule.
+// Each malformed cycle CSV → exit 2, one line naming file (and line) and the rule.
 class BadCycleFile : public ::testing::Test {
  protected:
   void expect_bad(const std::string& content, const std::string& where_and_rule) {

@@ -1,4 +1,4 @@
-// The driveline-vibration commands (issue 6 names): modal, frf, response, sensitivity,
+// The driveline-vibration commands: modal, frf, response, sensitivity,
 // calibrate-driveline, excitation engine|hpm, quarter-car. JSON keys, values against the library,
 // result files, and exit 2 with one line and no file on bad input.
 #include <gmock/gmock.h>
@@ -129,7 +129,7 @@ TEST(VibrationCommands, BadInputExitsTwoWithOneLineAndNoOutputFile) {
       {"quarter-car --vehicle nosuch", "nosuch"},
       {"response --model phhv6 --mode hpm --excitation engine", "no node 'engine'"},
       {"sensitivity --parameter mass --values -1", "vehicle mass -1"},
-      {"vibration modes", ""},  // the old names are gone
+      {"vibration modes", ""},  // no "vibration" group: each command is top-level
   };
   for (const auto& c : cases) {
     const auto r = test::run_hhv(c.args + " -o " + test::quoted(out));
