@@ -1,10 +1,15 @@
-// `hhv dp`: JSON keys and values on a short cycle, the result file, and the exit codes of bad
-// input (2) and of a cycle the vehicle cannot follow (3), each with a one-line message and no file.
+// `hhv dp`: the reference fuel of the UDDS run kept bitwise; on every run the physical invariants
+// of its result file (series adding up to the fuel, HPA oil conservation, wheel torque balance,
+// eq (2.2) road load, the final window); --compare-with against separate runs; and the exit codes
+// of bad input (2) and of a cycle the vehicle cannot follow (3), each with a one-line message.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,21 +23,114 @@ using test::expect_failure;
 using test::quoted;
 using test::run_hhv;
 
-TEST(CmdDp, Ece15JsonHasTheFuelModesGearsAndFinalPressure) {
+// One /series/<name> dataset of a result file.
+std::vector<double> read_series(const std::filesystem::path& file, const std::string& name) {
+  std::vector<double> v;
+  const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) return v;
+  const hid_t d = H5Dopen2(f, ("/series/" + name).c_str(), H5P_DEFAULT);
+  if (d >= 0) {
+    const hid_t space = H5Dget_space(d);
+    v.resize(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Sclose(space);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+  return v;
+}
+
+// m³, HPA oil volume above the pre-charge state, V0 (1 − (P0/P)^(1/k)) with the thesis's design
+// point (§2.3.2: 17 MPa, 70 L; adiabatic k = 1.4, §2.2.3).
+double hpa_oil_volume(double p_MPa) { return 0.070 * (1.0 - std::pow(17.0 / p_MPa, 1.0 / 1.4)); }
+
+// What every PHHV DP run must satisfy, whatever it chose: the per-step series add up to the
+// reported fuel, oil is conserved in the HPA step by step, the wheel torque balance of eq (2.1)
+// holds, the road load at constant speed is eq (2.2) with Table 2.1, and the end pressure lies in
+// the final window.
+void expect_phhv_dp_run_invariants(const nlohmann::json& j, const std::filesystem::path& h5) {
+  const auto series = [&](const char* name) {
+    std::vector<double> v = read_series(h5, name);
+    EXPECT_FALSE(v.empty()) << name;
+    return v;
+  };
+  const auto t = series("time_s"), fuel = series("fuel_g"), rate = series("fuel_rate_g_per_s");
+  const auto p = series("pressure_MPa"), p_next = series("pressure_next_MPa"), q = series("hpm_flow_L_per_s");
+  const auto tw = series("wheel_torque_Nm"), tw_engine = series("engine_wheel_torque_Nm");
+  const auto tw_hpm = series("hpm_wheel_torque_Nm"), t_brake = series("brake_torque_Nm");
+  const auto v = series("speed_kmh"), a = series("accel_mps2"), on = series("engine_on");
+  const std::size_t n = t.size();
+  ASSERT_GE(n, 2u);
+  for (const auto* s : {&fuel, &rate, &p, &p_next, &q, &tw, &tw_engine, &tw_hpm, &t_brake, &v, &a, &on})
+    ASSERT_EQ(s->size(), n);
+  const double dt = t[1] - t[0], mass = j["mass_kg"].get<double>();
+  double fuel_sum = 0.0;
+  int cruise_steps = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    SCOPED_TRACE(testing::Message() << "step " << k);
+    if (k + 1 < n) {
+      ASSERT_DOUBLE_EQ(t[k + 1] - t[k], dt);
+      EXPECT_NEAR(p_next[k], p[k + 1], 1e-6);  // the DP's trajectory uses its P(V_oil) table: < 1 Pa
+    }
+    fuel_sum += fuel[k];
+    EXPECT_NEAR(fuel[k], rate[k] * dt, 1e-12);
+    EXPECT_GE(fuel[k], 0.0);
+    if (on[k] == 0.0) {
+      EXPECT_EQ(fuel[k], 0.0);
+    }
+    EXPECT_GE(p[k], 17.0 - 1e-9);
+    EXPECT_LE(p[k], 40.0 + 1e-9);
+    // The HPA takes in what the HPM does not draw: ΔV_oil = −q Δt.
+    EXPECT_NEAR(hpa_oil_volume(p_next[k]) - hpa_oil_volume(p[k]), -q[k] * 1e-3 * dt, 1e-12);
+    EXPECT_NEAR(tw[k], tw_engine[k] + tw_hpm[k] - t_brake[k], 1e-9 * (1.0 + std::abs(tw[k])));
+    const double mps = v[k] / 3.6;
+    if (a[k] == 0.0 && mps > 0.0) {  // T_L = (½ ρ A C_D V² + M g f_r) R_w on the flat
+      ++cruise_steps;
+      EXPECT_NEAR(tw[k], (0.5 * 1.2255 * 5.63 * 0.7 * mps * mps + mass * 9.81 * 0.018) * 0.439, 1e-9 * tw[k]);
+    }
+  }
+  EXPECT_GT(cruise_steps, 0);
+  EXPECT_NEAR(fuel_sum, j["fuel_g"].get<double>(), 1e-12 * fuel_sum);
+  const double p0 = j["p_initial_MPa"].get<double>(), pf = j["p_final_MPa"].get<double>();
+  EXPECT_EQ(p[0], p0);
+  EXPECT_NEAR(p_next[n - 1], pf, 1e-6);
+  EXPECT_GE(pf, j["final_window_MPa"]["lo"].get<double>());
+  EXPECT_LE(pf, j["final_window_MPa"]["hi"].get<double>());
+}
+
+TEST(CmdDp, UddsAt7000kgWithCappedDemandKeepsTheReferenceFuelBitwise) {
+  HHV_REQUIRE_SHARED_DATA("drive_cycles/udds.csv");
   test::TempDir dir;
-  const auto out = dir.path() / "dp.h5";
-  const auto r = run_hhv("dp --vehicle phhv --cycle ece15 --mass 7000 --grid-pressure 47 --grid-displacement 11 --json -o " +
-                         quoted(out));
+  const auto out = dir.path() / "udds.h5";
+  const auto r = run_hhv("dp --vehicle phhv --cycle udds --mass 7000 --cap-demand --json -o " + quoted(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
+  // The reference result of the plant on the reference grid (231 × 101, final window [30, 30.2]
+  // MPa). Restructuring the plant, the DP adapter or the run evaluation must keep it bitwise; only a
+  // deliberate change of the plant model may change it, and that change must say so.
+  EXPECT_EQ(j["fuel_g"].get<double>(), 1500.621007646042);
+  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1500.621007646042,"));
+  EXPECT_EQ(j["grid"]["pressure"].get<double>(), 231.0);
+  EXPECT_EQ(j["grid"]["displacement"].get<double>(), 101.0);
+  EXPECT_GT(j["capped_steps"].get<long long>(), 0);
+  expect_phhv_dp_run_invariants(j, out);
+}
+
+TEST(CmdDp, Ece15RunAddsUpConservesOilAndEndsInTheWindow) {
+  test::TempDir dir;
+  const auto out = dir.path() / "dp.h5";
+  const auto r =
+      run_hhv("dp --vehicle phhv --cycle ece15 --mass 7000 --grid-pressure 47 --grid-displacement 11 --json -o " +
+              quoted(out));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  expect_phhv_dp_run_invariants(j, out);
   const double fuel = j["fuel_g"].get<double>(), km = j["distance_km"].get<double>();
   EXPECT_NEAR(km, 0.994, 0.003);
-  EXPECT_GT(fuel, 50.0);
-  EXPECT_LT(fuel, 400.0);
   EXPECT_NEAR(j["fuel_L_per_100km"].get<double>(), fuel / 1e3 / 0.835 / km * 100.0, 1e-9);
   EXPECT_DOUBLE_EQ(j["p_initial_MPa"].get<double>(), 30.0);
-  EXPECT_GE(j["p_final_MPa"].get<double>(), 30.0 - 1e-9);
-  EXPECT_LE(j["p_final_MPa"].get<double>(), 30.2 + 1e-9);
+  EXPECT_DOUBLE_EQ(j["final_window_MPa"]["lo"].get<double>(), 30.0);
+  EXPECT_DOUBLE_EQ(j["final_window_MPa"]["hi"].get<double>(), 30.2);
   double modes = 0, gears = 0;
   for (auto& [k, v] : j["mode_share"].items()) modes += v.get<double>();
   for (auto& [k, v] : j["gear_share"].items()) gears += v.get<double>();
@@ -42,11 +140,11 @@ TEST(CmdDp, Ece15JsonHasTheFuelModesGearsAndFinalPressure) {
   EXPECT_EQ(j["grid"]["pressure"].get<double>(), 47.0);
   EXPECT_EQ(j["grid"]["displacement"].get<double>(), 11.0);
   EXPECT_EQ(j["evaluations"].get<long long>() >= 195LL * 47 * 66, true);
-  EXPECT_TRUE(std::filesystem::exists(out));
 }
 
 TEST(CmdDp, CompareTablePrintsTheReduction) {
-  const auto r = run_hhv("dp --vehicle phhv --compare-with original --cycle ece15 --grid-pressure 47 --grid-displacement 11");
+  const auto r =
+      run_hhv("dp --vehicle phhv --compare-with original --cycle ece15 --grid-pressure 47 --grid-displacement 11");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("reduction_%"));
   EXPECT_THAT(r.out, HasSubstr("original"));
@@ -91,14 +189,22 @@ TEST(CmdDp, ImpossibleCycleExitsThreeNamingTheStep) {
 namespace hhv {
 namespace {
 
-TEST(CmdDp, CompareJsonIsOneDocumentWithBothRunsAndTheReduction) {
-  const auto r = test::run_hhv(
-      "dp --vehicle phhv --compare-with original --cycle ece15 --grid-pressure 47 --grid-displacement 11 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  const double phhv = j["vehicle"]["fuel_g"].get<double>(), original = j["compare_with"]["fuel_g"].get<double>();
+TEST(CmdDp, CompareWithSolvesEachVehicleAsItsOwnRunDoes) {
+  const std::string args = " --cycle ece15 --mass 7000 --grid-pressure 47 --grid-displacement 11 --json";
+  const auto both = test::run_hhv("dp --vehicle phhv --compare-with original" + args);
+  const auto h = test::run_hhv("dp --vehicle phhv" + args), o = test::run_hhv("dp --vehicle original" + args);
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const auto j = nlohmann::json::parse(both.out);
+  const double phhv = nlohmann::json::parse(h.out)["fuel_g"], original = nlohmann::json::parse(o.out)["fuel_g"];
+  EXPECT_EQ(j["vehicle"]["fuel_g"].get<double>(), phhv);
+  EXPECT_EQ(j["compare_with"]["fuel_g"].get<double>(), original);
+  EXPECT_EQ(j["compare_with"]["vehicle"], "original");
+  EXPECT_NEAR(j["reduction"].get<double>(), 1.0 - phhv / original, 1e-15);
+  // Leaving the HPM declutched at every step is the original truck's run at an unchanged pressure
+  // (a grid node: no interpolation), which bounds the PHHV's optimum from above.
   EXPECT_LT(phhv, original);
-  EXPECT_NEAR(j["reduction"].get<double>(), 1.0 - phhv / original, 1e-12);
 }
 
 TEST(CmdDp, IdlingPolicyCostsAtLeastTheIdleFuelOfTheStandstillTime) {
