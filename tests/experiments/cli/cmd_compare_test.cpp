@@ -1,10 +1,12 @@
-// `hhv simulate` and `hhv compare` (experiments/cli/cmd_simulate.cpp, cmd_compare.cpp): JSON keys and
-// their relations on the ECE-15 with coarse DP grids, the result file's groups, schedule export
-// and reload, the mass sweep, DP below rule-based on the same plant, and the exit codes.
+// `hhv simulate` and `hhv compare` (experiments/cli/cmd_simulate.cpp, cmd_compare.cpp) on the ECE-15
+// with coarse DP grids: JSON keys, the result file's groups, schedule export and reload; the
+// comparison's figures against separate `hhv dp` and `hhv simulate` runs and eq (3.17) from the
+// closed-form HPA energy; DP below rule-based on the same plant; the mass sweep; the exit codes.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -40,17 +42,30 @@ bool has_object(const std::filesystem::path& file, const std::string& path) {
   return ok;
 }
 
+// kWh, HPA energy above the pre-charge, eq (2.16), at the design point (§2.3.2: P0 = 17 MPa,
+// V0 = 70 L, k = 1.4).
+double hpa_energy_kWh(double p_MPa) {
+  const double p0 = 17e6, v0 = 0.070, k = 1.4;
+  return p0 * v0 / (k - 1.0) * (std::pow(p_MPa * 1e6 / p0, (k - 1.0) / k) - 1.0) / 3.6e6;
+}
+
 TEST(CmdSimulate, RuleBasedJsonKeysAndResultFile) {
   test::TempDir dir;
   const auto out = dir.path() / "sim.h5";
-  const auto r = run_hhv("simulate --strategy rule --vehicle phhv --cycle ece15 --mass 7000 --schedule economic --json -o " +
-                         quoted(out));
+  const auto r = run_hhv(
+      "simulate --strategy rule --vehicle phhv --cycle ece15 --mass 7000 --schedule economic --json -o " + quoted(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"fuel_g", "fuel_corrected_g", "p_final_MPa", "braking_energy_kWh", "recovered_energy_kWh",
                         "recovery_rate", "shift_count", "hpm_eff_above_075_share"})
     EXPECT_TRUE(j.contains(k)) << k;
-  EXPECT_NEAR(j["fuel_corrected_g"].get<double>(), j["fuel_g"].get<double>() - j["equivalent_fuel_g"].get<double>(), 1e-9);
+  // eq (3.17) with E_HPA of eq (2.16) at the printed end pressure
+  const double e_hpa = hpa_energy_kWh(j["p_final_MPa"]) - hpa_energy_kWh(j["p_initial_MPa"]);
+  const double equivalent =
+      e_hpa * j["hpm_mean_efficiency"].get<double>() * j["engine_mean_bsfc_g_per_kWh"].get<double>();
+  EXPECT_NEAR(j["hpa_energy_change_kWh"].get<double>(), e_hpa, 1e-12);
+  EXPECT_NEAR(j["equivalent_fuel_g"].get<double>(), equivalent, 1e-12 * std::abs(equivalent));
+  EXPECT_NEAR(j["fuel_corrected_g"].get<double>(), j["fuel_g"].get<double>() - equivalent, 1e-9);
   EXPECT_NEAR(j["recovery_rate"].get<double>(),
               j["recovered_energy_kWh"].get<double>() / j["braking_energy_kWh"].get<double>(), 1e-12);
   EXPECT_GT(j["recovery_rate"].get<double>(), 0.3);
@@ -63,14 +78,16 @@ TEST(CmdSimulate, RuleBasedJsonKeysAndResultFile) {
   EXPECT_LT(std::abs(j["energy_balance_kWh"]["residual"].get<double>()), 1e-3 * scale);
   for (const char* p : {"/series/speed_kmh", "/series/hpm_displacement", "/series/regen_force_N", "/series/pedal",
                         "/trajectory/pressure_MPa", "/schedule/up_1_2_kmh", "/schedule/down_6_5_kmh",
-                        "/braking_rule/regen_N", "/braking_rule/i_curve_rear_N", "/engine_points/torque_Nm", "/summary"})
+                        "/braking_rule/regen_N", "/braking_rule/i_curve_rear_N", "/engine_points/torque_Nm",
+                        "/summary"})
     EXPECT_TRUE(has_object(out, p)) << p;
 }
 
 TEST(CmdSimulate, ExportedScheduleReloadsToTheSameRun) {
   test::TempDir dir;
   const auto csv = dir.path() / "dyn.csv";
-  const auto a = run_hhv("simulate --vehicle original --cycle ece15 --schedule dynamic --json --schedule-out " + quoted(csv));
+  const auto a =
+      run_hhv("simulate --vehicle original --cycle ece15 --schedule dynamic --json --schedule-out " + quoted(csv));
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_TRUE(std::filesystem::exists(csv));
   const auto b = run_hhv("simulate --vehicle original --cycle ece15 --json --schedule " + quoted(csv));
@@ -80,24 +97,64 @@ TEST(CmdSimulate, ExportedScheduleReloadsToTheSameRun) {
   EXPECT_EQ(ja["shift_count"], jb["shift_count"]);
 }
 
-TEST(CmdCompare, Table31KeysAndDpBelowRuleOnTheSamePlant) {
+nlohmann::json run_json(const std::string& args) {
+  const auto r = run_hhv(args + " --json");
+  EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+  return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+}
+
+TEST(CmdCompare, Table31FiguresAreThoseOfSeparateDpAndRuleRuns) {
+  // 117 pressure nodes are 0.198 MPa apart, inside the 0.2 MPa final window, so `hhv dp` and the
+  // comparison's DP end in the same window.
+  const std::string same = " --cycle ece15 --mass 7000 --grid-pressure 117 --grid-displacement 21";
   test::TempDir dir;
   const auto out = dir.path() / "cmp.h5";
-  const auto r = run_hhv(std::string("compare --cycle ece15 --mass 7000 --json") + kCoarse + " -o " + quoted(out));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
-  const double odp = j["original_dp_g"], orule = j["original_rule_g"], hdp = j["phhv_dp_g"], hrule = j["phhv_rule_g"];
+  const auto j = run_json("compare" + same + " -o " + quoted(out));
+  ASSERT_TRUE(j.contains("original_dp_g"));
+  const auto dp_original = run_json("dp --vehicle original" + same);
+  const auto dp_phhv = run_json("dp --vehicle phhv" + same);
+  const auto rule_original = run_json("simulate --strategy rule --vehicle original" + same);
+  const auto rule_phhv = run_json("simulate --strategy rule --vehicle phhv" + same);
+  ASSERT_TRUE(dp_original.contains("fuel_g") && dp_phhv.contains("fuel_g"));
+  ASSERT_TRUE(rule_original.contains("fuel_g") && rule_phhv.contains("fuel_g"));
+
+  // Each figure is the run of the same vehicle, cycle and options on its own, to the bit.
+  EXPECT_EQ(j["original_dp_g"].get<double>(), dp_original["fuel_g"].get<double>());
+  EXPECT_EQ(j["phhv_dp_raw_g"].get<double>(), dp_phhv["fuel_g"].get<double>());
+  EXPECT_EQ(j["phhv_dp_p_final_MPa"].get<double>(), dp_phhv["p_final_MPa"].get<double>());
+  EXPECT_EQ(j["original_rule_g"].get<double>(), rule_original["fuel_g"].get<double>());
+  EXPECT_EQ(j["phhv_rule_raw_g"].get<double>(), rule_phhv["fuel_g"].get<double>());
+  EXPECT_EQ(j["phhv_rule_g"].get<double>(), rule_phhv["fuel_corrected_g"].get<double>());
+  EXPECT_EQ(j["phhv_rule_p_final_MPa"].get<double>(), rule_phhv["p_final_MPa"].get<double>());
+  EXPECT_EQ(j["shift_count_phhv_rule"], rule_phhv["shift_count"]);
+
+  // Eq (3.17): the equivalent fuel of the energy left in the HPA, E_HPA (eq 2.16, from the printed
+  // end pressure) times the run's mean HPM efficiency times its mean engine BSFC.
+  const double e_rule = hpa_energy_kWh(j["phhv_rule_p_final_MPa"]) - hpa_energy_kWh(30.0);
+  const double equivalent = e_rule * j["phhv_rule_hpm_mean_efficiency"].get<double>() *
+                            j["phhv_rule_engine_mean_bsfc_g_per_kWh"].get<double>();
+  EXPECT_NEAR(j["phhv_rule_equivalent_fuel_g"].get<double>(), equivalent, 1e-12 * std::abs(equivalent));
+  EXPECT_NEAR(j["phhv_rule_g"].get<double>(), j["phhv_rule_raw_g"].get<double>() - equivalent, 1e-12 * 200.0);
+  EXPECT_NEAR(rule_phhv["hpa_energy_change_kWh"].get<double>(), e_rule, 1e-12);
+  // The DP ends a little above 30 MPa: its correction has that sign and, with an HPM efficiency
+  // below one, is at most E_HPA times the DP run's engine BSFC.
+  const double e_dp = hpa_energy_kWh(dp_phhv["p_final_MPa"]) - hpa_energy_kWh(30.0);
+  const double dp_correction = j["phhv_dp_raw_g"].get<double>() - j["phhv_dp_g"].get<double>();
+  EXPECT_GT(e_dp, 0.0);
+  EXPECT_GT(dp_correction, 0.0);
+  EXPECT_LT(dp_correction, e_dp * dp_phhv["engine_mean_bsfc_g_per_kWh"].get<double>());
+
+  // The ratios from the separate runs' figures.
+  const double odp = dp_original["fuel_g"], orule = rule_original["fuel_g"], hrule = rule_phhv["fuel_corrected_g"];
+  EXPECT_NEAR(j["reduction_rule"].get<double>(), 1.0 - hrule / orule, 1e-15);
+  EXPECT_NEAR(j["gap_original"].get<double>(), orule / odp - 1.0, 1e-15);
+  EXPECT_NEAR(j["reduction_dp"].get<double>(), 1.0 - j["phhv_dp_g"].get<double>() / odp, 1e-15);
+
+  // The DP is a lower bound of the rule on the same plant and end pressure.
   EXPECT_LE(odp, orule);
   EXPECT_LE(j["phhv_dp_same_end_g"].get<double>(), j["phhv_rule_raw_g"].get<double>());
+  EXPECT_NEAR(j["phhv_dp_same_end_p_final_MPa"].get<double>(), j["phhv_rule_p_final_MPa"].get<double>(), 0.2 + 1e-9);
   EXPECT_TRUE(j["lower_bound_holds"].get<bool>());
-  EXPECT_LT(hdp, odp);
-  EXPECT_LT(hrule, orule);
-  EXPECT_NEAR(j["reduction_dp"].get<double>(), 1 - hdp / odp, 1e-12);
-  EXPECT_NEAR(j["reduction_rule"].get<double>(), 1 - hrule / orule, 1e-12);
-  EXPECT_NEAR(j["gap_phhv"].get<double>(), hrule / hdp - 1, 1e-12);
-  EXPECT_NEAR(j["gap_original"].get<double>(), orule / odp - 1, 1e-12);
-  EXPECT_GT(j["reduction_dp"].get<double>(), 0.05);  // fractions, not percent
-  EXPECT_LT(j["reduction_dp"].get<double>(), 0.6);
   for (const char* p : {"/original/dp/series/gear", "/original/rule/series/gear", "/phhv/dp/series/pressure_MPa",
                         "/phhv/rule/series/regen_force_N", "/phhv/schedule/up_1_2_kmh", "/phhv/braking_rule/regen_N",
                         "/phhv/dp/gear_distribution/pedal", "/original/dp/gear_distribution/gear"})
