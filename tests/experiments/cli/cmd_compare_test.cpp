@@ -148,12 +148,17 @@ TEST(CmdCompare, Table31FiguresAreThoseOfSeparateDpAndRuleRuns) {
   const double odp = dp_original["fuel_g"], orule = rule_original["fuel_g"], hrule = rule_phhv["fuel_corrected_g"];
   EXPECT_NEAR(j["reduction_rule"].get<double>(), 1.0 - hrule / orule, 1e-15);
   EXPECT_NEAR(j["gap_original"].get<double>(), orule / odp - 1.0, 1e-15);
-  EXPECT_NEAR(j["reduction_dp"].get<double>(), 1.0 - j["phhv_dp_g"].get<double>() / odp, 1e-15);
+  const double hdp = j["phhv_dp_g"];  // the raw DP fuel checked above, corrected by eq (3.17)
+  EXPECT_NEAR(j["reduction_dp"].get<double>(), 1.0 - hdp / odp, 1e-15);
+  EXPECT_NEAR(j["gap_phhv"].get<double>(), hrule / hdp - 1.0, 1e-15);
+  EXPECT_LT(hdp, odp);
+  EXPECT_LT(hrule, orule);
 
   // The DP is a lower bound of the rule on the same plant and end pressure.
   EXPECT_LE(odp, orule);
   EXPECT_LE(j["phhv_dp_same_end_g"].get<double>(), j["phhv_rule_raw_g"].get<double>());
-  EXPECT_NEAR(j["phhv_dp_same_end_p_final_MPa"].get<double>(), j["phhv_rule_p_final_MPa"].get<double>(), 0.2 + 1e-9);
+  EXPECT_GE(j["phhv_dp_same_end_p_final_MPa"].get<double>(), j["phhv_rule_p_final_MPa"].get<double>());
+  EXPECT_LE(j["phhv_dp_same_end_p_final_MPa"].get<double>(), j["phhv_rule_p_final_MPa"].get<double>() + 0.2);
   EXPECT_TRUE(j["lower_bound_holds"].get<bool>());
   for (const char* p : {"/original/dp/series/gear", "/original/rule/series/gear", "/phhv/dp/series/pressure_MPa",
                         "/phhv/rule/series/regen_force_N", "/phhv/schedule/up_1_2_kmh", "/phhv/braking_rule/regen_N",
