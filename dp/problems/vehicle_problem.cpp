@@ -119,14 +119,12 @@ double VehicleProblem::initial_state(double p0) const {
 
 VehicleProblem::Window VehicleProblem::final_window(double p0) const {
   const Axis& ax = grid_.axis(0);
-  const double spacing = 1.01 * (ax.hi() - ax.lo()) / static_cast<double>(ax.size() - 1);
-  double lo = p0;
-  double hi = std::max(p0 + options_.final_tolerance, lo + spacing);
-  if (hi > ax.hi()) {
-    hi = ax.hi();
-    lo = std::min(lo, hi - spacing);
-  }
-  return {std::min(lo, hi), hi};
+  const double snap = 1e-9 * ax.step();
+  double hi = std::min(p0 + options_.final_tolerance, ax.hi());
+  // the boundary line starts from the nodes inside the window: reach up to the first node ≥ p0
+  const auto first = std::lower_bound(ax.points().begin(), ax.points().end(), p0 - snap);
+  if (first != ax.points().end() && *first > hi + snap) hi = *first;
+  return {std::min(p0, hi), hi};
 }
 
 double VehicleProblem::fuel_of_stage(double stage_cost, double before, double after) const {

@@ -64,8 +64,8 @@ class VehicleProblem {
 
   /// The initial state for an initial pressure (PHHV), 1st gear (gear state) or the dummy 0.
   double initial_state(double p0) const;
-  /// The final window of the PHHV: [p0, p0 + final_tolerance], widened to one grid spacing where
-  /// the grid is coarser than the tolerance (so that it holds a node) and kept inside the grid.
+  /// The final window of the PHHV: [p0, p0 + final_tolerance] inside the grid, its top raised to
+  /// the first node at or above p0 when it holds none (a grid coarser than the tolerance).
   struct Window {
     double lo = 0, hi = 0;
   };
