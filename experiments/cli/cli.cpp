@@ -70,6 +70,7 @@ int run(int argc, char** argv) {
   add_compare_command(app);
   add_sweep_command(app);
   add_optimize_command(app);
+  add_experiments_command(app);
 
   try {
     app.parse(argc, argv);

@@ -26,6 +26,7 @@ void add_simulate_command(CLI::App& app);  // experiments/cli/cmd_simulate.cpp
 void add_compare_command(CLI::App& app);  // experiments/cli/cmd_compare.cpp
 void add_sweep_command(CLI::App& app);  // experiments/cli/cmd_sweep.cpp
 void add_optimize_command(CLI::App& app);  // experiments/cli/cmd_optimize.cpp
+void add_experiments_command(CLI::App& app);  // experiments/cli/cmd_experiments.cpp
 
 /// Parses argv, runs the chosen command and returns the process exit code.
 int run(int argc, char** argv);
