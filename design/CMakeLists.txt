@@ -9,7 +9,7 @@ option(HHV_USE_MPI "Build hhv sweep with MPI when it is found" ON)
 if(HHV_USE_MPI)
   find_package(MPI COMPONENTS C QUIET)
 endif()
-hhv_add_module(design DEPENDS hhv_core hhv_dp hhv_controllers NLopt::nlopt PkgConfig::IPOPT Threads::Threads)
+hhv_add_module(design DEPENDS hhv_core hhv_plant hhv_dp hhv_controllers NLopt::nlopt PkgConfig::IPOPT Threads::Threads)
 if(HHV_USE_MPI AND MPI_C_FOUND)
   target_link_libraries(hhv_design PUBLIC MPI::MPI_C)
   # mpi.h in C++ pulls in the deprecated C++ bindings unless told not to (OpenMPI, MPICH).

@@ -32,6 +32,10 @@
 #include <string>
 #include <vector>
 
+#include "controllers/ems_case.hpp"
+#include "core/units.hpp"
+#include "dp/problems/vehicle_problem.hpp"
+
 namespace hhv::design {
 
 enum class ObjectiveKind { Dp, Rule, Both };
@@ -54,20 +58,21 @@ struct StudyVariable {
   double lower = 0, upper = 0, start = 0;
 };
 
+// The defaults are the libraries' own (dp::VehicleProblemOptions, ctl::RuleOptions).
 struct DpSettings {
-  std::size_t grid_pressure = 231;
-  std::size_t grid_displacement = 101;
-  double final_tolerance_MPa = 0.2;
+  std::size_t grid_pressure = dp::VehicleProblemOptions{}.pressure_points;
+  std::size_t grid_displacement = dp::VehicleProblemOptions{}.displacement_points;
+  double final_tolerance_MPa = units::Pa_to_MPa(dp::VehicleProblemOptions{}.final_tolerance);
   std::optional<double> p0_MPa;  ///< default hpa.pressure_initial_MPa of each point's vehicle
   bool cap_demand = false;
 };
 
 struct RuleSettings {
-  std::string schedule = "dp";       ///< dp (from a DP run of the point) | economic | dynamic | CSV file
+  std::string schedule = ctl::RuleOptions{}.schedule;  ///< dp (from a DP run) | economic | dynamic | CSV file
   std::size_t schedule_gears = 0;    ///< CSV: the gears it schedules (checked against the vehicle)
   std::string schedule_hash;         ///< CSV: FNV-1a of its contents (in the fingerprint)
-  double hysteresis_kmh = 3.0;
-  double pressure_reserve_MPa = 1.0;
+  double hysteresis_kmh = ctl::RuleOptions{}.hysteresis_kmh;
+  double pressure_reserve_MPa = units::Pa_to_MPa(ctl::RuleOptions{}.pressure_reserve);
 };
 
 struct DesignConstraints {

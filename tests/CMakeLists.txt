@@ -20,3 +20,6 @@ hhv_add_tests(experiments LIBS hhv_experiments)
 if(TARGET hhv_experiments_tests)
   add_dependencies(hhv_experiments_tests hhv)
 endif()
+
+# The module layering of docs/architecture.md: no include against its direction.
+add_test(NAME IncludeGraph.NoUpwardEdge COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/include_graph.py)

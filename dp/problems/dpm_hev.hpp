@@ -1,4 +1,4 @@
-// DPM's standard HEV example on hhv's generic DP engine (issue 7; docs/porting-from-dpm.md).
+// DPM's standard HEV example on hhv's generic DP engine (docs/porting-from-dpm.md).
 //
 // Source: the example model hev.m of the ETH Zurich DPM function (Sundström & Guzzella, "A generic
 // dynamic programming Matlab function", IEEE CCA 2009; v1.1.x), as described in

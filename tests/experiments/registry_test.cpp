@@ -44,8 +44,8 @@ TEST(Registry, NamesAreUniqueAndEveryCommandNamesExistingInputs) {
     ASSERT_FALSE(e.command.empty()) << e.name;
     EXPECT_TRUE(commands.count(e.command[0])) << e.name << ": " << e.command[0];
     for (const auto& arg : e.command) {
-      if (arg.ends_with(".toml"))
-        EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(HHV_SOURCE_DIR) / arg)) << e.name << ": " << arg;
+      if (!arg.ends_with(".toml")) continue;
+      EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(HHV_SOURCE_DIR) / arg)) << e.name << ": " << arg;
     }
     for (const auto& f : e.expected) EXPECT_FALSE(f.source.empty()) << e.name << " " << f.key;
   }
