@@ -3,15 +3,16 @@
 // quadratic, a hard window, or the boundary-line method of Sundström & Guzzella, "A generic dynamic
 // programming Matlab function", IEEE CCA 2009, and Sundström, Ambühl & Guzzella, "On implementation
 // of dynamic programming for optimal control problems with final state constraints", OGST 2010),
-// and a forward pass that re-minimizes at the actual off-grid state at every step.
+// and a forward pass that re-minimizes at the actual off-grid state at every step. Its options and
+// result types are in dp/dp_options.hpp and dp/dp_result.hpp, the slab kernels (interpolators of
+// J_{k+1}, the minimization over controls) in dp/slab_kernels.hpp.
 //
 // Setup (the constructor) validates and allocates; solve() allocates nothing once the first solve
 // has sized its buffers, so optimizers can call it thousands of times. The backward pass runs
-// OpenMP over blocks of state nodes (schedule dynamic: blocks near the feasibility boundary cost
-// less than interior ones; interleaved runs on the PHHV UDDS case showed no clear gain over static
-// on this noisy 2-core VM, and the synthetic benchmark is unchanged at 1.85×); every node's minimum is computed by one thread over the
-// controls in a fixed order with strict '<' (lowest control index wins a tie) and no value depends
-// on which thread took a block, so results are bitwise identical for any number of threads.
+// OpenMP over blocks of state nodes, schedule dynamic (blocks near the feasibility boundary cost
+// less than interior ones); every node's minimum is computed by one thread over the controls in a
+// fixed order with strict '<' (lowest control index wins a tie) and no value depends on which
+// thread took a block, so results are bitwise identical for any number of threads.
 #pragma once
 
 #include <omp.h>
@@ -25,242 +26,13 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "dp/dp_options.hpp"
+#include "dp/dp_result.hpp"
 #include "dp/grid.hpp"
 #include "dp/problem.hpp"
+#include "dp/slab_kernels.hpp"
 
 namespace hhv::dp {
-
-enum class DpStatus { kOptimal, kInfeasible };
-enum class CostToGoStorage { kDouble, kFloat };
-enum class BoundaryMethod { kNone, kLine };
-
-const char* to_string(DpStatus s);
-
-/// Terminal cost and constraint on x_N. The terminal cost is
-///   φ(x_N) = Σ_d γ_d (x_N,d − r_d) + Σ_d q_d (x_N,d − r_d)² + cost(x_N),  r = reference or x_0,
-/// eq (3.1), and +inf outside the window [window_lo, window_hi] when one is given.
-struct FinalStateOptions {
-  std::vector<double> window_lo;          ///< per dimension; empty = no window (default)
-  std::vector<double> window_hi;          ///< per dimension; empty = no window (default)
-  std::vector<double> linear_penalty;     ///< γ_d; empty = 0 (default)
-  std::vector<double> quadratic_penalty;  ///< q_d; empty = 0 (default)
-  std::vector<double> reference;          ///< r; empty = the initial state x_0 (default)
-  std::function<double(std::span<const double>)> cost;  ///< extra φ term; empty = 0 (default)
-};
-
-struct DpOptions {
-  int threads = 0;                                    ///< OpenMP threads; 0 = OpenMP default
-  CostToGoStorage storage = CostToGoStorage::kDouble; ///< float halves the cost-to-go memory
-  BoundaryMethod boundary = BoundaryMethod::kNone;    ///< kLine: 1-D states only, needs a window
-  std::size_t slab_states = 0;  ///< nodes per slab; 0 = automatic (working set ~192 KiB)
-  bool store_policy = false;    ///< keep the argmin control of every node and step
-  FinalStateOptions final_state;
-  /// Called from the master thread each time a step's per-step invariants are prepared, with
-  /// (steps prepared, 2 · steps): the backward pass prepares every step, the forward pass every step
-  /// again. For progress bars; must not throw. Empty (default): no call.
-  std::function<void(std::size_t, std::size_t)> progress;
-  /// @throws InputError naming the option and the rule it broke.
-  void validate(std::size_t state_dims) const;
-};
-
-/// The optimal run from x_0, one row per step.
-struct DpTrajectory {
-  std::size_t steps = 0, dims = 0, num_controls = 0;
-  std::vector<double> state;              ///< (steps+1) × dims, x_k at [k*dims + d]
-  std::vector<std::uint32_t> control;     ///< steps: control combination index
-  std::vector<double> control_value;      ///< steps × num_controls
-  std::vector<double> stage_cost;         ///< steps
-  std::vector<std::string> signal_names;  ///< from the problem's signals() hook, if any
-  std::vector<double> signals;            ///< steps × signal_names.size()
-  double x(std::size_t k, std::size_t d = 0) const { return state[k * dims + d]; }
-  double u(std::size_t k, std::size_t j = 0) const { return control_value[k * num_controls + j]; }
-  double signal(std::size_t k, std::size_t i) const { return signals[k * signal_names.size() + i]; }
-};
-
-struct DpResult {
-  DpStatus status = DpStatus::kOptimal;
-  std::string message;
-  double cost = kInf;                ///< forward run: Σ stage costs + φ(x_N)
-  double terminal_cost = kInf;       ///< φ(x_N) of the forward run
-  double cost_to_go_initial = kInf;  ///< interpolated J_0(x_0) from the backward pass
-  std::size_t infeasible_step = 0;   ///< when kInfeasible: first step found infeasible
-  std::uint64_t evaluations = 0;     ///< state-control evaluations (backward, lines, forward)
-  std::uint64_t infeasible_nodes = 0;  ///< Σ over steps of nodes with J = +inf (every control infeasible)
-  std::vector<std::uint32_t> infeasible_nodes_per_step;  ///< steps+1
-  std::vector<double> line_lo, line_hi, line_cost_lo, line_cost_hi;  ///< boundary lines (kLine), steps+1
-  int threads = 0;
-  double setup_seconds = 0, backward_seconds = 0, forward_seconds = 0;
-  std::size_t memory_bytes = 0;  ///< bytes held by the solver's buffers
-  std::size_t slab_states = 0;
-  DpTrajectory trajectory;
-  bool ok() const { return status == DpStatus::kOptimal; }
-  /// One line: status, cost, evaluations, timings, memory.
-  std::string brief_report() const;
-};
-
-namespace detail {
-
-// Interpolators of J_{k+1}, one per fast path; operator() takes the next-state rows and an index.
-template <class T>
-struct Uniform1 {
-  const T* J;
-  double lo, inv;
-  std::size_t n;
-  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
-    std::size_t i;
-    double f;
-    if (!Axis::locate_uniform(nx[0][idx], lo, inv, n, i, f)) return kInf;
-    return lerp_inf(J[i], J[i + 1], f);
-  }
-};
-
-template <class T>
-struct Uniform2 {
-  const T* J;
-  double lo0, inv0, lo1, inv1;
-  std::size_t n0, n1;
-  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
-    std::size_t i, j;
-    double f, g;
-    if (!Axis::locate_uniform(nx[0][idx], lo0, inv0, n0, i, f)) return kInf;
-    if (!Axis::locate_uniform(nx[1][idx], lo1, inv1, n1, j, g)) return kInf;
-    const T* p = J + i + n0 * j;
-    const double r0 = lerp_inf(p[0], p[1], f);
-    if (g == 0.0) return r0;
-    const double r1 = lerp_inf(p[n0], p[n0 + 1], f);
-    return lerp_inf(r0, r1, g);
-  }
-};
-
-template <class T>
-struct General {
-  const T* J;
-  const StateGrid* grid;
-  std::size_t dims;
-  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
-    double x[kMaxStateDims];
-    for (std::size_t d = 0; d < dims; ++d) x[d] = nx[d][idx];
-    return grid->interpolate(J, x);
-  }
-};
-
-/// Boundary line of one step (1-D): the feasible set is [lo, hi] with costs jlo, jhi at its ends.
-struct Line {
-  double lo = -kInf, hi = kInf, jlo = kInf, jhi = kInf;
-  std::size_t first = 0, last = 0;  // nodes inside [lo, hi]; first > last when none
-};
-
-/// J_{k+1} with the boundary-line method: piecewise linear through (lo, jlo), the nodes inside
-/// [lo, hi] and (hi, jhi); +inf outside [lo, hi].
-template <class T>
-struct LineInterp {
-  const T* J;
-  const Axis* axis;
-  Line line;
-  double tol;
-  [[gnu::always_inline]] double at(double x) const {
-    if (!(x >= line.lo - tol && x <= line.hi + tol)) return kInf;
-    if (line.first > line.last) {
-      const double w = line.hi - line.lo;
-      if (w <= tol) return line.jlo;
-      return lerp_inf(line.jlo, line.jhi, std::clamp((x - line.lo) / w, 0.0, 1.0));
-    }
-    const double xf = (*axis)[line.first], xl = (*axis)[line.last];
-    if (x <= xf) {
-      const double w = xf - line.lo;
-      if (w <= tol) return static_cast<double>(J[line.first]);
-      return lerp_inf(line.jlo, static_cast<double>(J[line.first]), std::clamp((x - line.lo) / w, 0.0, 1.0));
-    }
-    if (x >= xl) {
-      const double w = line.hi - xl;
-      if (w <= tol) return static_cast<double>(J[line.last]);
-      return lerp_inf(static_cast<double>(J[line.last]), line.jhi, std::clamp((x - xl) / w, 0.0, 1.0));
-    }
-    std::size_t i = 0;
-    double f = 0.0;
-    if (axis->is_uniform())
-      Axis::locate_uniform(x, axis->lo(), axis->inv_step(), axis->size(), i, f);
-    else
-      axis->locate(x, i, f);
-    return lerp_inf(J[i], J[i + 1], f);
-  }
-  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const { return at(nx[0][idx]); }
-};
-
-/// Minimum over controls for every point of a slab. With Reach, also the highest next state
-/// reachable without exceeding hi1 and the lowest one not below lo1 (feasible stage only), for the
-/// boundary lines. Ties go to the lowest combination index c.
-///
-/// With shared > 0 the next state of combination c = m + shared·r depends on m only, so
-/// min_c (g_c + J(x'_m)) = min_m (min_r g_{m + shared·r} + J(x'_m)): the stage costs are first
-/// reduced over r (a branch-free min that vectorizes), then J is interpolated once per m where some
-/// r is feasible. Adding the same J(x'_m) is monotone in floating point, so the minimum is bitwise
-/// the one of the plain loop; ties go to the lowest m, then the lowest r. jn: 2·S doubles.
-template <bool Reach, class Interp>
-inline void minimize_slab(const SlabView& v, const Interp& interp, double* best, std::int32_t* arg,
-                          double* rmax, double* rmin, double lo1, double hi1, double tol,
-                          std::size_t shared = 0, double* jn = nullptr) {
-  const std::size_t S = v.num_states;
-  for (std::size_t s = 0; s < S; ++s) {
-    best[s] = kInf;
-    arg[s] = -1;
-    if constexpr (Reach) {
-      rmax[s] = -kInf;
-      rmin[s] = kInf;
-    }
-  }
-  // Folds candidate (stage cost g, next-state row index, combination c) into point s.
-  auto fold = [&](std::size_t s, double g, std::size_t nrow_s, std::int32_t c) __attribute__((always_inline)) {
-    if constexpr (Reach) {
-      const double nx = v.next[0][nrow_s];
-      if (nx <= hi1 + tol) rmax[s] = std::max(rmax[s], nx);
-      if (nx >= lo1 - tol) rmin[s] = std::min(rmin[s], nx);
-    }
-    const double val = g + interp(v.next, nrow_s);
-    if (val < best[s]) {
-      best[s] = val;
-      arg[s] = c;
-    }
-  };
-  if (shared == 0) {
-    for (std::size_t c = 0; c < v.num_controls; ++c) {
-      const double* cost = v.cost + c * v.stride;
-      for (std::size_t s = 0; s < S; ++s)
-        if (cost[s] < kInf) fold(s, cost[s], c * v.stride + s, static_cast<std::int32_t>(c));  // skips +inf, NaN
-    }
-    return;
-  }
-  double* gmin = jn;       // min over r of the stage cost, per point
-  double* gidx = jn + S;   // its combination index (a double, so the loop has one element type)
-  const std::size_t R = v.num_controls / shared;
-  for (std::size_t m = 0; m < shared; ++m) {
-    for (std::size_t s = 0; s < S; ++s) {
-      gmin[s] = kInf;
-      gidx[s] = -1.0;
-    }
-    for (std::size_t r = 0; r < R; ++r) {
-      const std::size_t c = m + shared * r;
-      const double* cost = v.cost + c * v.stride;
-      const double ci = static_cast<double>(c);
-#pragma omp simd
-      for (std::size_t s = 0; s < S; ++s) {
-        const double g = cost[s], gm = gmin[s], gi = gidx[s];
-        const bool lower = g < gm;  // false for NaN: never chosen
-        gmin[s] = lower ? g : gm;
-        gidx[s] = lower ? ci : gi;
-      }
-    }
-    for (std::size_t s = 0; s < S; ++s)
-      if (gmin[s] < kInf) fold(s, gmin[s], m * v.stride + s, static_cast<std::int32_t>(gidx[s]));
-  }
-}
-
-std::size_t auto_slab_states(std::size_t num_controls, std::size_t dims, std::size_t num_nodes);
-void check_initial_state(const StateGrid& grid, std::span<const double> x0);
-double terminal_cost(const FinalStateOptions& fs, std::span<const double> x, std::span<const double> x0);
-bool in_window(const FinalStateOptions& fs, std::span<const double> x);
-
-}  // namespace detail
 
 /// The engine, bound to one problem (held by reference; it must outlive the solver).
 template <DpProblem P>
