@@ -12,6 +12,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/format.hpp"
 
@@ -21,6 +22,18 @@ namespace hhv {
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// Bad value of one named parameter: a TOML key ("engine.compression_ratio") or a library option
+/// ("points"). The message names it as well; key() lets the layer that knows where the value came
+/// from point there: the config loader adds the file and line, the command layer the flag.
+class ParameterError : public InputError {
+ public:
+  ParameterError(std::string key, const std::string& message) : InputError(message), key_(std::move(key)) {}
+  const std::string& key() const noexcept { return key_; }
+
+ private:
+  std::string key_;
 };
 
 /// No control sequence satisfies the constraints. CLI exit code 3.
@@ -46,14 +59,22 @@ enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitInput = 2, kExitInfea
 
 namespace hhv {
 
-/// Checks of one parameter value, `value` already in the unit of `key`:
-/// "hpm.displacement_cc = -3 must be > 0".
-inline void require_positive(const char* key, double value) {
-  HHV_THROW_UNLESS(std::isfinite(value) && value > 0.0, std::string(key) + " = " + format_number(value) + " must be > 0");
+/// Checks of one parameter value, `value` already in the unit of `key`. Each throws ParameterError
+/// "<key> = <value> must be <rule>", e.g. "hpm.displacement_cc = -3 must be > 0".
+inline void require_parameter(bool ok, const std::string& key, double value, const std::string& rule) {
+  if (!ok) throw ParameterError(key, key + " = " + format_number(value) + " must be " + rule);
 }
-inline void require_non_negative(const char* key, double value) {
-  HHV_THROW_UNLESS(std::isfinite(value) && value >= 0.0,
-                   std::string(key) + " = " + format_number(value) + " must be >= 0");
+inline void require_positive(const std::string& key, double value) {
+  require_parameter(std::isfinite(value) && value > 0.0, key, value, "> 0");
+}
+inline void require_non_negative(const std::string& key, double value) {
+  require_parameter(std::isfinite(value) && value >= 0.0, key, value, ">= 0");
+}
+/// Closed range [lo, hi].
+inline void require_in(const std::string& key, double value, double lo, double hi) {
+  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
+    require_parameter(false, key, value, "in [" + format_number(lo) + ", " + format_number(hi) + "]");
+  }
 }
 
 }  // namespace hhv
