@@ -190,7 +190,7 @@ void apply_mode(Network& net, const std::string& mode) {
 }
 
 void set_gear(Network& net, int gear) {
-  if (net.gear_ratios.empty()) throw InputError("network '" + net.name + "': has no gearbox, --gear not applicable");
+  if (net.gear_ratios.empty()) throw InputError("network '" + net.name + "' has no gearbox: there is no gear to select");
   if (gear < 1 || gear > static_cast<int>(net.gear_ratios.size()))
     throw InputError("gear " + std::to_string(gear) + " must be in 1.." + std::to_string(net.gear_ratios.size()));
   net.gear = gear;
@@ -198,7 +198,9 @@ void set_gear(Network& net, int gear) {
 
 void set_vehicle_mass(Network& net, double mass_kg) {
   Inertia* v = net.vehicle_node.empty() ? nullptr : net.find_inertia(net.vehicle_node);
-  if (v == nullptr || !v->radius) throw InputError("network '" + net.name + "': no vehicle node with radius_m, --mass not applicable");
+  if (v == nullptr || !v->radius) {
+    throw InputError("network '" + net.name + "' has no vehicle node with radius_m: its vehicle mass cannot be set");
+  }
   if (!positive_finite(mass_kg)) throw InputError("vehicle mass " + fmt(mass_kg) + " kg must be > 0");
   v->mass = mass_kg;
   v->inertia = mass_kg * *v->radius * *v->radius;

@@ -19,7 +19,7 @@
 //
 // Working modes (Table 4.1) are named sets of clutch states in the same description, the gearbox
 // ratio is selected by gear number, and the vehicle body inertia can be given as mass × radius²
-// (J_v = M R_w² = 7000 kg × 0.439² m = 1349 kg·m², Table 4.4), so --mass changes it.
+// (J_v = M R_w² = 7000 kg × 0.439² m = 1349 kg·m², Table 4.4), so set_vehicle_mass() changes it.
 #pragma once
 
 #include <map>
