@@ -139,6 +139,20 @@ Eigen::MatrixXcd frf_modal_sum(const System& sys, int input, const std::vector<d
   return H;
 }
 
+Eigen::Index resonance_peak(const Eigen::VectorXd& mag) {
+  HHV_ASSERT(mag.size() > 0);
+  Eigen::Index at = 0;
+  double a = -1.0;
+  for (Eigen::Index k = 1; k + 1 < mag.size(); ++k) {
+    if (mag(k) > mag(k - 1) && mag(k) >= mag(k + 1) && mag(k) > a) {
+      a = mag(k);
+      at = k;
+    }
+  }
+  if (a < 0.0) mag.maxCoeff(&at);
+  return at;
+}
+
 std::vector<double> frequency_grid_rad(double f0, double f1, int n) {
   if (!(n >= 2) || !(f1 > f0) || f0 < 0.0) throw InputError("frequency grid: need n >= 2 and 0 <= f0 < f1");
   std::vector<double> w(static_cast<std::size_t>(n));

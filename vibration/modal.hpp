@@ -69,6 +69,12 @@ Eigen::MatrixXcd frf(const System& system, int input, const std::vector<double>&
 /// as an approximation for light damping. Used to cross-check frf().
 Eigen::MatrixXcd frf_modal_sum(const System& system, int input, const std::vector<double>& omega);
 
+/// Index of the resonance peak of a receptance magnitude |H| sampled over ascending frequencies: the
+/// largest interior local maximum (the first on ties), because a free-free driveline's receptance
+/// grows as 1/ω² towards 0 Hz (rigid-body term), which is not a resonance. Without an interior
+/// maximum, the index of the largest value. `magnitude` must not be empty.
+Eigen::Index resonance_peak(const Eigen::VectorXd& magnitude);
+
 /// Evenly spaced frequencies f0..f1 (Hz, n points) as angular frequencies (rad/s).
 std::vector<double> frequency_grid_rad(double f0_Hz, double f1_Hz, int n);
 

@@ -52,6 +52,15 @@ OrderSpectrum order_spectrum(std::span<const double> x, double revolutions_per_p
   return s;
 }
 
+double lowest_order(const OrderSpectrum& sp, double relative_threshold) {
+  if (sp.amplitudes.empty()) return 0.0;
+  const double top = sp.amplitudes[sp.largest()];
+  for (std::size_t k = 0; k < sp.amplitudes.size(); ++k) {
+    if (sp.amplitudes[k] >= relative_threshold * top && top > 0.0) return sp.orders[k];
+  }
+  return 0.0;
+}
+
 std::vector<double> synthesize(double mean, std::span<const std::complex<double>> c, std::size_t samples) {
   HHV_THROW_UNLESS(samples >= 2, "synthesize: need at least 2 samples");
   std::vector<fftw_complex> in(samples / 2 + 1);

@@ -35,6 +35,10 @@ struct OrderSpectrum {
 /// revolutions_per_period ≤ 0.
 OrderSpectrum order_spectrum(std::span<const double> one_period, double revolutions_per_period);
 
+/// The lowest order whose amplitude is at least `relative_threshold` of the largest (orders below
+/// cancel between cylinders or pistons), or 0 if there is none.
+double lowest_order(const OrderSpectrum& spectrum, double relative_threshold = 1e-3);
+
 /// Inverse of order_spectrum for a truncated or modified set of complex amplitudes: N samples of
 /// a_0 + Σ_k Re(c_k e^{i 2π k n / N}), k = 1..c.size() (c_k beyond N/2 − 1 are ignored).
 std::vector<double> synthesize(double mean, std::span<const std::complex<double>> coefficients, std::size_t samples);

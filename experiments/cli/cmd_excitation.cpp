@@ -17,9 +17,12 @@
 #include "core/error.hpp"
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
+#include "core/vehicle_config.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/cli/vibration_options.hpp"
+#include "vibration/excitation.hpp"
+#include "vibration/spectrum.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -28,7 +31,7 @@ struct ExcitationCommand {
   std::string source;
   double speed_rpm = 0.0;
   std::optional<double> max_order;
-  ExcitationOptions excitation;
+  ExcitationFlags excitation;
   std::string output;
   bool json = false;
 };
@@ -36,9 +39,11 @@ struct ExcitationCommand {
 void run_excitation(const ExcitationCommand& c) {
   if (!c.output.empty()) check_output_path(c.output);
   const VehicleConfig v = load_vehicle(c.excitation.vehicle);
-  const ExcitationSignal s = compute_excitation(c.source, c.speed_rpm, c.excitation, v);
+  const vibration::ExcitationSource source = vibration::parse_excitation_source(c.source);
+  const vibration::ExcitationSignal s =
+      vibration::compute_excitation(source, c.speed_rpm, v, c.excitation.operating_point());
   const auto& sp = s.spectrum;
-  const double max_order = c.max_order.value_or(c.source == "engine" ? 12.0 : 72.0);
+  const double max_order = c.max_order.value_or(vibration::default_max_order(source));
   HHV_THROW_UNLESS(std::isfinite(max_order) && max_order > 0.0, "--max-order must be > 0");
   std::vector<double> orders, amps, phases;
   for (std::size_t k = 0; k < sp.orders.size() && sp.orders[k] <= max_order + 1e-9; ++k) {
@@ -47,7 +52,7 @@ void run_excitation(const ExcitationCommand& c) {
     phases.push_back(sp.phases_rad[k]);
   }
   const std::size_t top = sp.largest();
-  const double low = lowest_order(sp);
+  const double low = vibration::lowest_order(sp);
 
   Summary sum("excitation " + c.source);
   sum.add("speed_rpm", c.speed_rpm, "rpm");
@@ -130,7 +135,7 @@ void add_excitation_commands(CLI::App& app) {
     c->excitation.add_to(*sub, source);
     sub->add_option("-o,--output", c->output, "write results to this HDF5 file");
     sub->add_flag("--json", c->json, "print the summary as JSON");
-    sub->callback([c] { run_excitation(*c); });
+    sub->callback([c] { run_reporting_flags([c] { run_excitation(*c); }); });
   }
 }
 

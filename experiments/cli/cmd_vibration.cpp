@@ -25,17 +25,17 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
+#include "core/vehicle_config.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/report.hpp"
+#include "experiments/cli/vibration_options.hpp"
 #include "vibration/calibrate.hpp"
 #include "vibration/modal.hpp"
 #include "vibration/network.hpp"
-#include "vibration/response.hpp"
-#include "experiments/cli/vibration_options.hpp"
-#include "core/format.hpp"
-#include "core/vehicle_config.hpp"
+#include "vibration/speed_response.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -51,8 +51,6 @@ struct Output {
     c.add_flag("--json", json, "print the summary as JSON");
   }
 };
-
-double opt_or(const std::optional<double>& v, double fallback) { return v ? *v : fallback; }
 
 std::string join(const std::vector<std::string>& v) {
   std::string s;
@@ -160,20 +158,10 @@ void run_frf(const ModelOptions& opt, const FrfOptions& fo, const Output& out) {
   s.add("points", fo.points);
   NamedValues peak_f, peak_amp;
   for (int d = 0; d < sys.size(); ++d) {
-    // The largest resonance peak (interior local maximum): a free-free driveline's receptance
-    // grows as 1/ω² towards 0 Hz (rigid-body term), which is not a resonance.
     const Eigen::VectorXd mag = H.row(d).cwiseAbs().transpose();
-    Eigen::Index at = 0;
-    double a = -1.0;
-    for (Eigen::Index k = 1; k + 1 < mag.size(); ++k) {
-      if (mag(k) > mag(k - 1) && mag(k) >= mag(k + 1) && mag(k) > a) {
-        a = mag(k);
-        at = k;
-      }
-    }
-    if (a < 0.0) a = mag.maxCoeff(&at);
+    const Eigen::Index at = vibration::resonance_peak(mag);
     peak_f.emplace_back(sys.dof_names[static_cast<std::size_t>(d)], w[static_cast<std::size_t>(at)] / two_pi);
-    peak_amp.emplace_back(sys.dof_names[static_cast<std::size_t>(d)], a);
+    peak_amp.emplace_back(sys.dof_names[static_cast<std::size_t>(d)], mag(at));
   }
   s.add("resonance_peak_frequency_Hz", peak_f, "Hz");
   s.add("resonance_peak_receptance_rad_per_Nm", peak_amp, "rad/(N*m)");
@@ -282,82 +270,35 @@ struct ResponseOptions {
   std::string excitation = "engine";
   std::optional<double> speed_min_rpm, speed_max_rpm;
   int points = 200;
-  double max_order = 0.0;  // 0: 12 (engine), 72 (HPM)
+  std::optional<double> max_order;
 };
 
 // Speed sweep of the steady response to the source's torque normalized to 1 N·m mean (Fig. 4.16).
-void run_response(const ModelOptions& opt, const ExcitationOptions& eo, const ResponseOptions& ro, const Output& out) {
+void run_response(const ModelOptions& opt, const ExcitationFlags& ef, const ResponseOptions& ro, const Output& out) {
   if (!out.output.empty()) check_output_path(out.output);
-  HHV_THROW_UNLESS(ro.excitation == "engine" || ro.excitation == "hpm",
-                   "--excitation '" + ro.excitation + "' must be engine or hpm");
-  HHV_THROW_UNLESS(ro.points >= 2 && ro.points <= 100000, "--points must be in 2..100000");
+  vibration::SpeedSweepOptions sweep;
+  sweep.source = vibration::parse_excitation_source(ro.excitation);
+  sweep.excitation = ef.operating_point();
+  sweep.speed_min_rpm = ro.speed_min_rpm;
+  sweep.speed_max_rpm = ro.speed_max_rpm;
+  sweep.points = ro.points;
+  sweep.max_order = ro.max_order;
   const Network n = opt.network();
   const System sys = opt.system(n);
-  const VehicleConfig v = load_vehicle(eo.vehicle);
-  const int input = sys.dof_of(ro.excitation);
-  const Eigen::VectorXd ratio = vibration::speed_ratios(sys, input);  // ω_dof / ω_source
-  const double to_rpm = 30.0 / std::numbers::pi;
-  // Default range: the engine's idle..max speed, reflected to the HPM by the speed ratio when the
-  // engine drives (eq 4.27: n_h = n_e i_h / i_g); in HPM driving, 10 rpm to the HPM's maximum.
-  double lo = 0.0, hi = 0.0;
-  int engine_dof = -1;
-  for (int d = 0; d < sys.size(); ++d)
-    for (const auto& m : sys.members[static_cast<std::size_t>(d)])
-      if (m == "engine") engine_dof = d;
-  if (ro.excitation == "engine" || engine_dof >= 0) {
-    const double s = ro.excitation == "engine" ? 1.0 : 1.0 / ratio(engine_dof);
-    lo = v.engine.idle_speed * to_rpm * s;
-    hi = v.engine.max_speed * to_rpm * s;
-    if (ro.excitation == "hpm") hi = std::min(hi, v.hpm.speed_max * to_rpm);  // the HPM's own limit
-    if (hi <= lo) hi = 1.01 * lo;
-  } else {
-    lo = 10.0;
-    hi = v.hpm.speed_max * to_rpm;
-  }
-  lo = opt_or(ro.speed_min_rpm, lo);
-  hi = opt_or(ro.speed_max_rpm, hi);
-  const std::vector<double> speeds = vibration::geometric_grid(lo, hi, ro.points);
-  const double max_order = ro.max_order > 0.0 ? ro.max_order : (ro.excitation == "engine" ? 12.0 : 72.0);
-  const std::size_t nd = static_cast<std::size_t>(sys.size()), ns = speeds.size();
-  std::vector<double> amp(nd * ns), ratio_max(ns);
-  std::string error;
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int k = 0; k < static_cast<int>(ns); ++k) {
-    try {
-      const double rpm = speeds[static_cast<std::size_t>(k)];
-      // The engine's excitation follows its own speed: for HPM excitation it is not needed.
-      const ExcitationSignal sig = compute_excitation(ro.excitation, rpm, eo, v, false);
-      const auto& sp = sig.spectrum;
-      std::vector<std::complex<double>> c;
-      for (std::size_t h = 0; h < sp.orders.size() && sp.orders[h] <= max_order + 1e-9; ++h)
-        c.push_back(sp.coefficients[h] / std::abs(sp.mean));  // 1 N·m mean torque
-      const double fundamental = rpm / to_rpm / sig.revolutions_per_period;
-      const std::vector<double> a = vibration::periodic_response_amplitude(sys, input, fundamental, c);
-      for (std::size_t d = 0; d < nd; ++d) amp[d * ns + static_cast<std::size_t>(k)] = a[d];
-      ratio_max[static_cast<std::size_t>(k)] = sp.max_harmonic_ratio();
-    } catch (const InputError& e) {
-#pragma omp critical(hhv_response_error)
-      if (error.empty()) error = e.what();
-    }
-  }
-  if (!error.empty()) throw InputError(error);
-
-  const int vdof = n.vehicle_node.empty() ? -1 : sys.dof_of(n.vehicle_node);
-  const vibration::Inertia* vin = n.find_inertia(n.vehicle_node);
-  std::vector<double> vkmh(ns, 0.0);
-  if (vdof >= 0 && vin != nullptr && vin->radius)
-    for (std::size_t k = 0; k < ns; ++k) vkmh[k] = speeds[k] / to_rpm * ratio(vdof) * *vin->radius * 3.6;
+  const VehicleConfig v = load_vehicle(ef.vehicle);
+  const vibration::SpeedResponse r = vibration::speed_response(n, sys, v, sweep);
+  const std::vector<double>& speeds = r.speeds_rpm;
+  const std::vector<double>& amp = r.amplitude;
+  const std::size_t nd = static_cast<std::size_t>(sys.size()), ns = r.speeds();
 
   Summary s("response");
   add_model_items(s, n, sys);
   s.add("excitation", ro.excitation);
-  s.add("speed_min_rpm", lo, "rpm").add("speed_max_rpm", hi, "rpm").add("points", ro.points);
+  s.add("speed_min_rpm", r.range.min_rpm, "rpm").add("speed_max_rpm", r.range.max_rpm, "rpm").add("points", ro.points);
   NamedValues peak, at;
   for (std::size_t d = 0; d < nd; ++d) {
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < ns; ++k)
-      if (amp[d * ns + k] > amp[d * ns + best]) best = k;
-    peak.emplace_back(sys.dof_names[d], amp[d * ns + best]);
+    const std::size_t best = r.peak_index(d);
+    peak.emplace_back(sys.dof_names[d], r.amplitude_at(d, best));
     at.emplace_back(sys.dof_names[d], speeds[best]);
   }
   s.add("peak_amplitude_rad_per_Nm", peak, "rad/(N*m)");
@@ -366,7 +307,7 @@ void run_response(const ModelOptions& opt, const ExcitationOptions& eo, const Re
     nlohmann::ordered_json j = to_json(s);
     j["dof_names"] = sys.dof_names;
     j["speeds_rpm"] = speeds;
-    j["vehicle_speed_km_per_h"] = vkmh;
+    j["vehicle_speed_km_per_h"] = r.vehicle_speed_km_per_h;
     nlohmann::ordered_json a = nlohmann::ordered_json::object();
     for (std::size_t d = 0; d < nd; ++d)
       a[sys.dof_names[d]] = std::vector<double>(amp.begin() + static_cast<long>(d * ns), amp.begin() + static_cast<long>((d + 1) * ns));
@@ -380,8 +321,8 @@ void run_response(const ModelOptions& opt, const ExcitationOptions& eo, const Re
   if (!out.output.empty()) {
     ResultFile f(out.output, command_line(), vibration::to_toml(n));
     f.write_series("source_speed_rpm", speeds, "rpm");
-    f.write_series("vehicle_speed_km_per_h", vkmh, "km/h");
-    f.write_series("excitation_max_harmonic_ratio", ratio_max, "1");
+    f.write_series("vehicle_speed_km_per_h", r.vehicle_speed_km_per_h, "km/h");
+    f.write_series("excitation_max_harmonic_ratio", r.excitation_max_harmonic_ratio, "1");
     for (std::size_t d = 0; d < nd; ++d)
       f.write_series("amplitude_" + sys.dof_names[d],
                      std::span<const double>(amp.data() + d * ns, ns), "rad/(N*m)");
@@ -510,7 +451,7 @@ void add_vibration_command(CLI::App& app) {
   cal->callback([co] { run_calibrate(*co); });
 
   auto rm = std::make_shared<ModelOptions>();
-  auto re = std::make_shared<ExcitationOptions>();
+  auto re = std::make_shared<ExcitationFlags>();
   auto ro = std::make_shared<ResponseOptions>();
   auto rout = std::make_shared<Output>();
   auto* resp = app.add_subcommand("response", "Response to engine or HPM torque normalized to 1 N*m mean, over speed (Fig. 4.16)");
@@ -522,7 +463,7 @@ void add_vibration_command(CLI::App& app) {
   resp->add_option("--max-order", ro->max_order, "highest excitation order used (default 12 engine, 72 HPM)");
   re->add_to(*resp);
   rout->add_to(*resp);
-  resp->callback([rm, re, ro, rout] { run_response(*rm, *re, *ro, *rout); });
+  resp->callback([rm, re, ro, rout] { run_reporting_flags([&] { run_response(*rm, *re, *ro, *rout); }); });
 
   auto sm = std::make_shared<ModelOptions>();
   auto so = std::make_shared<SensitivityOptions>();

@@ -2,14 +2,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <cmath>
-#include <numbers>
+#include <map>
 
 #include "core/error.hpp"
-#include "core/format.hpp"
-#include "vibration/engine_excitation.hpp"
-#include "vibration/hpm_excitation.hpp"
 
 namespace hhv::cli {
 
@@ -37,7 +32,7 @@ vibration::System ModelOptions::system(const vibration::Network& n) const {
   return vibration::assemble(n, o);
 }
 
-void ExcitationOptions::add_to(CLI::App& c, const std::string& source) {
+void ExcitationFlags::add_to(CLI::App& c, const std::string& source) {
   c.add_option("--vehicle", vehicle, "vehicle preset or TOML giving the engine and HPM parameters")->capture_default_str();
   if (source != "hpm") c.add_option("--load", load, "engine: fraction of the full-load brake torque, 0..1")->capture_default_str();
   if (source == "engine") return;
@@ -47,59 +42,31 @@ void ExcitationOptions::add_to(CLI::App& c, const std::string& source) {
   c.add_option("--operation", operation, "HPM: motor or pump")->check(CLI::IsMember({"motor", "pump"}))->capture_default_str();
 }
 
-ExcitationSignal compute_excitation(const std::string& source, double speed_rpm, const ExcitationOptions& o,
-                                    const VehicleConfig& v, bool fine) {
-  HHV_THROW_UNLESS(std::isfinite(speed_rpm) && speed_rpm > 0.0, "--speed-rpm " + format_number(speed_rpm) + " must be > 0");
-  const double w = speed_rpm * std::numbers::pi / 30.0;
-  ExcitationSignal s;
-  s.source = source;
-  s.speed_rpm = speed_rpm;
-  if (source == "engine") {
-    const EngineModel engine(v.engine);
-    const auto p = vibration::EngineExcitationParams::from_engine(v.engine);
-    vibration::EngineTorque t = vibration::engine_torque(p, engine, v.engine, w, o.load);
-    s.revolutions_per_period = 2.0;
-    s.angle_rad = std::move(t.crank_angle);
-    s.torque = std::move(t.torque);
-    s.pressure = std::move(t.pressure);
-    s.gas_torque = std::move(t.gas_torque);
-    s.inertia_torque = std::move(t.inertia_torque);
-    s.brake_torque = t.brake_torque;
-    s.friction_torque = t.friction_torque;
-    s.heat_per_cycle = t.heat_per_cycle;
-    s.peak_pressure = t.peak_pressure;
-  } else if (source == "hpm") {
-    HHV_THROW_UNLESS(v.has_hydraulics(), "vehicle '" + v.name + "' has no HPM: no HPM excitation");
-    auto p = vibration::HpmExcitationParams::from_hpm(v.hpm);
-    if (!fine) p.step = 0.05 * std::numbers::pi / 180.0;
-    vibration::HpmOperatingPoint op;
-    op.speed = w;
-    op.high_pressure = o.pressure_MPa * 1e6;
-    op.low_pressure = o.low_pressure_MPa * 1e6;
-    op.displacement_fraction = o.displacement;
-    op.operation = o.operation == "pump" ? vibration::HpmOperation::Pump : vibration::HpmOperation::Motor;
-    vibration::HpmTorque t = vibration::hpm_torque(p, op);
-    s.revolutions_per_period = 1.0;
-    s.angle_rad = std::move(t.shaft_angle);
-    s.torque = std::move(t.torque);
-    s.pressure = std::move(t.pressure);
-    s.discharge_area_a = std::move(t.discharge_area_a);
-    s.discharge_area_b = std::move(t.discharge_area_b);
-    s.ideal_torque = t.ideal_torque;
-  } else {
-    throw InputError("unknown excitation source '" + source + "' (valid: engine, hpm)");
-  }
-  s.spectrum = vibration::order_spectrum(s.torque, s.revolutions_per_period);
-  return s;
+vibration::ExcitationOptions ExcitationFlags::operating_point() const {
+  vibration::ExcitationOptions o;
+  o.engine_load = load;
+  o.hpm_high_pressure = pressure_MPa * 1e6;
+  o.hpm_low_pressure = low_pressure_MPa * 1e6;
+  o.hpm_displacement_fraction = displacement;
+  o.hpm_operation = operation == "pump" ? vibration::HpmOperation::Pump : vibration::HpmOperation::Motor;
+  return o;
 }
 
-double lowest_order(const vibration::OrderSpectrum& sp) {
-  if (sp.amplitudes.empty()) return 0.0;
-  const double top = sp.amplitudes[sp.largest()];
-  for (std::size_t k = 0; k < sp.amplitudes.size(); ++k) {
-    if (sp.amplitudes[k] >= 1e-3 * top && top > 0.0) return sp.orders[k];
+void run_reporting_flags(const std::function<void()>& command) {
+  // The vibration library's option names (vibration/excitation.hpp, speed_response.hpp) and the
+  // flags that set them.
+  static const std::map<std::string, std::string, std::less<>> kFlagOf = {
+      {"source", "--excitation"},           {"speed_rpm", "--speed-rpm"},
+      {"speed_min_rpm", "--speed-min-rpm"}, {"speed_max_rpm", "--speed-max-rpm"},
+      {"points", "--points"},               {"max_order", "--max-order"},
+  };
+  try {
+    command();
+  } catch (const ParameterError& e) {
+    const auto it = kFlagOf.find(e.key());
+    if (it == kFlagOf.end()) throw;
+    throw InputError(it->second + ": " + e.what());
   }
-  return 0.0;
 }
 
 }  // namespace hhv::cli
