@@ -37,18 +37,6 @@ std::string type_name(const toml::node& node) {
 
 }  // namespace
 
-std::string Rule::describe() const {
-  const bool has_min = std::isfinite(min);
-  const bool has_max = std::isfinite(max);
-  if (has_min && has_max) {
-    return "must be in " + std::string(min_exclusive ? "(" : "[") + format_number(min) + ", " + format_number(max) +
-           (max_exclusive ? ")" : "]");
-  }
-  if (has_min) return std::string("must be ") + (min_exclusive ? "> " : ">= ") + format_number(min);
-  if (has_max) return std::string("must be ") + (max_exclusive ? "< " : "<= ") + format_number(max);
-  return "must be a finite number";
-}
-
 toml::table parse_toml_file(const std::string& path) {
   std::error_code ec;
   HHV_THROW_UNLESS(std::filesystem::is_regular_file(path, ec), path + ": no such file");

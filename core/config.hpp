@@ -7,9 +7,10 @@
 // TomlWriter writes the resolved values back in the external units, so `hhv vehicle show` and
 // the config stored in every result file are the same text. Unknown keys, wrong types and values
 // that break a rule are InputErrors naming file:line (or the --set override) and the key.
+// A key bound without a rule only has to be a finite number (an int for integer()): for the fields
+// of a struct whose validate() holds their ranges, which the loader reports at where(key).
 #pragma once
 
-#include <cmath>
 #include <limits>
 #include <map>
 #include <set>
@@ -19,25 +20,17 @@
 
 #include <toml++/toml.h>
 
+#include "core/range.hpp"
+
 namespace hhv::config {
 
-/// Allowed range of a value in its external unit; min/max exclusive or inclusive.
-struct Rule {
-  double min = -std::numeric_limits<double>::infinity();
-  double max = std::numeric_limits<double>::infinity();
-  bool min_exclusive = false;
-  bool max_exclusive = false;
-  /// "must be > 0", "must be in [0, 1]", ... for messages.
-  std::string describe() const;
-  bool admits(double v) const {
-    return std::isfinite(v) && (min_exclusive ? v > min : v >= min) && (max_exclusive ? v < max : v <= max);
-  }
-};
-inline Rule positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-inline Rule non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
-inline Rule fraction() { return {0.0, 1.0, false, false}; }           // [0, 1]
-inline Rule efficiency() { return {0.0, 1.0, true, false}; }          // (0, 1]
-inline Rule between(double lo, double hi) { return {lo, hi, false, false}; }
+/// Allowed range of a value in its external unit.
+using Rule = Range;
+inline Rule positive() { return Range::above(0.0); }
+inline Rule non_negative() { return Range::at_least(0.0); }
+inline Rule fraction() { return Range::closed(0.0, 1.0); }
+inline Rule efficiency() { return Range::open_closed(0.0, 1.0); }
+inline Rule between(double lo, double hi) { return Range::closed(lo, hi); }
 inline Rule any_finite() { return {}; }
 
 /// Reads a TOML document into parameter structs.
@@ -47,9 +40,10 @@ class TomlReader {
   /// @throws InputError for a malformed override.
   TomlReader(toml::table root, std::string source, const std::vector<std::string>& overrides = {});
 
-  void number(std::string_view key, double& si_value, double to_si, const Rule& rule);
-  void numbers(std::string_view key, std::vector<double>& si_values, double to_si, const Rule& rule);
-  void integer(std::string_view key, int& value, int min, int max);
+  void number(std::string_view key, double& si_value, double to_si, const Rule& rule = any_finite());
+  void numbers(std::string_view key, std::vector<double>& si_values, double to_si, const Rule& rule = any_finite());
+  void integer(std::string_view key, int& value, int min = std::numeric_limits<int>::min(),
+               int max = std::numeric_limits<int>::max());
   void text(std::string_view key, std::string& value, const std::vector<std::string>& allowed = {});
   void flag(std::string_view key, bool& value);
   /// True if the document (or an override) sets the key.
@@ -74,9 +68,11 @@ class TomlReader {
 /// Writes parameter structs as a TOML document in external units.
 class TomlWriter {
  public:
-  void number(std::string_view key, const double& si_value, double to_si, const Rule& rule);
-  void numbers(std::string_view key, const std::vector<double>& si_values, double to_si, const Rule& rule);
-  void integer(std::string_view key, const int& value, int min, int max);
+  void number(std::string_view key, const double& si_value, double to_si, const Rule& rule = any_finite());
+  void numbers(std::string_view key, const std::vector<double>& si_values, double to_si,
+               const Rule& rule = any_finite());
+  void integer(std::string_view key, const int& value, int min = std::numeric_limits<int>::min(),
+               int max = std::numeric_limits<int>::max());
   void text(std::string_view key, const std::string& value, const std::vector<std::string>& allowed = {});
   void flag(std::string_view key, const bool& value);
   bool has(std::string_view) const { return true; }

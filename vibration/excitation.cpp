@@ -6,6 +6,7 @@
 
 #include "core/engine.hpp"
 #include "core/error.hpp"
+#include "core/range.hpp"
 #include "vibration/engine_excitation.hpp"
 
 namespace hhv::vibration {
@@ -61,7 +62,7 @@ double default_max_order(ExcitationSource source) { return source == ExcitationS
 
 ExcitationSignal compute_excitation(ExcitationSource source, double speed_rpm, const VehicleConfig& vehicle,
                                     const ExcitationOptions& options) {
-  require_positive("speed_rpm", speed_rpm);
+  require_in_range("speed_rpm", speed_rpm, Range::above(0.0));
   const double w = speed_rpm * std::numbers::pi / 30.0;
   ExcitationSignal s;
   s.source = source;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/range.hpp"
 #include "core/format.hpp"
 #include "vibration/response.hpp"
 
@@ -17,11 +18,11 @@ namespace {
 constexpr double kRadPerSToRpm = 30.0 / std::numbers::pi;
 
 void check(const SpeedSweepOptions& o, const SpeedRange& range, double max_order) {
-  require_parameter(o.points >= 2 && o.points <= 100000, "points", o.points, "in [2, 100000]");
-  require_positive("speed_min_rpm", range.min_rpm);
+  require_in_range("points", o.points, Range::closed(2.0, 100000.0));
+  require_in_range("speed_min_rpm", range.min_rpm, Range::above(0.0));
   require_parameter(std::isfinite(range.max_rpm) && range.max_rpm > range.min_rpm, "speed_max_rpm", range.max_rpm,
                     "> speed_min_rpm = " + format_number(range.min_rpm));
-  require_positive("max_order", max_order);
+  require_in_range("max_order", max_order, Range::above(0.0));
 }
 
 // Writes the amplitude of every DOF d at one source speed to amplitude_out[d * stride]; returns the
