@@ -6,21 +6,23 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/range.hpp"
 
 namespace hhv {
 void AccumulatorParams::validate() const {
+  using units::kMPa;
   using units::Pa_to_MPa;
-  require_positive("hpa.pressure_min_MPa", Pa_to_MPa(pressure_min));
-  require_positive("hpa.gas_volume_L", gas_volume / units::kLitre);
-  HHV_THROW_UNLESS(std::isfinite(pressure_max) && pressure_max > pressure_min,
-                   "hpa.pressure_max_MPa = " + format_number(Pa_to_MPa(pressure_max)) + " must be > hpa.pressure_min_MPa = " +
-                       format_number(Pa_to_MPa(pressure_min)));
-  HHV_THROW_UNLESS(std::isfinite(polytropic_index) && polytropic_index > 1.0,
-                   "hpa.polytropic_index = " + format_number(polytropic_index) + " must be > 1 (eq (2.16) divides by k - 1)");
-  HHV_THROW_UNLESS(pressure_initial >= pressure_min && pressure_initial <= pressure_max,
-                   "hpa.pressure_initial_MPa = " + format_number(Pa_to_MPa(pressure_initial)) + " must lie in [" +
-                       format_number(Pa_to_MPa(pressure_min)) + ", " + format_number(Pa_to_MPa(pressure_max)) + "] (hpa.pressure_min_MPa, " +
-                       "hpa.pressure_max_MPa)");
+  require_in_range("hpa.pressure_min_MPa", pressure_min, Range::closed(0.5, 100.0), kMPa);
+  require_in_range("hpa.gas_volume_L", gas_volume, Range::closed(0.1, 10000.0), units::kLitre);
+  require_in_range("hpa.pressure_max_MPa", pressure_max, Range::closed(0.5, 100.0), kMPa);
+  require_parameter(pressure_max > pressure_min, "hpa.pressure_max_MPa", Pa_to_MPa(pressure_max),
+                    "> hpa.pressure_min_MPa = " + format_number(Pa_to_MPa(pressure_min)));
+  // Eq (2.16) divides by k − 1; 1.67 is a monatomic gas's adiabatic index, the largest possible.
+  require_in_range("hpa.polytropic_index", polytropic_index, Range::open_closed(1.0, 1.67));
+  require_parameter(pressure_initial >= pressure_min && pressure_initial <= pressure_max, "hpa.pressure_initial_MPa",
+                    Pa_to_MPa(pressure_initial),
+                    "in [" + format_number(Pa_to_MPa(pressure_min)) + ", " + format_number(Pa_to_MPa(pressure_max)) +
+                        "] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)");
 }
 
 Accumulator::Accumulator(const AccumulatorParams& params) : params_(params) {
@@ -55,10 +57,9 @@ void Accumulator::pressure_from_oil_volume(std::span<const double> v_oil, std::s
 }
 
 void LpaParams::validate() const {
-  require_positive("lpa.pressure_precharge_MPa", units::Pa_to_MPa(pressure_precharge));
-  require_positive("lpa.gas_volume_L", gas_volume / units::kLitre);
-  HHV_THROW_UNLESS(std::isfinite(polytropic_index) && polytropic_index >= 1.0,
-                   "lpa.polytropic_index = " + format_number(polytropic_index) + " must be >= 1");
+  require_in_range("lpa.pressure_precharge_MPa", pressure_precharge, Range::open_closed(0.0, 20.0), units::kMPa);
+  require_in_range("lpa.gas_volume_L", gas_volume, Range::closed(0.1, 10000.0), units::kLitre);
+  require_in_range("lpa.polytropic_index", polytropic_index, Range::closed(1.0, 1.67));
 }
 
 LowPressureAccumulator::LowPressureAccumulator(const LpaParams& params) : params_(params) { params_.validate(); }
@@ -67,9 +68,9 @@ void validate_accumulator_pair(const AccumulatorParams& hpa, const LpaParams& lp
   hpa.validate();
   lpa.validate();
   // The LPA pressure is highest when the HPA holds least oil, i.e. at P0: that is P_L0.
-  HHV_THROW_UNLESS(lpa.pressure_precharge < hpa.pressure_min,
-                   "lpa.pressure_precharge_MPa = " + format_number(units::Pa_to_MPa(lpa.pressure_precharge)) +
-                       " must be < hpa.pressure_min_MPa = " + format_number(units::Pa_to_MPa(hpa.pressure_min)));
+  require_parameter(lpa.pressure_precharge < hpa.pressure_min, "lpa.pressure_precharge_MPa",
+                    units::Pa_to_MPa(lpa.pressure_precharge),
+                    "< hpa.pressure_min_MPa = " + format_number(units::Pa_to_MPa(hpa.pressure_min)));
 }
 
 void pressure_difference(const Accumulator& hpa, const LowPressureAccumulator& lpa, std::span<const double> p_hpa,

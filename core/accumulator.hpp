@@ -43,7 +43,7 @@ struct AccumulatorParams {
   double pressure_initial = 30e6;  // hpa.pressure_initial_MPa (Pa inside): start of forward simulations (§3.4)
 
   /// @throws InputError naming the key, its value and the rule, e.g.
-  ///         "hpa.gas_volume_L = -2 must be > 0".
+  ///         "hpa.gas_volume_L = -2 must be in [0.1, 10000]" (a ParameterError with the key).
   void validate() const;
 };
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/range.hpp"
 #include "core/units.hpp"
 
 namespace hhv {
@@ -15,13 +16,17 @@ void BrakingParams::validate(double wheelbase) const {
   HHV_THROW_UNLESS(cg_to_front_axle.size() == n && cg_height.size() == n && front_brake_share.size() == n,
                    "braking.cg_to_front_axle_m, braking.cg_height_m and braking.front_brake_share must have as many "
                    "entries as braking.load_points_kg (" + std::to_string(n) + ")");
-  for (std::size_t i = 1; i < n; ++i)
-    HHV_THROW_UNLESS(load_points[i] > load_points[i - 1], "braking.load_points_kg must increase");
-  for (std::size_t i = 0; i < n; ++i) {
-    HHV_THROW_UNLESS(cg_to_front_axle[i] > 0 && cg_to_front_axle[i] < wheelbase,
-                     "braking.cg_to_front_axle_m = " + format_number(cg_to_front_axle[i]) +
-                         " must be in (0, vehicle.wheelbase_m = " + format_number(wheelbase) + ")");
+  require_each_in_range("braking.load_points_kg", load_points, Range::closed(500.0, 60000.0));
+  for (std::size_t i = 1; i < n; ++i) {
+    if (!(load_points[i] > load_points[i - 1]))
+      throw ParameterError("braking.load_points_kg", "braking.load_points_kg must increase");
   }
+  for (std::size_t i = 0; i < n; ++i) {
+    require_parameter(cg_to_front_axle[i] > 0 && cg_to_front_axle[i] < wheelbase, "braking.cg_to_front_axle_m",
+                      cg_to_front_axle[i], "in (0, vehicle.wheelbase_m = " + format_number(wheelbase) + ")");
+  }
+  require_each_in_range("braking.cg_height_m", cg_height, Range::closed(0.2, 3.0));
+  require_each_in_range("braking.front_brake_share", front_brake_share, Range::closed(0.05, 0.95));
 }
 
 double BrakingGeometry::ideal_rear_force_for_front(double f) const {

@@ -61,6 +61,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/range.hpp"
 
 namespace hhv {
 namespace {
@@ -77,12 +78,18 @@ std::string num(double v) {
   return s.str();
 }
 
-// "engine.<key> = <value> must be <rule>" unless ok.
+// Rules that involve other keys: "engine.<key> = <value> must be <rule>" unless ok.
 void require(bool ok, const char* key, double value_in_key_units, const std::string& rule) {
-  if (!ok) throw InputError(std::string("engine.") + key + " = " + num(value_in_key_units) + " must be " + rule);
+  if (!ok) {
+    const std::string k = std::string("engine.") + key;
+    throw ParameterError(k, k + " = " + num(value_in_key_units) + " must be " + rule);
+  }
 }
 void require_finite(const char* key, double v) {
-  if (!std::isfinite(v)) throw InputError(std::string("engine.") + key + " = " + num(v) + " must be finite");
+  if (!std::isfinite(v)) {
+    const std::string k = std::string("engine.") + key;
+    throw ParameterError(k, k + " = " + num(v) + " must be finite");
+  }
 }
 
 // Full-load bmep shape f(n) of the physics map (comment above), n in rpm.
@@ -159,65 +166,51 @@ double EngineParams::displacement() const { return cylinders * units::kPi / 4.0 
 double EngineParams::mean_piston_speed(double w) const { return 2.0 * stroke * w / (2.0 * units::kPi); }
 
 void EngineParams::validate() const {
+  using units::kRpmToRadPerS;
   const double idle_rpm = rad_per_s_to_rpm(idle_speed), max_rpm = rad_per_s_to_rpm(max_speed);
-  require_finite("idle_speed_rpm", idle_rpm);
-  require(idle_speed > 0.0, "idle_speed_rpm", idle_rpm, "> 0");
-  require(idle_rpm <= 5000.0, "idle_speed_rpm", idle_rpm, "<= 5000 (a diesel idles at 500-1000 rpm)");
+  // A diesel idles at 500–1000 rpm.
+  require_in_range("engine.idle_speed_rpm", idle_speed, Range::closed(300.0, 2000.0), kRpmToRadPerS);
   if (map_source == EngineMapSource::Csv) {
     if (fuel_map_csv.empty()) throw InputError("engine.fuel_map_csv must be set when engine.map = \"csv\"");
     if (max_torque_csv.empty()) throw InputError("engine.max_torque_csv must be set when engine.map = \"csv\"");
     return;  // the physics parameters below are only used for the drag fallback; checked if used
   }
-  require_finite("max_speed_rpm", max_rpm);
+  require_in_range("engine.max_speed_rpm", max_speed, Range::closed(1000.0, 8000.0), kRpmToRadPerS);
   require(max_speed > idle_speed, "max_speed_rpm", max_rpm, "> engine.idle_speed_rpm = " + num(idle_rpm));
-  require(max_rpm <= 10000.0, "max_speed_rpm", max_rpm, "<= 10000");
-  require(cylinders >= 1 && cylinders <= 32, "cylinders", cylinders, "in [1, 32]");
-  require_finite("bore_mm", bore * 1e3);
-  require(bore > 0.0 && bore < 1.0, "bore_mm", bore * 1e3, "in (0, 1000)");
-  require_finite("stroke_mm", stroke * 1e3);
-  require(stroke > 0.0 && stroke < 1.0, "stroke_mm", stroke * 1e3, "in (0, 1000)");
-  require_finite("compression_ratio", compression_ratio);
-  require(compression_ratio > 4.0 && compression_ratio <= 30.0, "compression_ratio", compression_ratio,
-          "in (4, 30] (the friction correlation uses r_c - 4)");
-  require_finite("bmep_peak_MPa", bmep_peak / 1e6);
-  require(bmep_peak > 0.0 && bmep_peak <= 5e6, "bmep_peak_MPa", bmep_peak / 1e6, "in (0, 5]");
-  require_finite("idle_bmep_fraction", idle_bmep_fraction);
-  require(idle_bmep_fraction > 0.0 && idle_bmep_fraction <= 1.0, "idle_bmep_fraction", idle_bmep_fraction, "in (0, 1]");
+  require_in_range("engine.cylinders", cylinders, Range::closed(1.0, 16.0));
+  require_in_range("engine.bore_mm", bore, Range::closed(50.0, 300.0), units::kMillimetre);
+  require_in_range("engine.stroke_mm", stroke, Range::closed(50.0, 400.0), units::kMillimetre);
+  // Spark- to compression-ignition engines; the friction correlation (r_c − 4) needs r_c > 4.
+  require_in_range("engine.compression_ratio", compression_ratio, Range::closed(8.0, 25.0));
+  require_in_range("engine.bmep_peak_MPa", bmep_peak, Range::closed(0.5, 3.5), units::kMPa);
+  require_in_range("engine.idle_bmep_fraction", idle_bmep_fraction, Range::open_closed(0.0, 1.0));
   const double n1 = rad_per_s_to_rpm(peak_torque_speed_low), n2 = rad_per_s_to_rpm(peak_torque_speed_high);
   const double nr = rad_per_s_to_rpm(rated_speed);
   require_finite("peak_torque_speed_low_rpm", n1);
   require_finite("peak_torque_speed_high_rpm", n2);
   require_finite("rated_speed_rpm", nr);
-  require(peak_torque_speed_low > idle_speed, "peak_torque_speed_low_rpm", n1, "> engine.idle_speed_rpm = " + num(idle_rpm));
+  require(peak_torque_speed_low > idle_speed, "peak_torque_speed_low_rpm", n1,
+          "> engine.idle_speed_rpm = " + num(idle_rpm));
   require(peak_torque_speed_high >= peak_torque_speed_low, "peak_torque_speed_high_rpm", n2,
           ">= engine.peak_torque_speed_low_rpm = " + num(n1));
-  require(rated_speed >= peak_torque_speed_high, "rated_speed_rpm", nr, ">= engine.peak_torque_speed_high_rpm = " + num(n2));
+  require(rated_speed >= peak_torque_speed_high, "rated_speed_rpm", nr,
+          ">= engine.peak_torque_speed_high_rpm = " + num(n2));
   require(rated_speed < max_speed, "rated_speed_rpm", nr, "< engine.max_speed_rpm = " + num(max_rpm));
-  require_finite("cycle_gamma", cycle_gamma);
-  require(cycle_gamma > 1.0 && cycle_gamma <= 1.67, "cycle_gamma", cycle_gamma, "in (1, 1.67]");
-  require_finite("intake_pressure_kPa", intake_pressure / 1e3);
-  require(intake_pressure > 0.0 && intake_pressure <= 1e6, "intake_pressure_kPa", intake_pressure / 1e3, "in (0, 1000]");
-  require_finite("volumetric_efficiency", volumetric_efficiency);
-  require(volumetric_efficiency > 0.0 && volumetric_efficiency <= 1.2, "volumetric_efficiency", volumetric_efficiency,
-          "in (0, 1.2]");
-  require_finite("relative_efficiency_peak", relative_efficiency_peak);
-  require(relative_efficiency_peak > 0.0 && relative_efficiency_peak <= 1.0, "relative_efficiency_peak",
-          relative_efficiency_peak, "in (0, 1]");
-  require_finite("relative_efficiency_piston_speed_m_per_s", relative_efficiency_piston_speed);
-  require(relative_efficiency_piston_speed > 0.0, "relative_efficiency_piston_speed_m_per_s",
-          relative_efficiency_piston_speed, "> 0");
-  require_finite("relative_efficiency_curvature_s2_per_m2", relative_efficiency_curvature);
-  require(relative_efficiency_curvature >= 0.0, "relative_efficiency_curvature_s2_per_m2", relative_efficiency_curvature,
-          ">= 0");
+  require_in_range("engine.cycle_gamma", cycle_gamma, Range::closed(1.1, 1.67));
+  require_in_range("engine.intake_pressure_kPa", intake_pressure, Range::closed(50.0, 500.0), units::kKPa);
+  require_in_range("engine.volumetric_efficiency", volumetric_efficiency, Range::open_closed(0.0, 1.0));
+  require_in_range("engine.relative_efficiency_peak", relative_efficiency_peak, Range::open_closed(0.0, 1.0));
+  require_in_range("engine.relative_efficiency_piston_speed_m_per_s", relative_efficiency_piston_speed,
+                   Range::above(0.0));
+  require_in_range("engine.relative_efficiency_curvature_s2_per_m2", relative_efficiency_curvature,
+                   Range::at_least(0.0));
   const double worst = std::min(relative_efficiency(*this, idle_speed), relative_efficiency(*this, max_speed));
   require(worst > 0.05, "relative_efficiency_curvature_s2_per_m2", relative_efficiency_curvature,
           "small enough that the relative efficiency stays > 0.05 from idle to max speed (it is " + num(worst) + ")");
-  require_finite("friction_scale", friction_scale);
-  require(friction_scale >= 0.0 && friction_scale <= 5.0, "friction_scale", friction_scale, "in [0, 5]");
-  require_finite("fuel_lhv_MJ_per_kg", fuel_lhv / 1e6);
-  require(fuel_lhv > 10e6 && fuel_lhv < 150e6, "fuel_lhv_MJ_per_kg", fuel_lhv / 1e6, "in (10, 150)");
-  require(grid_speeds >= 2 && grid_speeds <= 2000, "grid_speeds", grid_speeds, "in [2, 2000]");
-  require(grid_torques >= 2 && grid_torques <= 2000, "grid_torques", grid_torques, "in [2, 2000]");
+  require_in_range("engine.friction_scale", friction_scale, Range::closed(0.1, 3.0));
+  require_in_range("engine.fuel_lhv_MJ_per_kg", fuel_lhv, Range::closed(30.0, 50.0), units::kMJPerKg);
+  require_in_range("engine.grid_speeds", grid_speeds, Range::closed(5.0, 1000.0));
+  require_in_range("engine.grid_torques", grid_torques, Range::closed(5.0, 1000.0));
 }
 
 double motored_fmep(const EngineParams& p, double w) {

@@ -105,7 +105,7 @@ struct EngineParams {
   double mean_piston_speed(double w) const;  ///< c_m = 2 S n (m/s) at w (rad/s)
 
   /// @throws InputError naming the TOML key, its value (in the key's units) and the rule broken,
-  /// e.g. "engine.idle_speed_rpm = -5 must be > 0".
+  /// e.g. "engine.idle_speed_rpm = -5 must be in [300, 2000]" (a ParameterError with the key).
   void validate() const;
 };
 

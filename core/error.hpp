@@ -56,25 +56,3 @@ enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitInput = 2, kExitInfea
 
 /// Internal invariant; aborts in debug builds, free in release builds.
 #define HHV_ASSERT(cond) assert(cond)
-
-namespace hhv {
-
-/// Checks of one parameter value, `value` already in the unit of `key`. Each throws ParameterError
-/// "<key> = <value> must be <rule>", e.g. "hpm.displacement_cc = -3 must be > 0".
-inline void require_parameter(bool ok, const std::string& key, double value, const std::string& rule) {
-  if (!ok) throw ParameterError(key, key + " = " + format_number(value) + " must be " + rule);
-}
-inline void require_positive(const std::string& key, double value) {
-  require_parameter(std::isfinite(value) && value > 0.0, key, value, "> 0");
-}
-inline void require_non_negative(const std::string& key, double value) {
-  require_parameter(std::isfinite(value) && value >= 0.0, key, value, ">= 0");
-}
-/// Closed range [lo, hi].
-inline void require_in(const std::string& key, double value, double lo, double hi) {
-  if (!(std::isfinite(value) && value >= lo && value <= hi)) {
-    require_parameter(false, key, value, "in [" + format_number(lo) + ", " + format_number(hi) + "]");
-  }
-}
-
-}  // namespace hhv

@@ -6,30 +6,30 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/range.hpp"
 
 namespace hhv {
 
 double HpmParams::torque_nominal() const { return displacement * pressure_nominal / (2.0 * units::kPi); }
 
 void HpmParams::validate() const {
-  require_positive("hpm.displacement_cc", displacement / units::kCubicCm);
-  require_positive("hpm.pressure_nominal_MPa", units::Pa_to_MPa(pressure_nominal));
-  require_positive("hpm.pressure_peak_MPa", units::Pa_to_MPa(pressure_peak));
-  HHV_THROW_UNLESS(pressure_peak >= pressure_nominal,
-                   "hpm.pressure_peak_MPa = " + format_number(units::Pa_to_MPa(pressure_peak)) +
-                       " must be >= hpm.pressure_nominal_MPa = " + format_number(units::Pa_to_MPa(pressure_nominal)));
-  require_positive("hpm.speed_max_rpm", units::rad_per_s_to_rpm(speed_max));
-  require_positive("hpm.gear_ratio", gear_ratio);
-  HHV_THROW_UNLESS(gear_efficiency > 0.0 && gear_efficiency <= 1.0,
-                   "hpm.gear_efficiency = " + format_number(gear_efficiency) + " must be in (0, 1]");
-  require_non_negative("hpm.loss_laminar_leak_Cs", coeff_laminar_leak);
-  require_non_negative("hpm.loss_turbulent_leak_Cst", coeff_turbulent_leak);
-  require_non_negative("hpm.loss_viscous_Cv", coeff_viscous);
-  require_non_negative("hpm.loss_coulomb_Cf", coeff_coulomb);
-  require_non_negative("hpm.loss_hydrodynamic_Ch", coeff_hydrodynamic);
-  require_positive("hpm.oil_viscosity_cSt", oil_kinematic_viscosity * 1e6);
-  require_positive("hpm.oil_density", oil_density);
-  require_positive("hpm.oil_bulk_modulus_GPa", oil_bulk_modulus * 1e-9);
+  using units::kMPa;
+  require_in_range("hpm.displacement_cc", displacement, Range::closed(1.0, 2000.0), units::kCubicCm);
+  require_in_range("hpm.pressure_nominal_MPa", pressure_nominal, Range::above(0.0), kMPa);
+  require_in_range("hpm.pressure_peak_MPa", pressure_peak, Range::above(0.0), kMPa);
+  require_parameter(pressure_peak >= pressure_nominal, "hpm.pressure_peak_MPa", units::Pa_to_MPa(pressure_peak),
+                    ">= hpm.pressure_nominal_MPa = " + format_number(units::Pa_to_MPa(pressure_nominal)));
+  require_in_range("hpm.speed_max_rpm", speed_max, Range::closed(100.0, 20000.0), units::kRpmToRadPerS);
+  require_in_range("hpm.gear_ratio", gear_ratio, Range::closed(0.2, 10.0));
+  require_in_range("hpm.gear_efficiency", gear_efficiency, Range::open_closed(0.0, 1.0));
+  require_in_range("hpm.loss_laminar_leak_Cs", coeff_laminar_leak, Range::at_least(0.0));
+  require_in_range("hpm.loss_turbulent_leak_Cst", coeff_turbulent_leak, Range::at_least(0.0));
+  require_in_range("hpm.loss_viscous_Cv", coeff_viscous, Range::at_least(0.0));
+  require_in_range("hpm.loss_coulomb_Cf", coeff_coulomb, Range::at_least(0.0));
+  require_in_range("hpm.loss_hydrodynamic_Ch", coeff_hydrodynamic, Range::at_least(0.0));
+  require_in_range("hpm.oil_viscosity_cSt", oil_kinematic_viscosity, Range::above(0.0), units::kCentistokes);
+  require_in_range("hpm.oil_density", oil_density, Range::closed(500.0, 1500.0));
+  require_in_range("hpm.oil_bulk_modulus_GPa", oil_bulk_modulus, Range::above(0.0), units::kGPa);
 }
 
 Hpm::Hpm(const HpmParams& params) : params_(params) {

@@ -87,7 +87,7 @@ struct HpmParams {
   /// Ideal torque at nominal pressure and full displacement, D·p_nom/(2π) (Table 2.2: 681 N·m).
   double torque_nominal() const;
   /// @throws InputError naming the TOML key, its value (in the key's unit) and the rule broken,
-  ///         e.g. "hpm.displacement_cc = -3 must be > 0".
+  ///         e.g. "hpm.displacement_cc = -3 must be in [1, 2000]" (a ParameterError with the key).
   void validate() const;
 };
 

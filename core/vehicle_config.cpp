@@ -11,7 +11,9 @@ namespace {
 using config::efficiency;
 using config::positive;
 
-// Every field of every section, listed once: read and written by the same lines.
+// Every field of every section, listed once: read and written by the same lines. Sections whose
+// parameter struct has validate() (braking, engine, hpm, hpa, lpa) bind without rules: validate()
+// holds each of their ranges, the one rule per key, and read_vehicle() reports it at the key's line.
 template <class V>
 void bind(V& v, VehicleParams& p) {
   v.number("vehicle.mass_kg", p.mass, 1.0, config::between(500.0, 60000.0));
@@ -48,10 +50,10 @@ void bind(V& v, ClutchParams& p) {
 
 template <class V>
 void bind(V& v, BrakingParams& p) {
-  v.numbers("braking.load_points_kg", p.load_points, 1.0, config::between(500.0, 60000.0));
-  v.numbers("braking.cg_to_front_axle_m", p.cg_to_front_axle, 1.0, positive());
-  v.numbers("braking.cg_height_m", p.cg_height, 1.0, config::between(0.2, 3.0));
-  v.numbers("braking.front_brake_share", p.front_brake_share, 1.0, config::between(0.05, 0.95));
+  v.numbers("braking.load_points_kg", p.load_points, 1.0);
+  v.numbers("braking.cg_to_front_axle_m", p.cg_to_front_axle, 1.0);
+  v.numbers("braking.cg_height_m", p.cg_height, 1.0);
+  v.numbers("braking.front_brake_share", p.front_brake_share, 1.0);
 }
 
 template <class V>
@@ -60,61 +62,60 @@ void bind(V& v, EngineParams& p) {
   std::string source = p.map_source == EngineMapSource::Physics ? "physics" : "csv";
   v.text("engine.map", source, {"physics", "csv"});
   p.map_source = source == "physics" ? EngineMapSource::Physics : EngineMapSource::Csv;
-  v.number("engine.idle_speed_rpm", p.idle_speed, kRpmToRadPerS, config::between(300.0, 2000.0));
+  v.number("engine.idle_speed_rpm", p.idle_speed, kRpmToRadPerS);
   if (p.map_source == EngineMapSource::Csv) {
     v.text("engine.fuel_map_csv", p.fuel_map_csv);
     v.text("engine.max_torque_csv", p.max_torque_csv);
     return;
   }
-  v.number("engine.max_speed_rpm", p.max_speed, kRpmToRadPerS, config::between(1000.0, 8000.0));
-  v.integer("engine.cylinders", p.cylinders, 1, 16);
-  v.number("engine.bore_mm", p.bore, 1e-3, config::between(50.0, 300.0));
-  v.number("engine.stroke_mm", p.stroke, 1e-3, config::between(50.0, 400.0));
-  v.number("engine.compression_ratio", p.compression_ratio, 1.0, config::between(8.0, 25.0));
-  v.number("engine.bmep_peak_MPa", p.bmep_peak, 1e6, config::between(0.5, 3.5));
-  v.number("engine.idle_bmep_fraction", p.idle_bmep_fraction, 1.0, config::efficiency());
-  v.number("engine.peak_torque_speed_low_rpm", p.peak_torque_speed_low, kRpmToRadPerS, positive());
-  v.number("engine.peak_torque_speed_high_rpm", p.peak_torque_speed_high, kRpmToRadPerS, positive());
-  v.number("engine.rated_speed_rpm", p.rated_speed, kRpmToRadPerS, positive());
-  v.number("engine.cycle_gamma", p.cycle_gamma, 1.0, config::between(1.1, 1.67));
-  v.number("engine.intake_pressure_kPa", p.intake_pressure, 1e3, config::between(50.0, 500.0));
-  v.number("engine.volumetric_efficiency", p.volumetric_efficiency, 1.0, config::efficiency());
-  v.number("engine.relative_efficiency_peak", p.relative_efficiency_peak, 1.0, config::efficiency());
-  v.number("engine.relative_efficiency_piston_speed_m_per_s", p.relative_efficiency_piston_speed, 1.0, positive());
-  v.number("engine.relative_efficiency_curvature_s2_per_m2", p.relative_efficiency_curvature, 1.0,
-           config::non_negative());
-  v.number("engine.friction_scale", p.friction_scale, 1.0, config::between(0.1, 3.0));
-  v.number("engine.fuel_lhv_MJ_per_kg", p.fuel_lhv, 1e6, config::between(30.0, 50.0));
-  v.integer("engine.grid_speeds", p.grid_speeds, 5, 1000);
-  v.integer("engine.grid_torques", p.grid_torques, 5, 1000);
+  v.number("engine.max_speed_rpm", p.max_speed, kRpmToRadPerS);
+  v.integer("engine.cylinders", p.cylinders);
+  v.number("engine.bore_mm", p.bore, units::kMillimetre);
+  v.number("engine.stroke_mm", p.stroke, units::kMillimetre);
+  v.number("engine.compression_ratio", p.compression_ratio, 1.0);
+  v.number("engine.bmep_peak_MPa", p.bmep_peak, units::kMPa);
+  v.number("engine.idle_bmep_fraction", p.idle_bmep_fraction, 1.0);
+  v.number("engine.peak_torque_speed_low_rpm", p.peak_torque_speed_low, kRpmToRadPerS);
+  v.number("engine.peak_torque_speed_high_rpm", p.peak_torque_speed_high, kRpmToRadPerS);
+  v.number("engine.rated_speed_rpm", p.rated_speed, kRpmToRadPerS);
+  v.number("engine.cycle_gamma", p.cycle_gamma, 1.0);
+  v.number("engine.intake_pressure_kPa", p.intake_pressure, units::kKPa);
+  v.number("engine.volumetric_efficiency", p.volumetric_efficiency, 1.0);
+  v.number("engine.relative_efficiency_peak", p.relative_efficiency_peak, 1.0);
+  v.number("engine.relative_efficiency_piston_speed_m_per_s", p.relative_efficiency_piston_speed, 1.0);
+  v.number("engine.relative_efficiency_curvature_s2_per_m2", p.relative_efficiency_curvature, 1.0);
+  v.number("engine.friction_scale", p.friction_scale, 1.0);
+  v.number("engine.fuel_lhv_MJ_per_kg", p.fuel_lhv, units::kMJPerKg);
+  v.integer("engine.grid_speeds", p.grid_speeds);
+  v.integer("engine.grid_torques", p.grid_torques);
 }
 
 template <class V>
 void bind(V& v, HpmParams& p) {
-  v.number("hpm.displacement_cc", p.displacement, units::kCubicCm, config::between(1.0, 2000.0));
-  v.number("hpm.pressure_nominal_MPa", p.pressure_nominal, units::kMPa, positive());
-  v.number("hpm.pressure_peak_MPa", p.pressure_peak, units::kMPa, positive());
-  v.number("hpm.speed_max_rpm", p.speed_max, units::kRpmToRadPerS, config::between(100.0, 20000.0));
-  v.number("hpm.gear_ratio", p.gear_ratio, 1.0, config::between(0.2, 10.0));
-  v.number("hpm.gear_efficiency", p.gear_efficiency, 1.0, efficiency());
+  v.number("hpm.displacement_cc", p.displacement, units::kCubicCm);
+  v.number("hpm.pressure_nominal_MPa", p.pressure_nominal, units::kMPa);
+  v.number("hpm.pressure_peak_MPa", p.pressure_peak, units::kMPa);
+  v.number("hpm.speed_max_rpm", p.speed_max, units::kRpmToRadPerS);
+  v.number("hpm.gear_ratio", p.gear_ratio, 1.0);
+  v.number("hpm.gear_efficiency", p.gear_efficiency, 1.0);
   v.flag("hpm.isolate_at_zero_displacement", p.isolate_at_zero_displacement);
-  v.number("hpm.loss_laminar_leak_Cs", p.coeff_laminar_leak, 1.0, config::non_negative());
-  v.number("hpm.loss_turbulent_leak_Cst", p.coeff_turbulent_leak, 1.0, config::non_negative());
-  v.number("hpm.loss_viscous_Cv", p.coeff_viscous, 1.0, config::non_negative());
-  v.number("hpm.loss_coulomb_Cf", p.coeff_coulomb, 1.0, config::non_negative());
-  v.number("hpm.loss_hydrodynamic_Ch", p.coeff_hydrodynamic, 1.0, config::non_negative());
-  v.number("hpm.oil_viscosity_cSt", p.oil_kinematic_viscosity, 1e-6, positive());
-  v.number("hpm.oil_density", p.oil_density, 1.0, config::between(500.0, 1500.0));
-  v.number("hpm.oil_bulk_modulus_GPa", p.oil_bulk_modulus, 1e9, positive());
+  v.number("hpm.loss_laminar_leak_Cs", p.coeff_laminar_leak, 1.0);
+  v.number("hpm.loss_turbulent_leak_Cst", p.coeff_turbulent_leak, 1.0);
+  v.number("hpm.loss_viscous_Cv", p.coeff_viscous, 1.0);
+  v.number("hpm.loss_coulomb_Cf", p.coeff_coulomb, 1.0);
+  v.number("hpm.loss_hydrodynamic_Ch", p.coeff_hydrodynamic, 1.0);
+  v.number("hpm.oil_viscosity_cSt", p.oil_kinematic_viscosity, units::kCentistokes);
+  v.number("hpm.oil_density", p.oil_density, 1.0);
+  v.number("hpm.oil_bulk_modulus_GPa", p.oil_bulk_modulus, units::kGPa);
 }
 
 template <class V>
 void bind(V& v, AccumulatorParams& p) {
-  v.number("hpa.pressure_min_MPa", p.pressure_min, units::kMPa, config::between(0.5, 100.0));
-  v.number("hpa.gas_volume_L", p.gas_volume, units::kLitre, config::between(0.1, 10000.0));
-  v.number("hpa.pressure_max_MPa", p.pressure_max, units::kMPa, config::between(0.5, 100.0));
-  v.number("hpa.polytropic_index", p.polytropic_index, 1.0, config::between(1.0, 1.67));
-  v.number("hpa.pressure_initial_MPa", p.pressure_initial, units::kMPa, config::between(0.5, 100.0));
+  v.number("hpa.pressure_min_MPa", p.pressure_min, units::kMPa);
+  v.number("hpa.gas_volume_L", p.gas_volume, units::kLitre);
+  v.number("hpa.pressure_max_MPa", p.pressure_max, units::kMPa);
+  v.number("hpa.polytropic_index", p.polytropic_index, 1.0);
+  v.number("hpa.pressure_initial_MPa", p.pressure_initial, units::kMPa);
 }
 
 template <class V>
@@ -122,9 +123,9 @@ void bind(V& v, LpaParams& p) {
   std::string model = p.model == LpaModel::Polytropic ? "polytropic" : "constant";
   v.text("lpa.model", model, {"polytropic", "constant"});
   p.model = model == "polytropic" ? LpaModel::Polytropic : LpaModel::Constant;
-  v.number("lpa.pressure_precharge_MPa", p.pressure_precharge, units::kMPa, config::between(0.0, 20.0));
-  v.number("lpa.gas_volume_L", p.gas_volume, units::kLitre, config::between(0.1, 10000.0));
-  v.number("lpa.polytropic_index", p.polytropic_index, 1.0, config::between(1.0, 1.67));
+  v.number("lpa.pressure_precharge_MPa", p.pressure_precharge, units::kMPa);
+  v.number("lpa.gas_volume_L", p.gas_volume, units::kLitre);
+  v.number("lpa.polytropic_index", p.polytropic_index, 1.0);
 }
 
 template <class V>
@@ -186,7 +187,7 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
                      source + ": engine.map = 'csv' needs engine.fuel_map_csv and engine.max_torque_csv");
     resolve_map_paths(config.engine, source);
   }
-  // The models' own cross-key rules (e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa).
+  // The models' own rules: ranges and cross-key rules (e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa).
   try {
     config.braking.validate(config.vehicle.wheelbase);
     config.engine.validate();
@@ -196,6 +197,8 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
       config.lpa.validate();
       validate_accumulator_pair(config.hpa, config.lpa);
     }
+  } catch (const ParameterError& e) {
+    throw ParameterError(e.key(), reader.where(e.key()) + ": " + e.what());
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }

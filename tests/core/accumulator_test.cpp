@@ -118,23 +118,23 @@ TEST(Accumulator, ValidateNamesKeyValueAndRule) {
   AccumulatorParams p;
   EXPECT_EQ(validate_message(p), "");
   p.gas_volume = -2e-3;
-  EXPECT_EQ(validate_message(p), "hpa.gas_volume_L = -2 must be > 0");
+  EXPECT_EQ(validate_message(p), "hpa.gas_volume_L = -2 must be in [0.1, 10000]");
   p = AccumulatorParams{};
   p.pressure_max = MPa_to_Pa(15.0);
   EXPECT_EQ(validate_message(p), "hpa.pressure_max_MPa = 15 must be > hpa.pressure_min_MPa = 17");
   p = AccumulatorParams{};
   p.polytropic_index = 1.0;
-  EXPECT_EQ(validate_message(p), "hpa.polytropic_index = 1 must be > 1 (eq (2.16) divides by k - 1)");
+  EXPECT_EQ(validate_message(p), "hpa.polytropic_index = 1 must be in (1, 1.67]");
   p = AccumulatorParams{};
   p.pressure_initial = MPa_to_Pa(45.0);
   EXPECT_EQ(validate_message(p),
-            "hpa.pressure_initial_MPa = 45 must lie in [17, 40] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)");
+            "hpa.pressure_initial_MPa = 45 must be in [17, 40] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)");
   p = AccumulatorParams{};
   p.pressure_min = std::nan("");
   EXPECT_THROW(Accumulator{p}, InputError);
   LpaParams l;
   l.gas_volume = 0.0;
-  EXPECT_EQ(validate_message(l), "lpa.gas_volume_L = 0 must be > 0");
+  EXPECT_EQ(validate_message(l), "lpa.gas_volume_L = 0 must be in [0.1, 10000]");
   l = LpaParams{};
   l.pressure_precharge = MPa_to_Pa(20.0);
   try {

@@ -90,16 +90,20 @@ TEST(EngineParams, DefaultsAreValidAndSizeAFourCylinderMediumDutyDiesel) {
 TEST(EngineParams, ValidateNamesTheKeyValueAndRule) {
   EngineParams p;
   p.idle_speed = rpm_to_rad_per_s(-5.0);
-  expect_input_error([&] { p.validate(); }, {"engine.idle_speed_rpm = -5 must be > 0"});
+  expect_input_error([&] { p.validate(); }, {"engine.idle_speed_rpm = -5 must be in [300, 2000]"});
   p = {};
   p.max_speed = rpm_to_rad_per_s(700.0);
-  expect_input_error([&] { p.validate(); }, {"engine.max_speed_rpm = 700", "> engine.idle_speed_rpm = 800"});
+  expect_input_error([&] { p.validate(); }, {"engine.max_speed_rpm = 700 must be in [1000, 8000]"});
+  p = {};
+  p.idle_speed = rpm_to_rad_per_s(1500.0);
+  p.max_speed = rpm_to_rad_per_s(1200.0);
+  expect_input_error([&] { p.validate(); }, {"engine.max_speed_rpm = 1200", "> engine.idle_speed_rpm = 1500"});
   p = {};
   p.bore = -0.1;
-  expect_input_error([&] { p.validate(); }, {"engine.bore_mm = -100", "must be in (0, 1000)"});
+  expect_input_error([&] { p.validate(); }, {"engine.bore_mm = -100 must be in [50, 300]"});
   p = {};
   p.compression_ratio = std::nan("");
-  expect_input_error([&] { p.validate(); }, {"engine.compression_ratio = nan must be finite"});
+  expect_input_error([&] { p.validate(); }, {"engine.compression_ratio = nan must be in [8, 25]"});
   p = {};
   p.rated_speed = rpm_to_rad_per_s(1500.0);
   expect_input_error([&] { p.validate(); }, {"engine.rated_speed_rpm = 1500", ">= engine.peak_torque_speed_high_rpm"});

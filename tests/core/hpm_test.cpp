@@ -57,7 +57,7 @@ TEST(HpmParams, ValidateNamesKeyValueAndRule) {
   HpmParams p;
   EXPECT_EQ(validate_message(p), "");
   p.displacement = -3e-6;
-  EXPECT_EQ(validate_message(p), "hpm.displacement_cc = -3 must be > 0");
+  EXPECT_EQ(validate_message(p), "hpm.displacement_cc = -3 must be in [1, 2000]");
   p = HpmParams{};
   p.pressure_peak = MPa_to_Pa(35.0);
   EXPECT_EQ(validate_message(p), "hpm.pressure_peak_MPa = 35 must be >= hpm.pressure_nominal_MPa = 40");
