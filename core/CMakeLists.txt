@@ -1,4 +1,4 @@
-hhv_add_module(core DEPENDS Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5 OpenMP::OpenMP_CXX)
+hhv_add_module(core DEPENDS Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5)
 target_compile_definitions(hhv_core PUBLIC HHV_VERSION="${PROJECT_VERSION}" HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The commit hash is regenerated on every build (see cmake/write_git_commit.cmake).
