@@ -1,5 +1,8 @@
 hhv_add_module(core DEPENDS Eigen3::Eigen tomlplusplus::tomlplusplus hdf5::hdf5)
-target_compile_definitions(hhv_core PUBLIC HHV_VERSION="${PROJECT_VERSION}" HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Build facts each known to one file only, so that no installed header or exported target carries
+# them (the package is relocatable): the version, and the source tree's data/ folder.
+set_property(SOURCE version.cpp APPEND PROPERTY COMPILE_DEFINITIONS HHV_VERSION="${PROJECT_VERSION}")
+set_property(SOURCE data_path.cpp APPEND PROPERTY COMPILE_DEFINITIONS HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The commit hash is regenerated on every build (see cmake/write_git_commit.cmake).
 set(git_commit_cpp ${PROJECT_BINARY_DIR}/generated/git_commit.cpp)

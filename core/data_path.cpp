@@ -37,13 +37,17 @@ std::vector<fs::path> roots(const DataLookup& lookup) {
       list.remove_prefix(colon + 1);
     }
   }
-  const fs::path source(HHV_SOURCE_DIR);
-  r.push_back(source / "data");
-  r.push_back((source / ".." / "shared" / "data").lexically_normal());
+  const fs::path data = project_data_dir();
+  r.push_back(data);
+  r.push_back((data / ".." / ".." / "shared" / "data").lexically_normal());
   return r;
 }
 
 }  // namespace
+
+// HHV_SOURCE_DIR is a compile definition of this file alone (core/CMakeLists.txt): the absolute
+// source path stays out of every header and of the installed package's interface.
+fs::path project_data_dir() { return fs::path(HHV_SOURCE_DIR) / "data"; }
 
 bool looks_like_path(std::string_view name, std::string_view extension) {
   return name.find('/') != std::string_view::npos ||

@@ -3,8 +3,8 @@
 // A name such as `udds` or `wltc_class3b` resolves to NAME.csv in the first directory of:
 //   1. an explicit directory (the CLI's --data-dir), if given;
 //   2. each entry of the HHV_DATA_PATH environment variable (colon-separated, empty entries skipped);
-//   3. the project's own data/ folder (HHV_SOURCE_DIR/data);
-//   4. the reference data beside the project, HHV_SOURCE_DIR/../shared/data, when it exists;
+//   3. the project's own data/ folder in the source tree hhv was built from (project_data_dir());
+//   4. the reference data beside the project, project_data_dir()/../../shared/data, when it exists;
 // and, in each of these roots, the root itself first, then each of the caller's sub-folders
 // (e.g. {"cycles", "drive_cycles"}). A name containing '/' or ending in the extension is a file path
 // and is returned as is. An unknown name is an InputError that lists the places searched and the
@@ -34,6 +34,9 @@ struct DataLookup {
   /// rejects can still be found by name.
   std::function<bool(const std::filesystem::path&)> listable;
 };
+
+/// The data/ folder of the source tree this library was built from (it need not exist any more).
+std::filesystem::path project_data_dir();
 
 /// True when `name` is to be taken as a file path: it contains '/' or ends in `extension`.
 bool looks_like_path(std::string_view name, std::string_view extension = ".csv");

@@ -8,7 +8,7 @@ add_library(hhv_test_support STATIC support/test_support.cpp)
 target_include_directories(hhv_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hhv_test_support PUBLIC GTest::gtest GTest::gmock)
 target_compile_definitions(hhv_test_support PUBLIC HHV_BINARY="$<TARGET_FILE:hhv>"
-                           HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                           HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HHV_VERSION="${PROJECT_VERSION}")
 
 hhv_add_tests(core LIBS hhv_core)
 hhv_add_tests(dp LIBS hhv_dp)

@@ -11,6 +11,7 @@
 
 #include <toml++/toml.h>
 
+#include "core/data_path.hpp"
 #include "core/error.hpp"
 
 namespace hhv::vibration {
@@ -632,7 +633,7 @@ std::vector<std::filesystem::path> driveline_dirs() {
       start = end + 1;
     }
   }
-  dirs.emplace_back(std::filesystem::path(HHV_SOURCE_DIR) / "data" / "drivelines");
+  dirs.emplace_back(project_data_dir() / "drivelines");
   return dirs;
 }
 
