@@ -1,18 +1,5 @@
-# vibration uses core, Eigen (via core), OpenMP (FRF over frequencies), toml++ (networks),
-# NLopt (14-DOF calibration) and FFTW3 (order spectra).
+# vibration uses core, Eigen (via core), OpenMP (FRF over frequencies, response over speed), toml++
+# (networks), NLopt (14-DOF calibration) and FFTW3 (order spectra; cmake/FindFFTW3.cmake).
 find_package(NLopt REQUIRED)
-find_package(PkgConfig QUIET)
-if(PkgConfig_FOUND)
-  pkg_check_modules(FFTW3 QUIET IMPORTED_TARGET fftw3)
-endif()
-if(TARGET PkgConfig::FFTW3)
-  set(HHV_FFTW_TARGET PkgConfig::FFTW3)
-else()
-  find_library(FFTW3_LIBRARY NAMES fftw3 REQUIRED)
-  find_path(FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
-  add_library(hhv_fftw3 INTERFACE)
-  target_link_libraries(hhv_fftw3 INTERFACE ${FFTW3_LIBRARY})
-  target_include_directories(hhv_fftw3 INTERFACE ${FFTW3_INCLUDE_DIR})
-  set(HHV_FFTW_TARGET hhv_fftw3)
-endif()
-hhv_add_module(vibration DEPENDS hhv_core tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX NLopt::nlopt ${HHV_FFTW_TARGET})
+find_package(FFTW3 REQUIRED)
+hhv_add_module(vibration DEPENDS hhv_core tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX NLopt::nlopt FFTW3::fftw3)
