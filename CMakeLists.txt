@@ -35,6 +35,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(cmake/hhv_module.cmake)
 
 add_subdirectory(core)
@@ -43,6 +44,7 @@ add_subdirectory(controllers)
 add_subdirectory(vibration)
 add_subdirectory(design)
 add_subdirectory(experiments)
+include(cmake/hhv_package.cmake)
 
 if(HHV_BUILD_TESTS)
   enable_testing()

@@ -1,23 +1,50 @@
 # One library target per module folder (DESIGN.md): hhv_add_module(core DEPENDS Eigen3::Eigen ...)
-# builds hhv_core from every .cpp in the folder (and its sub-folders listed in SUBDIRS). Sources are
-# globbed with CONFIGURE_DEPENDS so that adding a file never needs a CMakeLists edit; the dependency
-# direction between modules is still written down here, in DEPENDS.
+# builds hhv_core from every .cpp in the folder (and its sub-folders listed in SUBDIRS). Sources and
+# headers are globbed with CONFIGURE_DEPENDS so that adding a file never needs a CMakeLists edit;
+# the dependency direction between modules is still written down here, in DEPENDS.
+#
+# Every module is also part of the installed package (cmake/hhv_package.cmake): the library as
+# hhv::<name> (an alias of the same name works in the build tree), its headers under include/ with
+# the repository's layout (core/accumulator.hpp), headers in an internal/ folder excepted. APPLICATION
+# keeps a module out of the package (the command layer: its headers are no API).
+include(GNUInstallDirs)
+
 function(hhv_add_module name)
-  cmake_parse_arguments(ARG "" "" "SUBDIRS;DEPENDS" ${ARGN})
-  set(patterns ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  cmake_parse_arguments(ARG "APPLICATION" "" "SUBDIRS;DEPENDS" ${ARGN})
+  set(dirs ${CMAKE_CURRENT_SOURCE_DIR})
   foreach(sub ${ARG_SUBDIRS})
-    list(APPEND patterns ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/*.cpp)
+    list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/${sub})
   endforeach()
-  file(GLOB sources CONFIGURE_DEPENDS ${patterns})
+  set(source_patterns "")
+  set(header_patterns "")
+  foreach(dir ${dirs})
+    list(APPEND source_patterns ${dir}/*.cpp)
+    list(APPEND header_patterns ${dir}/*.hpp)
+  endforeach()
+  file(GLOB sources CONFIGURE_DEPENDS ${source_patterns})
   list(FILTER sources EXCLUDE REGEX ".*/main\\.cpp$")
+  file(GLOB headers CONFIGURE_DEPENDS ${header_patterns})
+  list(FILTER headers EXCLUDE REGEX ".*/internal/.*")
+
+  set(target hhv_${name})
   if(sources)
-    add_library(hhv_${name} STATIC ${sources})
-    target_include_directories(hhv_${name} PUBLIC ${PROJECT_SOURCE_DIR})
-    target_link_libraries(hhv_${name} PUBLIC ${ARG_DEPENDS})
+    add_library(${target} STATIC ${sources})
+    set(scope PUBLIC)
   else()  # a module whose first source has not landed yet
-    add_library(hhv_${name} INTERFACE)
-    target_include_directories(hhv_${name} INTERFACE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(hhv_${name} INTERFACE ${ARG_DEPENDS})
+    add_library(${target} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  add_library(hhv::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  # The repository root is the include root, in the build tree and (as include/) once installed.
+  target_sources(${target} ${scope} FILE_SET HEADERS BASE_DIRS ${PROJECT_SOURCE_DIR} FILES ${headers})
+  target_link_libraries(${target} ${scope} ${ARG_DEPENDS})
+
+  if(NOT ARG_APPLICATION)
+    install(TARGETS ${target} EXPORT hhvTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    set_property(GLOBAL APPEND PROPERTY HHV_PACKAGE_MODULES ${name})
   endif()
 endfunction()
 
