@@ -16,6 +16,18 @@ hhv_add_tests(controllers LIBS hhv_controllers)
 hhv_add_tests(vibration LIBS hhv_vibration)
 hhv_add_tests(design LIBS hhv_design)
 hhv_add_tests(experiments LIBS hhv_experiments)
+# The installed package, used by a C++ project of its own (needs everything built: it installs).
+set(hhv_consumer_linker_flags "")
+if(HHV_SANITIZE)
+  set(hhv_consumer_linker_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME package.consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_consumer -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DLINKER_FLAGS=${hhv_consumer_linker_flags}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
+set_tests_properties(package.consumer PROPERTIES TIMEOUT 120 LABELS package)
+
 # CLI tests run the real executable, so it must be built first.
 if(TARGET hhv_experiments_tests)
   add_dependencies(hhv_experiments_tests hhv)
