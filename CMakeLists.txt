@@ -39,6 +39,7 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(cmake/hhv_module.cmake)
 
 add_subdirectory(core)
+add_subdirectory(core/plant)
 add_subdirectory(dp)
 add_subdirectory(controllers)
 add_subdirectory(vibration)

@@ -1,4 +1,4 @@
-// The PHHV DP problem (dp/problems/vehicle_problem.hpp) at the reference size of issue 3 §4: UDDS
+// The PHHV DP problem (dp/problems/vehicle_problem.hpp) at the reference size of the DP engine: UDDS
 // (../shared/data/drive_cycles/udds.csv) at 7000 kg, 231 pressure points (0.1 MPa), 101
 // displacement points, 6 gears, boundary-line final window [30, 30.2] MPa; 1 and 2 threads,
 // median of 5. Also two smaller pressure grids for the linearity in states, and the original
@@ -30,11 +30,13 @@ DriveCycle udds() {
 void BM_PhhvUdds(benchmark::State& st) {
   static const DriveCycle cycle = udds();
   const VehicleConfig v = load_vehicle("phhv", {"vehicle.mass_kg=7000"});
+  plant::PlantOptions plant_options;
+  plant_options.cap_demand = true;  // UDDS asks more than this 7 t truck's engine gives at a few steps
+  const plant::VehiclePlant plant(v, cycle, plant_options);
   VehicleProblemOptions po;
   po.pressure_points = static_cast<std::size_t>(st.range(1));
   po.displacement_points = 101;
-  po.cap_demand = true;  // UDDS asks more than this 7 t truck's engine gives at a few steps
-  const VehicleProblem p(v, cycle, po);
+  const VehicleProblem p(plant, po);
   DpOptions opt;
   opt.threads = static_cast<int>(st.range(0));
   opt.boundary = BoundaryMethod::kLine;
@@ -74,9 +76,10 @@ BENCHMARK(BM_PhhvUdds)
 void BM_OriginalUdds(benchmark::State& st) {
   static const DriveCycle cycle = udds();
   const VehicleConfig v = load_vehicle("original", {"vehicle.mass_kg=7000"});
-  VehicleProblemOptions po;
-  po.cap_demand = true;
-  const VehicleProblem p(v, cycle, po);
+  plant::PlantOptions plant_options;
+  plant_options.cap_demand = true;
+  const plant::VehiclePlant plant(v, cycle, plant_options);
+  const VehicleProblem p(plant);
   DpSolver<VehicleProblem> s(p, DpOptions{});
   const std::vector<double> x0{0.0};
   for (auto _ : st) benchmark::DoNotOptimize(s.solve(x0).cost);

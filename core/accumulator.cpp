@@ -19,10 +19,12 @@ void AccumulatorParams::validate() const {
                     "> hpa.pressure_min_MPa = " + format_number(Pa_to_MPa(pressure_min)));
   // Eq (2.16) divides by k − 1; 1.67 is a monatomic gas's adiabatic index, the largest possible.
   require_in_range("hpa.polytropic_index", polytropic_index, Range::open_closed(1.0, 1.67));
-  require_parameter(pressure_initial >= pressure_min && pressure_initial <= pressure_max, "hpa.pressure_initial_MPa",
-                    Pa_to_MPa(pressure_initial),
-                    "in [" + format_number(Pa_to_MPa(pressure_min)) + ", " + format_number(Pa_to_MPa(pressure_max)) +
-                        "] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)");
+  if (!(pressure_initial >= pressure_min && pressure_initial <= pressure_max)) {
+    throw ParameterError("hpa.pressure_initial_MPa",
+                         "hpa.pressure_initial_MPa = " + format_number(Pa_to_MPa(pressure_initial), 12) +
+                             " must lie in [" + format_number(Pa_to_MPa(pressure_min)) + ", " +
+                             format_number(Pa_to_MPa(pressure_max)) + "] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)");
+  }
 }
 
 Accumulator::Accumulator(const AccumulatorParams& params) : params_(params) {

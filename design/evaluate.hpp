@@ -1,4 +1,4 @@
-// One design point of a study: the vehicle with the point's overrides, its fuel over every case by
+// One design point of a study: the vehicle with the point's values, its fuel over every case by
 // the DP (thesis §3.2, eq 3.1–3.5) and/or the rule-based EMS (§3.3), both on one plant
 // (controllers/ems_case.hpp), and the design metrics of §2.3.2 that need no simulation.
 //
@@ -8,7 +8,7 @@
 // divided by the braking energy at the wheels (§3.5).
 //
 // Reuse: the per-step precomputation of the DP problem (the engine's fuel rows per gear, wheel
-// demands, capped accelerations: dp::VehicleProblem::StepTable) depends on the case and on every
+// demands, capped accelerations: plant::VehiclePlant::StepTable) depends on the case and on every
 // vehicle key but the accumulators'; when every design key is an accumulator's (hpa.*, lpa.*) the
 // Evaluator keeps one table per case, so such a sweep builds one per case instead of recomputing
 // it in every pass of every point (same bits).
@@ -44,7 +44,7 @@
 #include "core/drive_cycle.hpp"
 #include "core/vehicle_config.hpp"
 #include "design/study.hpp"
-#include "dp/problems/vehicle_problem.hpp"
+#include "core/plant/vehicle_plant.hpp"
 
 namespace hhv::design {
 
@@ -74,7 +74,7 @@ struct StrategyMetrics {
 
 struct CaseMetrics {
   StrategyMetrics dp, rule;  ///< each only when the objective asks for it
-  double setup_seconds = 0;  ///< the plant (VehicleProblem, step table)
+  double setup_seconds = 0;  ///< the plant (VehiclePlant, step table)
 };
 
 struct PointMetrics {
@@ -92,12 +92,17 @@ const std::vector<std::string>& constraint_names();
 
 class Evaluator {
  public:
-  /// Loads the cycles once. @throws InputError.
+  /// Loads the base vehicle (study.vehicle with study.set) and the cycles once, and checks that
+  /// every design key is a numeric key of that vehicle. @throws InputError.
   explicit Evaluator(const Study& study);
   const Study& study() const { return study_; }
   const std::vector<std::string>& keys() const { return keys_; }
+  /// The study's vehicle before any design variable is applied.
+  const VehicleConfig& base_vehicle() const { return base_; }
 
-  /// The vehicle of a design vector (keys() order) for a case's mass.
+  /// The vehicle of a design vector (keys() order, each value in its key's unit) for a case's
+  /// mass: the base vehicle with each key set by core/vehicle_config's set_numeric.
+  /// @throws InputError naming the design point when the values make no valid vehicle.
   VehicleConfig vehicle(std::span<const double> x, double mass_kg) const;
   /// The cheap metrics (no DP). @throws InputError for an invalid vehicle.
   DesignMetrics design_metrics(std::span<const double> x) const;
@@ -115,7 +120,7 @@ class Evaluator {
   std::size_t step_tables_built() const { return tables_built_; }
 
  private:
-  using StepTable = dp::VehicleProblem::StepTable;
+  using StepTable = plant::VehiclePlant::StepTable;
   CaseMetrics solve_case(std::size_t c, const VehicleConfig& v, int threads) const;
   std::shared_ptr<const StepTable> shared_table(std::size_t c) const;
   void keep_table(std::size_t c, std::shared_ptr<const StepTable> table) const;
@@ -124,12 +129,13 @@ class Evaluator {
 
   Study study_;
   std::vector<std::string> keys_;
+  VehicleConfig base_;
   std::vector<DriveCycle> cycles_;
   bool share_tables_ = false;
   mutable std::atomic<std::size_t> tables_built_{0};
   mutable std::mutex tables_mutex_;
   // Per case (null until its first point): with only accumulator keys swept, every point of a case
-  // has the same table key (VehicleProblem checks it).
+  // has the same step physics (VehiclePlant checks it).
   mutable std::vector<std::shared_ptr<const StepTable>> tables_;
 };
 

@@ -128,7 +128,7 @@ TEST(Accumulator, ValidateNamesKeyValueAndRule) {
   p = AccumulatorParams{};
   p.pressure_initial = MPa_to_Pa(45.0);
   EXPECT_EQ(validate_message(p),
-            "hpa.pressure_initial_MPa = 45 must be in [17, 40] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)");
+            "hpa.pressure_initial_MPa = 45 must lie in [17, 40] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)");
   p = AccumulatorParams{};
   p.pressure_min = std::nan("");
   EXPECT_THROW(Accumulator{p}, InputError);

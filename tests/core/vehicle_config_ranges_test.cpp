@@ -76,7 +76,8 @@ const RangeCase kCases[] = {
      "lpa.pressure_precharge_MPa = 0.25\n"},
     {"hpa.pressure_max_MPa", -kNone, false, 100, false, "must be in [0.5, 100]"},
     {"hpa.polytropic_index", 1, true, 1.67, false, "must be in (1, 1.67]"},
-    {"hpa.pressure_initial_MPa", 17, false, 40, false, "must be in [17, 40] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)"},
+    {"hpa.pressure_initial_MPa", 17, false, 40, false,
+     "must lie in [17, 40] (hpa.pressure_min_MPa, hpa.pressure_max_MPa)"},
     {"lpa.pressure_precharge_MPa", 0, true, 20, false, "must be in (0, 20]", false, "", "hpa.pressure_min_MPa = 21\n"},
     {"lpa.gas_volume_L", 0.1, false, 10000, false, "must be in [0.1, 10000]"},
     {"lpa.polytropic_index", 1, false, 1.67, false, "must be in [1, 1.67]"},
@@ -103,12 +104,13 @@ double beyond(double bound, double direction, bool integer) {
 // The key's own rule is the first thing that refuses `value`, on line 1 where the key is.
 void expect_refused(const RangeCase& c, double value) {
   const std::string v = text(value, c.integer);
-  EXPECT_EQ(error_of(std::string(c.key) + " = " + v + "\n"), std::string("v.toml:1: ") + c.key + " = " + v + " " + c.rule)
-      << c.key;
+  const std::string expected = std::string("v.toml:1: ") + c.key + " = " + v + " " + c.rule;
+  EXPECT_EQ(error_of(std::string(c.key) + " = " + v + "\n"), expected) << c.key;
 }
 
 void expect_accepted(const RangeCase& c, double value, const char* extra) {
-  EXPECT_EQ(error_of(std::string(c.key) + " = " + text(value, c.integer) + "\n" + extra), "") << c.key << " = " << value;
+  const std::string toml = std::string(c.key) + " = " + text(value, c.integer) + "\n" + extra;
+  EXPECT_EQ(error_of(toml), "") << toml;
 }
 
 TEST(VehicleConfigRanges, EachBoundLoadsAndTheValueJustBeyondIsRefusedAtItsLine) {
