@@ -6,7 +6,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
 find_package(hhv REQUIRED)
-foreach(module core dp controllers vibration design)
+# The modules the README names, and whatever others the package lists.
+foreach(module core dp controllers vibration design ${hhv_MODULES})
   if(NOT TARGET hhv::${module})
     message(FATAL_ERROR "the hhv package has no target hhv::${module}")
   endif()
