@@ -29,7 +29,10 @@ function(hhv_find_rule target out)
   elseif(target STREQUAL "MPI::MPI_C")
     set(rule "find_dependency(MPI COMPONENTS C)")
   elseif(target STREQUAL "PkgConfig::IPOPT")
-    set(rule "find_dependency(PkgConfig)\nif(NOT TARGET PkgConfig::IPOPT)\n  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)\nendif()")
+    string(CONCAT rule "find_dependency(PkgConfig)\n"
+                       "if(NOT TARGET PkgConfig::IPOPT)\n"
+                       "  pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)\n"
+                       "endif()")
   else()
     message(FATAL_ERROR "hhv package: no rule in cmake/hhv_package.cmake to find '${target}' for hhvConfig.cmake")
   endif()

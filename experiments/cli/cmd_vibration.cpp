@@ -310,12 +310,14 @@ void run_response(const ModelOptions& opt, const ExcitationFlags& ef, const Resp
     j["vehicle_speed_km_per_h"] = r.vehicle_speed_km_per_h;
     nlohmann::ordered_json a = nlohmann::ordered_json::object();
     for (std::size_t d = 0; d < nd; ++d)
-      a[sys.dof_names[d]] = std::vector<double>(amp.begin() + static_cast<long>(d * ns), amp.begin() + static_cast<long>((d + 1) * ns));
+      a[sys.dof_names[d]] =
+          std::vector<double>(amp.begin() + static_cast<long>(d * ns), amp.begin() + static_cast<long>((d + 1) * ns));
     j["amplitude_rad_per_Nm"] = a;
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("%-22s %18s %14s\n", "dof", "peak_rad_per_Nm", "at_rpm");
-    for (std::size_t d = 0; d < nd; ++d) std::printf("%-22s %18.6g %14.1f\n", peak[d].first.c_str(), peak[d].second, at[d].second);
+    for (std::size_t d = 0; d < nd; ++d)
+      std::printf("%-22s %18.6g %14.1f\n", peak[d].first.c_str(), peak[d].second, at[d].second);
     print_summary(std::cout, s, false);
   }
   if (!out.output.empty()) {
