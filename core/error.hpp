@@ -12,6 +12,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/format.hpp"
 
@@ -21,6 +22,18 @@ namespace hhv {
 class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// Bad value of one named parameter: a TOML key ("engine.compression_ratio") or a library option
+/// ("points"). The message names it as well; key() lets the layer that knows where the value came
+/// from point there: the config loader adds the file and line, the command layer the flag.
+class ParameterError : public InputError {
+ public:
+  ParameterError(std::string key, const std::string& message) : InputError(message), key_(std::move(key)) {}
+  const std::string& key() const noexcept { return key_; }
+
+ private:
+  std::string key_;
 };
 
 /// No control sequence satisfies the constraints. CLI exit code 3.
@@ -43,17 +56,3 @@ enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitInput = 2, kExitInfea
 
 /// Internal invariant; aborts in debug builds, free in release builds.
 #define HHV_ASSERT(cond) assert(cond)
-
-namespace hhv {
-
-/// Checks of one parameter value, `value` already in the unit of `key`:
-/// "hpm.displacement_cc = -3 must be > 0".
-inline void require_positive(const char* key, double value) {
-  HHV_THROW_UNLESS(std::isfinite(value) && value > 0.0, std::string(key) + " = " + format_number(value) + " must be > 0");
-}
-inline void require_non_negative(const char* key, double value) {
-  HHV_THROW_UNLESS(std::isfinite(value) && value >= 0.0,
-                   std::string(key) + " = " + format_number(value) + " must be >= 0");
-}
-
-}  // namespace hhv

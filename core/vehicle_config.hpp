@@ -55,9 +55,10 @@ VehicleConfig parse_vehicle(const std::string& toml_text, const std::string& sou
 std::string to_toml(const VehicleConfig& config);
 
 /// Sets one numeric key of the TOML file ("hpa.gas_volume_L", "engine.cylinders") to `value` in
-/// the key's unit: converted to SI as load_vehicle converts it and checked against the same rule
-/// (an integer key takes only whole values). Checks only the key's own rule; the rules between
-/// keys are check_vehicle()'s, to be called once every key is set.
+/// the key's unit: converted to SI as load_vehicle converts it and checked against the rule the
+/// reader checks (an integer key takes only whole values). The ranges of the keys whose component
+/// validates them (engine, hpm, hpa, lpa, braking) and the rules between keys are check_vehicle()'s,
+/// to be called once every key is set.
 /// @throws InputError naming the key: unknown for this vehicle (a csv engine map has no physics
 ///         keys, an 'original' vehicle no hpm/hpa/lpa), not a single number, or outside its rule.
 void set_numeric(VehicleConfig& config, std::string_view key, double value);
@@ -69,8 +70,9 @@ void require_numeric_key(const VehicleConfig& config, std::string_view key);
 /// The keys set_numeric() accepts for this vehicle, in file order.
 std::vector<std::string> numeric_keys(const VehicleConfig& config);
 
-/// The rules between keys that load_vehicle also checks after reading (the component models' own,
-/// e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa). @throws InputError naming the keys.
+/// The component models' own rules, which load_vehicle also checks after reading: the ranges of
+/// their keys and the rules between keys (e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa).
+/// @throws ParameterError naming the key (InputError for a rule on list lengths).
 void check_vehicle(const VehicleConfig& config);
 
 }  // namespace hhv
