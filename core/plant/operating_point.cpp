@@ -56,8 +56,9 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
   o.hpm_speed = c.hpm_speed;
   o.hpm_engaged = c.hpm_can_engage && x != 0.0;  // declutched at x = 0 (Table 4.1, engine driving mode)
   if (x != 0.0 && !c.hpm_can_engage) {
-    o.reason = !hydraulics_ ? "no HPM"
-                            : (c.standstill ? "standstill: HPM valve closed" : "HPM clutch open above its maximum speed");
+    o.reason = !hydraulics_
+                   ? "no HPM"
+                   : (c.standstill ? "standstill: HPM valve closed" : "HPM clutch open above its maximum speed");
     return o;
   }
   const std::size_t g = static_cast<std::size_t>(gear - 1);

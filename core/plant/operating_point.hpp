@@ -34,27 +34,27 @@ const char* drive_mode_codes();
 
 struct OperatingPoint {
   bool feasible = false;
-  const char* reason = "";       ///< why infeasible
-  double cost = kInf;            ///< kg of fuel over the step
-  double speed = 0, accel = 0;   ///< m/s, m/s²
-  double wheel_torque = 0;       ///< N·m, demand (with the δ of the clutch states chosen)
-  double delta = 1;              ///< rotational inertia factor used
-  double engine_speed = 0;       ///< rad/s (0 when off)
-  double engine_torque = 0;      ///< N·m at the flywheel
-  bool engine_coupled = false;   ///< engine clutch closed (or slipping) and running
+  const char* reason = "";      ///< why infeasible
+  double cost = kInf;           ///< kg of fuel over the step
+  double speed = 0, accel = 0;  ///< m/s, m/s²
+  double wheel_torque = 0;      ///< N·m, demand (with the δ of the clutch states chosen)
+  double delta = 1;             ///< rotational inertia factor used
+  double engine_speed = 0;      ///< rad/s (0 when off)
+  double engine_torque = 0;     ///< N·m at the flywheel
+  bool engine_coupled = false;  ///< engine clutch closed (or slipping) and running
   bool engine_running = false;
-  double fuel_rate = 0;          ///< kg/s
-  double hpm_displacement = 0;   ///< −1…1
-  double hpm_speed = 0;          ///< rad/s
-  double hpm_torque = 0;         ///< N·m at the HPM shaft
-  double hpm_wheel_torque = 0;   ///< N·m at the wheels
-  double hpm_flow = 0;           ///< m³/s out of the HPA
-  double hpm_efficiency = 0;     ///< overall η of the HPM
-  bool hpm_engaged = false;      ///< HPM clutch closed
-  double engine_wheel_torque = 0;  ///< N·m at the wheels
-  double brake_torque = 0;       ///< N·m at the wheels, mechanical brakes (>= 0)
+  double fuel_rate = 0;                                             ///< kg/s
+  double hpm_displacement = 0;                                      ///< −1…1
+  double hpm_speed = 0;                                             ///< rad/s
+  double hpm_torque = 0;                                            ///< N·m at the HPM shaft
+  double hpm_wheel_torque = 0;                                      ///< N·m at the wheels
+  double hpm_flow = 0;                                              ///< m³/s out of the HPA
+  double hpm_efficiency = 0;                                        ///< overall η of the HPM
+  bool hpm_engaged = false;                                         ///< HPM clutch closed
+  double engine_wheel_torque = 0;                                   ///< N·m at the wheels
+  double brake_torque = 0;                                          ///< N·m at the wheels, mechanical brakes (>= 0)
   double pressure = 0, pressure_next = 0, pressure_difference = 0;  ///< Pa
-  int gear = 1;                  ///< 1-based
+  int gear = 1;                                                     ///< 1-based
   DriveMode mode = DriveMode::Standstill;
 };
 

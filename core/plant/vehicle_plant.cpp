@@ -34,12 +34,12 @@ VehicleConfig without_accumulators(const VehicleConfig& v) {
 }  // namespace
 
 void PlantOptions::validate() const {
-  HHV_THROW_UNLESS(pressure_table_points >= 16, "pressure_table_points = " + std::to_string(pressure_table_points) +
-                                                    " must be >= 16");
+  HHV_THROW_UNLESS(pressure_table_points >= 16,
+                   "pressure_table_points = " + std::to_string(pressure_table_points) + " must be >= 16");
   if (pressure_min && pressure_max)
-    HHV_THROW_UNLESS(*pressure_min < *pressure_max, "pressure_min = " + format_number(*pressure_min / 1e6) +
-                                                        " MPa must be < pressure_max = " +
-                                                        format_number(*pressure_max / 1e6) + " MPa");
+    HHV_THROW_UNLESS(*pressure_min < *pressure_max,
+                     "pressure_min = " + format_number(*pressure_min / 1e6) +
+                         " MPa must be < pressure_max = " + format_number(*pressure_max / 1e6) + " MPa");
 }
 
 HpmLinear::HpmLinear(double* b, std::size_t S)
@@ -73,8 +73,8 @@ VehiclePlant::VehiclePlant(const VehicleConfig& vehicle, const DriveCycle& cycle
     pressure_min_ = options.pressure_min.value_or(config_.hpa.pressure_min);
     pressure_max_ = options.pressure_max.value_or(config_.hpa.pressure_max);
     HHV_THROW_UNLESS(pressure_min_ > 0 && pressure_min_ < pressure_max_,
-                     "pressure_min = " + format_number(pressure_min_ / 1e6) + " MPa must be > 0 and < pressure_max = " +
-                         format_number(pressure_max_ / 1e6) + " MPa");
+                     "pressure_min = " + format_number(pressure_min_ / 1e6) +
+                         " MPa must be > 0 and < pressure_max = " + format_number(pressure_max_ / 1e6) + " MPa");
     build_pressure_table(options.pressure_table_points);
   }
   build_fuel_torque_axis();
@@ -177,9 +177,9 @@ void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
     for (int engine = 0; engine < 2; ++engine)
       for (int hpm_closed = 0; hpm_closed < 2; ++hpm_closed)
         c.demand[engine][hpm_closed][g] =
-            c.standstill ? 0.0
-                         : wheel_torque_demand(vp, dl, M, g, engine == 1, hpm_closed ? hpm_ratio : 0.0, c.accel,
-                                               road_load);
+            c.standstill
+                ? 0.0
+                : wheel_torque_demand(vp, dl, M, g, engine == 1, hpm_closed ? hpm_ratio : 0.0, c.accel, road_load);
     const double r = dl.gear_ratios[g] * dl.final_drive_ratio;
     const double eta = dl.gear_efficiencies[g] * dl.final_drive_efficiency;
     c.wheel_to_engine_drive[g] = 1.0 / (r * eta);

@@ -78,7 +78,7 @@ struct PlantOptions {
 /// Everything about step k that does not depend on the state or the control.
 struct StepPhysics {
   std::size_t k = 0;
-  double dt = 1, speed = 0, accel = 0;  ///< s, m/s (mean over the step), m/s² (capped if so)
+  double dt = 1, speed = 0, accel = 0;                          ///< s, m/s (mean over the step), m/s² (capped if so)
   double wheel_speed = 0, driveshaft_speed = 0, hpm_speed = 0;  ///< rad/s
   bool standstill = true;
   bool hpm_can_engage = false;  ///< moving and within the HPM's speed limit (it closes for x ≠ 0 only)
@@ -87,15 +87,15 @@ struct StepPhysics {
   double envelope_force = 0;    ///< N, engine full-load traction at this speed, best gear
   /// N·m at the wheels per [engine clutch closed][HPM clutch closed][gear]; wheel_demand() reads it.
   double demand[2][2][kMaxGears] = {};
-  double wheel_to_engine_drive[kMaxGears] = {};    ///< engine torque per wheel torque ≥ 0: 1/(i η)
-  double wheel_to_engine_overrun[kMaxGears] = {};  ///< … per wheel torque < 0: η/i
-  double engine_speed[kMaxGears] = {};       ///< rad/s, at least idle (the clutch slips below it)
-  double engine_torque_max[kMaxGears] = {};  ///< N·m at engine_speed
-  double engine_drag[kMaxGears] = {};        ///< N·m (≤ 0) fuel-cut drag; 0 while the clutch slips
-  bool gear_allowed[kMaxGears] = {};         ///< the engine does not overspeed
-  bool clutch_slips[kMaxGears] = {};         ///< below idle speed: launch on the slipping clutch
-  double fuel_row_inverse_step = 0;          ///< 1 / torque step of fuel_row
-  double fuel_row[kMaxGears][kMaxFuelPoints] = {};  ///< kg per step at torque j·step, per gear
+  double wheel_to_engine_drive[kMaxGears] = {};             ///< engine torque per wheel torque ≥ 0: 1/(i η)
+  double wheel_to_engine_overrun[kMaxGears] = {};           ///< … per wheel torque < 0: η/i
+  double engine_speed[kMaxGears] = {};                      ///< rad/s, at least idle (the clutch slips below it)
+  double engine_torque_max[kMaxGears] = {};                 ///< N·m at engine_speed
+  double engine_drag[kMaxGears] = {};                       ///< N·m (≤ 0) fuel-cut drag; 0 while the clutch slips
+  bool gear_allowed[kMaxGears] = {};                        ///< the engine does not overspeed
+  bool clutch_slips[kMaxGears] = {};                        ///< below idle speed: launch on the slipping clutch
+  double fuel_row_inverse_step = 0;                         ///< 1 / torque step of fuel_row
+  double fuel_row[kMaxGears][kMaxFuelPoints] = {};          ///< kg per step at torque j·step, per gear
   double hpm_to_wheel_drive = 0, hpm_to_wheel_overrun = 0;  ///< wheel torque per HPM torque
 
   double wheel_demand(std::size_t gear_index, bool engine_coupled, bool hpm_engaged) const {
