@@ -53,7 +53,7 @@ struct Phhv1D {
   StateGrid grid;
   ControlGrid controls;
   static constexpr double kRatio[6] = {28.0, 17.0, 11.0, 7.2, 5.1, 4.1};
-  static constexpr double kRh = 3.0;       // HPM to wheel ratio
+  static constexpr double kRh = 3.0;                  // HPM to wheel ratio
   static constexpr double kDm = 250e-6 / (2 * M_PI);  // m³/rad at full displacement
   static constexpr double kDt = 1.0;
   Phhv1D(std::size_t steps, std::size_t np, std::size_t nd) {
@@ -84,8 +84,8 @@ struct Phhv1D {
   void evaluate(std::size_t, const StepCache& c, const SlabView& v) const {
     const std::size_t S = v.num_states, nd = controls.count(0);
     const double* disp = controls.values(0).data();
-    double* th = v.scratch.data();   // HPM torque at the wheel, nd × S
-    double* pn = th + nd * S;        // next pressure, nd × S
+    double* th = v.scratch.data();  // HPM torque at the wheel, nd × S
+    double* pn = th + nd * S;       // next pressure, nd × S
     const double* p = v.x[0];
     const double wh = c.w * kRh;
     // Hydraulic side: independent of the gear.
@@ -97,7 +97,7 @@ struct Phhv1D {
         const double torque = d * kDm * p[s];
         th[i * S + s] = (d >= 0 ? torque * eta : torque / eta) * kRh;  // motoring: d > 0
         const double q = d * kDm * wh * (d >= 0 ? 1.0 / 0.95 : 0.95);  // m³/s out of the HPA
-        const double V = 0.1 * 17e6 / p[s];                              // gas volume (isothermal)
+        const double V = 0.1 * 17e6 / p[s];                            // gas volume (isothermal)
         pn[i * S + s] = p[s] * V / (V + q * kDt);
       }
     }
@@ -144,7 +144,7 @@ struct Ihv2D {
     const double* u = controls.combo_values(0);
     for (std::size_t j = 0; j < v.num_controls; ++j) {
       const std::size_t row = j * v.stride;
-      const double pb = 8.0 * u[j];                              // battery share, kW
+      const double pb = 8.0 * u[j];                                  // battery share, kW
       const double ph0 = std::clamp(0.5 * (c.P - pb), -20.0, 20.0);  // hydraulic share, its limits
       for (std::size_t s = 0; s < v.num_states; ++s) {
         const double soc = v.x[0][s], p = v.x[1][s];

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/error.hpp"
 #include "core/drive_cycle.hpp"
+#include "core/error.hpp"
 #include "core/vehicle_config.hpp"
 #include "dp/problems/vehicle_problem.hpp"
 #include "dp/solver.hpp"
@@ -85,7 +85,12 @@ void BM_OriginalUdds(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(s.solve(x0).cost);
   st.counters["solve_s"] = s.result().backward_seconds + s.result().forward_seconds;
 }
-BENCHMARK(BM_OriginalUdds)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OriginalUdds)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 BENCHMARK_MAIN();

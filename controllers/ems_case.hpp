@@ -39,8 +39,8 @@ struct EmsOptions {
   plant::PlantOptions plant;
   dp::VehicleProblemOptions problem;
   RuleOptions rule;
-  int threads = 0;           ///< OpenMP threads of the DP (0 = OpenMP default)
-  std::optional<double> p0;  ///< Pa, initial HPA pressure; default hpa.pressure_initial
+  int threads = 0;               ///< OpenMP threads of the DP (0 = OpenMP default)
+  std::optional<double> p0;      ///< Pa, initial HPA pressure; default hpa.pressure_initial
   bool keep_cost_to_go = false;  ///< solve_dp: return J_k at every node (DpRun::cost_to_go)
   /// Called from the DP's master thread with (steps prepared so far, their total).
   std::function<void(std::size_t, std::size_t)> dp_progress;

@@ -21,7 +21,7 @@ BrakeAllocation allocate_braking(const RegenBrakingRule& r, const BrakingGeometr
   if (fb <= 0.0) return a;
   const double z = a.z, beta = g.beta;
   const double k = (1.0 - beta) / beta;  // F_brm / F_bf on the β valve
-  if (z > r.z_regen_max) {  // (3.15)
+  if (z > r.z_regen_max) {               // (3.15)
     a.segment = BrakeSegment::AfterC;
     a.front = beta * fb;
     a.rear_mech = fb - a.front;

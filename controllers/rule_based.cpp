@@ -101,9 +101,16 @@ void RuleBasedStrategy::observe(const OperatingPoint& o) {
 }
 
 std::vector<std::string> RuleBasedStrategy::signal_names() const {
-  return {"pedal",          "braking_intensity",    "brake_force_demand_N", "brake_front_mech_N",
-          "brake_rear_mech_N", "regen_force_demand_N", "regen_force_N",       "brake_segment",
-          "rear_lock_limited", "gear_forced"};
+  return {"pedal",
+          "braking_intensity",
+          "brake_force_demand_N",
+          "brake_front_mech_N",
+          "brake_rear_mech_N",
+          "regen_force_demand_N",
+          "regen_force_N",
+          "brake_segment",
+          "rear_lock_limited",
+          "gear_forced"};
 }
 
 std::vector<std::string> RuleBasedStrategy::signal_units() const {

@@ -86,7 +86,8 @@ RunMetrics evaluate_run(const VehiclePlant& plant, const Run& run) {
       m.braking_energy += -pw;
       if (hyd && plant.hpm().clutch_engaged(o.hpm_speed)) m.braking_energy_hpm_range += -pw;
       if (hyd)
-        m.recovered_energy += std::max(0.0, plant.hpa().energy(run.pressure[k + 1]) - plant.hpa().energy(run.pressure[k]));
+        m.recovered_energy +=
+            std::max(0.0, plant.hpa().energy(run.pressure[k + 1]) - plant.hpa().energy(run.pressure[k]));
     }
   }
   b.residual = b.engine + b.hydraulic - (b.wheel + b.brakes + b.mesh_losses + b.slip_losses + b.hpm_losses);
@@ -101,15 +102,14 @@ RunMetrics evaluate_run(const VehiclePlant& plant, const Run& run) {
     m.p_final = run.pressure.back();
     const Accumulator& hpa = plant.hpa();
     m.hpa_energy_change = hpa.energy(m.p_final) - hpa.energy(m.p_initial);
-    b.stored_change = m.hpa_energy_change - (lpa_work(cfg.lpa, hpa.oil_volume(m.p_final)) -
-                                             lpa_work(cfg.lpa, hpa.oil_volume(m.p_initial)));
+    b.stored_change = m.hpa_energy_change -
+                      (lpa_work(cfg.lpa, hpa.oil_volume(m.p_final)) - lpa_work(cfg.lpa, hpa.oil_volume(m.p_initial)));
     b.hpa_step_defect = -b.stored_change - b.hydraulic;
     m.hpm_mean_efficiency = m.hpm_working_time > 0 ? eta_time / m.hpm_working_time : 0.0;
     m.hpm_eff_above_075_share = m.hpm_working_time > 0 ? t_eta075 / m.hpm_working_time : 0.0;
     m.equivalent_fuel = equivalent_fuel(m.hpa_energy_change, m.hpm_mean_efficiency, m.engine_mean_bsfc);
     m.recovery_rate = m.braking_energy > 0 ? m.recovered_energy / m.braking_energy : 0.0;
-    m.recovery_rate_hpm_range =
-        m.braking_energy_hpm_range > 0 ? m.recovered_energy / m.braking_energy_hpm_range : 0.0;
+    m.recovery_rate_hpm_range = m.braking_energy_hpm_range > 0 ? m.recovered_energy / m.braking_energy_hpm_range : 0.0;
   }
   m.fuel_corrected = m.fuel - m.equivalent_fuel;
   return m;

@@ -39,16 +39,16 @@
 
 namespace hhv::ctl {
 
-struct EnergyBalance {  ///< J over the run
-  double engine = 0;       ///< engine shaft work (net, motoring counted negative)
-  double hydraulic = 0;    ///< Σ Δp·q·Δt taken by the HPM from the accumulators (net)
-  double wheel = 0;        ///< Σ T_w ω_w Δt (net demand at the wheels)
-  double brakes = 0;       ///< mechanical braking
-  double mesh_losses = 0;  ///< gearbox, final drive and HPM gear
-  double slip_losses = 0;  ///< engine clutch slipping at idle (launch)
-  double hpm_losses = 0;   ///< HPM torque and flow losses
-  double residual = 0;     ///< engine + hydraulic − (wheel + brakes + losses)
-  double scale = 0;        ///< Σ of the magnitudes of the flows (for a relative residual)
+struct EnergyBalance {         ///< J over the run
+  double engine = 0;           ///< engine shaft work (net, motoring counted negative)
+  double hydraulic = 0;        ///< Σ Δp·q·Δt taken by the HPM from the accumulators (net)
+  double wheel = 0;            ///< Σ T_w ω_w Δt (net demand at the wheels)
+  double brakes = 0;           ///< mechanical braking
+  double mesh_losses = 0;      ///< gearbox, final drive and HPM gear
+  double slip_losses = 0;      ///< engine clutch slipping at idle (launch)
+  double hpm_losses = 0;       ///< HPM torque and flow losses
+  double residual = 0;         ///< engine + hydraulic − (wheel + brakes + losses)
+  double scale = 0;            ///< Σ of the magnitudes of the flows (for a relative residual)
   double stored_change = 0;    ///< exact Δ(E_HPA − W_LPA) over the run (eq 2.16 and the LPA gas)
   double hpa_step_defect = 0;  ///< −stored_change − hydraulic
 };

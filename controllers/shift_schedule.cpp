@@ -22,7 +22,8 @@ std::string pair_name(const char* dir, std::size_t i) {
 // m/s at which the engine in gear (1-based) turns at engine speed w.
 double speed_at(const VehiclePlant& p, int gear, double w) {
   const auto& c = p.vehicle();
-  return w * c.vehicle.wheel_radius / (c.driveline.final_drive_ratio * c.driveline.gear_ratios[static_cast<std::size_t>(gear - 1)]);
+  return w * c.vehicle.wheel_radius /
+         (c.driveline.final_drive_ratio * c.driveline.gear_ratios[static_cast<std::size_t>(gear - 1)]);
 }
 
 // Fuel rate (kg/s) in gear at speed v delivering wheel force f, engine coupled; +inf if the engine
@@ -125,7 +126,8 @@ ShiftSchedule::ShiftSchedule(std::string name, std::vector<double> pedal, std::v
 double ShiftSchedule::interp(const std::vector<double>& line, double a) const {
   if (a <= pedal_.front()) return line.front();
   if (a >= pedal_.back()) return line.back();
-  const std::size_t j = static_cast<std::size_t>(std::upper_bound(pedal_.begin(), pedal_.end(), a) - pedal_.begin()) - 1;
+  const std::size_t j =
+      static_cast<std::size_t>(std::upper_bound(pedal_.begin(), pedal_.end(), a) - pedal_.begin()) - 1;
   const double f = (a - pedal_[j]) / (pedal_[j + 1] - pedal_[j]);
   return line[j] + f * (line[j + 1] - line[j]);
 }
@@ -257,7 +259,8 @@ ShiftSchedule dynamic_schedule(const VehiclePlant& p, const ScheduleOptions& o) 
   return make_schedule(p, "dynamic", o, b, 0.0, o.hysteresis);
 }
 
-ShiftSchedule schedule_from_samples(const VehiclePlant& p, const std::vector<GearSample>& samples, const ScheduleOptions& o) {
+ShiftSchedule schedule_from_samples(const VehiclePlant& p, const std::vector<GearSample>& samples,
+                                    const ScheduleOptions& o) {
   const std::size_t pairs = p.gears() - 1, np = o.pedal.size();
   const ShiftSchedule eco = economic_schedule(p, o);
   std::vector<std::vector<double>> b(pairs, std::vector<double>(np, 0.0));
@@ -307,7 +310,7 @@ ShiftSchedule schedule_from_samples(const VehiclePlant& p, const std::vector<Gea
     }
     for (std::size_t j = 0; j < np; ++j) {
       b[i][j] = defined.empty() ? eco.up()[i][j] - 0.5 * o.hysteresis : interp_pairs(defined, o.pedal[j]);
-      if (j > 0) b[i][j] = std::max(b[i][j], b[i][j - 1]);  // upshifts later at more pedal
+      if (j > 0) b[i][j] = std::max(b[i][j], b[i][j - 1]);                 // upshifts later at more pedal
       if (i > 0) b[i][j] = std::max(b[i][j], b[i - 1][j] + o.hysteresis);  // ordered across gears
     }
   }

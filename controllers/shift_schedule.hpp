@@ -72,8 +72,8 @@ class ShiftSchedule {
 
 struct ScheduleOptions {
   std::vector<double> pedal = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};
-  double hysteresis = 3.0 / 3.6;  ///< m/s between upshift and downshift speeds (3 km/h; our choice)
-  double speed_step = 0.05 / 3.6; ///< m/s resolution of the economic/dynamic scans
+  double hysteresis = 3.0 / 3.6;   ///< m/s between upshift and downshift speeds (3 km/h; our choice)
+  double speed_step = 0.05 / 3.6;  ///< m/s resolution of the economic/dynamic scans
 };
 
 ShiftSchedule economic_schedule(const VehiclePlant& plant, const ScheduleOptions& options = {});

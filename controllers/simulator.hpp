@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "controllers/plant_names.hpp"
-#include "dp/solver.hpp"
 #include "core/plant/vehicle_plant.hpp"
+#include "dp/solver.hpp"
 
 namespace hhv::ctl {
 
@@ -51,14 +51,14 @@ enum class RunStatus { kCompleted, kInfeasible };
 
 /// A simulated (or DP) run over a cycle.
 struct Run {
-  std::string source;                  ///< strategy name or "dp"
+  std::string source;  ///< strategy name or "dp"
   RunStatus status = RunStatus::kCompleted;
   std::string message;                 ///< kInfeasible: the step and why
   std::size_t infeasible_step = 0;     ///< kInfeasible: the step the run stopped at
   std::vector<OperatingPoint> points;  ///< per step (up to the infeasible one, excluded)
   std::vector<double> pressure;        ///< Pa, points + 1 (PHHV; zeros for the original)
   std::vector<std::string> extra_names, extra_units;
-  std::vector<double> extra;           ///< steps × extra_names.size()
+  std::vector<double> extra;  ///< steps × extra_names.size()
   bool ok() const { return status == RunStatus::kCompleted; }
 };
 

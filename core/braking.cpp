@@ -15,7 +15,8 @@ void BrakingParams::validate(double wheelbase) const {
   HHV_THROW_UNLESS(n >= 1, "braking.load_points_kg must list at least one mass");
   HHV_THROW_UNLESS(cg_to_front_axle.size() == n && cg_height.size() == n && front_brake_share.size() == n,
                    "braking.cg_to_front_axle_m, braking.cg_height_m and braking.front_brake_share must have as many "
-                   "entries as braking.load_points_kg (" + std::to_string(n) + ")");
+                   "entries as braking.load_points_kg (" +
+                       std::to_string(n) + ")");
   require_each_in_range("braking.load_points_kg", load_points, Range::closed(500.0, 60000.0));
   for (std::size_t i = 1; i < n; ++i) {
     if (!(load_points[i] > load_points[i - 1]))

@@ -23,9 +23,9 @@ namespace hhv {
 
 /// TOML section [braking]: CG position and brake proportioning at several loads (equal-length lists).
 struct BrakingParams {
-  std::vector<double> load_points = {3300.0, 7000.0, 10700.0};  // braking.load_points_kg (increasing)
-  std::vector<double> cg_to_front_axle = {1.71, 2.50, 2.74};     // braking.cg_to_front_axle_m (L_a)
-  std::vector<double> cg_height = {0.80, 1.14, 1.25};            // braking.cg_height_m (H_g)
+  std::vector<double> load_points = {3300.0, 7000.0, 10700.0};    // braking.load_points_kg (increasing)
+  std::vector<double> cg_to_front_axle = {1.71, 2.50, 2.74};      // braking.cg_to_front_axle_m (L_a)
+  std::vector<double> cg_height = {0.80, 1.14, 1.25};             // braking.cg_height_m (H_g)
   std::vector<double> front_brake_share = {0.736, 0.609, 0.571};  // braking.front_brake_share (β)
 
   /// @throws InputError naming the key and the rule (list lengths, order, 0 < L_a < wheelbase, ...).

@@ -52,8 +52,8 @@ toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                     std::string(e.description()));
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML syntax error: " + std::string(e.description()));
   }
 }
 
@@ -61,8 +61,7 @@ TomlReader::TomlReader(toml::table root, std::string source, const std::vector<s
     : root_(std::move(root)), source_(std::move(source)) {
   for (const auto& item : overrides) {
     const auto eq = item.find('=');
-    HHV_THROW_UNLESS(eq != std::string::npos && eq > 0,
-                     "--set " + item + ": expected section.key=value");
+    HHV_THROW_UNLESS(eq != std::string::npos && eq > 0, "--set " + item + ": expected section.key=value");
     const std::string key = item.substr(0, eq);
     const std::string value = item.substr(eq + 1);
     HHV_THROW_UNLESS(key.find('.') != std::string::npos, "--set " + item + ": key must be section.key");
@@ -113,8 +112,8 @@ void TomlReader::number(std::string_view key, double& si_value, double to_si, co
   const auto value = node->value<double>();
   HHV_THROW_UNLESS(value && (node->is_floating_point() || node->is_integer()),
                    where(key, *node) + ": " + std::string(key) + " must be a number, got " + type_name(*node));
-  HHV_THROW_UNLESS(rule.admits(*value), where(key, *node) + ": " + std::string(key) + " = " + format_number(*value) +
-                                            " " + rule.describe());
+  HHV_THROW_UNLESS(rule.admits(*value),
+                   where(key, *node) + ": " + std::string(key) + " = " + format_number(*value) + " " + rule.describe());
   si_value = *value * to_si;
 }
 
@@ -122,9 +121,9 @@ void TomlReader::numbers(std::string_view key, std::vector<double>& si_values, d
   const auto* node = find(key);
   if (node == nullptr) return;
   const auto* array = node->as_array();
-  HHV_THROW_UNLESS(array != nullptr && !array->empty(),
-                   where(key, *node) + ": " + std::string(key) + " must be a non-empty array of numbers, got " +
-                       type_name(*node));
+  HHV_THROW_UNLESS(
+      array != nullptr && !array->empty(),
+      where(key, *node) + ": " + std::string(key) + " must be a non-empty array of numbers, got " + type_name(*node));
   std::vector<double> values;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto& element = *array->get(i);
@@ -132,7 +131,8 @@ void TomlReader::numbers(std::string_view key, std::vector<double>& si_values, d
     const std::string name = std::string(key) + "[" + std::to_string(i) + "]";
     HHV_THROW_UNLESS(v && (element.is_floating_point() || element.is_integer()),
                      where(key, *node) + ": " + name + " must be a number, got " + type_name(element));
-    HHV_THROW_UNLESS(rule.admits(*v), where(key, *node) + ": " + name + " = " + format_number(*v) + " " + rule.describe());
+    HHV_THROW_UNLESS(rule.admits(*v),
+                     where(key, *node) + ": " + name + " = " + format_number(*v) + " " + rule.describe());
     values.push_back(*v * to_si);
   }
   si_values = std::move(values);
@@ -141,8 +141,8 @@ void TomlReader::numbers(std::string_view key, std::vector<double>& si_values, d
 void TomlReader::integer(std::string_view key, int& value, int min, int max) {
   const auto* node = find(key);
   if (node == nullptr) return;
-  HHV_THROW_UNLESS(node->is_integer(), where(key, *node) + ": " + std::string(key) + " must be an integer, got " +
-                                           type_name(*node));
+  HHV_THROW_UNLESS(node->is_integer(),
+                   where(key, *node) + ": " + std::string(key) + " must be an integer, got " + type_name(*node));
   const auto v = *node->value<long long>();
   HHV_THROW_UNLESS(v >= min && v <= max, where(key, *node) + ": " + std::string(key) + " = " + std::to_string(v) +
                                              " must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
@@ -152,8 +152,8 @@ void TomlReader::integer(std::string_view key, int& value, int min, int max) {
 void TomlReader::text(std::string_view key, std::string& value, const std::vector<std::string>& allowed) {
   const auto* node = find(key);
   if (node == nullptr) return;
-  HHV_THROW_UNLESS(node->is_string(), where(key, *node) + ": " + std::string(key) + " must be a string, got " +
-                                          type_name(*node));
+  HHV_THROW_UNLESS(node->is_string(),
+                   where(key, *node) + ": " + std::string(key) + " must be a string, got " + type_name(*node));
   const std::string v = *node->value<std::string>();
   if (!allowed.empty()) {
     bool ok = false;
@@ -170,8 +170,8 @@ void TomlReader::text(std::string_view key, std::string& value, const std::vecto
 void TomlReader::flag(std::string_view key, bool& value) {
   const auto* node = find(key);
   if (node == nullptr) return;
-  HHV_THROW_UNLESS(node->is_boolean(), where(key, *node) + ": " + std::string(key) + " must be true or false, got " +
-                                           type_name(*node));
+  HHV_THROW_UNLESS(node->is_boolean(),
+                   where(key, *node) + ": " + std::string(key) + " must be true or false, got " + type_name(*node));
   value = *node->value<bool>();
 }
 

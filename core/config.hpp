@@ -11,14 +11,14 @@
 // of a struct whose validate() holds their ranges, which the loader reports at where(key).
 #pragma once
 
+#include <toml++/toml.h>
+
 #include <limits>
 #include <map>
 #include <set>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "core/range.hpp"
 

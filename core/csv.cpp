@@ -160,8 +160,6 @@ std::vector<double> CsvTable::numeric_column(std::string_view name) const {
   return values;
 }
 
-std::string CsvTable::where(std::size_t row) const {
-  return source_ + ":" + std::to_string(line_of_row_.at(row));
-}
+std::string CsvTable::where(std::size_t row) const { return source_ + ":" + std::to_string(line_of_row_.at(row)); }
 
 }  // namespace hhv

@@ -19,8 +19,8 @@ bool is_dir(const fs::path& p) {
 bool is_plain_name(std::string_view name) {
   if (name.empty() || name == "." || name == "..") return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-           c == '-' || c == '.' || c == '+';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '.' || c == '+';
   });
 }
 
@@ -50,9 +50,8 @@ std::vector<fs::path> roots(const DataLookup& lookup) {
 fs::path project_data_dir() { return fs::path(HHV_SOURCE_DIR) / "data"; }
 
 bool looks_like_path(std::string_view name, std::string_view extension) {
-  return name.find('/') != std::string_view::npos ||
-         (!extension.empty() && name.size() >= extension.size() &&
-          name.substr(name.size() - extension.size()) == extension);
+  return name.find('/') != std::string_view::npos || (!extension.empty() && name.size() >= extension.size() &&
+                                                      name.substr(name.size() - extension.size()) == extension);
 }
 
 std::vector<fs::path> data_search_dirs(const DataLookup& lookup) {
@@ -100,8 +99,8 @@ fs::path find_data_file(std::string_view name, const DataLookup& lookup) {
   std::string available;
   for (const auto& n : available_data_names(lookup)) available += (available.empty() ? "" : ", ") + n;
   if (available.empty()) available = "(none)";
-  throw InputError("unknown " + lookup.kind + " '" + shown + "': no " + shown +
-                   lookup.extension + " in " + searched + "; available: " + available);
+  throw InputError("unknown " + lookup.kind + " '" + shown + "': no " + shown + lookup.extension + " in " + searched +
+                   "; available: " + available);
 }
 
 }  // namespace hhv

@@ -30,10 +30,10 @@ namespace hhv {
 
 /// Plausibility limits applied to every cycle (input validation, not physics).
 struct CycleLimits {
-  double max_speed_mps = 200.0 / 3.6;    ///< faster than 200 km/h is not a road-vehicle cycle
-  double min_step_s = 1.0e-3;            ///< samples closer than 1 ms are a unit or format error
-  double max_step_s = 600.0;             ///< a 10-minute gap between two samples is a hole in the data
-  double max_duration_s = 48.0 * 3600.0; ///< two days
+  double max_speed_mps = 200.0 / 3.6;     ///< faster than 200 km/h is not a road-vehicle cycle
+  double min_step_s = 1.0e-3;             ///< samples closer than 1 ms are a unit or format error
+  double max_step_s = 600.0;              ///< a 10-minute gap between two samples is a hole in the data
+  double max_duration_s = 48.0 * 3600.0;  ///< two days
 };
 
 /// One interval [t_s, t_s + dt_s] of a cycle, as the DP and the forward simulator use it.
@@ -49,7 +49,7 @@ struct CycleStep {
 
 struct CycleStats {
   double duration_s = 0.0;
-  double distance_m = 0.0;             ///< trapezoidal ∫v dt
+  double distance_m = 0.0;  ///< trapezoidal ∫v dt
   double max_speed_mps = 0.0;
   double mean_speed_mps = 0.0;         ///< distance / duration
   double mean_moving_speed_mps = 0.0;  ///< distance / (duration − idle time); 0 if always idle
@@ -107,9 +107,8 @@ class DriveCycle {
 
 /// Checks a trace against the rules; where(k) names sample k ("file:line") in messages.
 /// @throws InputError "WHERE: RULE" for the first sample that breaks a rule.
-void validate_cycle(const std::vector<double>& time_s, const std::vector<double>& speed_mps,
-                    const CycleLimits& limits, const std::function<std::string(std::size_t)>& where,
-                    const std::string& source);
+void validate_cycle(const std::vector<double>& time_s, const std::vector<double>& speed_mps, const CycleLimits& limits,
+                    const std::function<std::string(std::size_t)>& where, const std::string& source);
 
 /// One row of a regulation segment table: over `duration_s` the speed goes linearly from the
 /// previous row's end speed to `end_speed_kmh` (idle, acceleration, cruise or deceleration).

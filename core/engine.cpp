@@ -115,8 +115,9 @@ double relative_efficiency(const EngineParams& p, double w) {
 // Indicated mean effective pressure (Pa) produced by fuel mean effective pressure p_mf (Pa) at w.
 double indicated_mep(const EngineParams& p, double w, double p_mf) {
   const double g = p.cycle_gamma;
-  const double beta = 1.0 + p_mf * (g - 1.0) /
-                                (g * p.volumetric_efficiency * p.intake_pressure * std::pow(p.compression_ratio, g - 1.0));
+  const double beta =
+      1.0 +
+      p_mf * (g - 1.0) / (g * p.volumetric_efficiency * p.intake_pressure * std::pow(p.compression_ratio, g - 1.0));
   return relative_efficiency(p, w) * diesel_cycle_efficiency(p.compression_ratio, beta, g) * p_mf;
 }
 
@@ -132,8 +133,8 @@ double physics_fuel_rate(const EngineParams& p, double w, double torque) {
     const double wi = indicated_mep(p, w, hi);
     if (wi >= target) break;
     if (wi <= w_prev || hi > 100e6) {
-      throw InputError("engine: the physics map cannot produce " + num(torque) + " N·m at " +
-                       num(rad_per_s_to_rpm(w)) + " rpm (indicated efficiency too low: check engine.relative_efficiency_* "
+      throw InputError("engine: the physics map cannot produce " + num(torque) + " N·m at " + num(rad_per_s_to_rpm(w)) +
+                       " rpm (indicated efficiency too low: check engine.relative_efficiency_* "
                        "and engine.cycle_gamma)");
     }
     w_prev = wi;
@@ -152,7 +153,8 @@ double physics_fuel_rate(const EngineParams& p, double w, double torque) {
 std::vector<double> merge_points(std::vector<double> a, const std::vector<double>& b) {
   a.insert(a.end(), b.begin(), b.end());
   std::sort(a.begin(), a.end());
-  a.erase(std::unique(a.begin(), a.end(), [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y)); }),
+  a.erase(std::unique(a.begin(), a.end(),
+                      [](double x, double y) { return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y)); }),
           a.end());
   return a;
 }
@@ -300,9 +302,8 @@ EngineModel make_physics_engine(const EngineParams& p) {
 
   // Full-load and drag curves: ~25 rpm nodes plus the shape's break points.
   const int n_curve = std::max(2, static_cast<int>(std::ceil(rad_per_s_to_rpm(q.max_speed - q.idle_speed) / 25.0)) + 1);
-  const std::vector<double> curve_w =
-      merge_points(linspace(q.idle_speed, q.max_speed, n_curve),
-                   {q.peak_torque_speed_low, q.peak_torque_speed_high, q.rated_speed});
+  const std::vector<double> curve_w = merge_points(linspace(q.idle_speed, q.max_speed, n_curve),
+                                                   {q.peak_torque_speed_low, q.peak_torque_speed_high, q.rated_speed});
   std::vector<double> tmax, tdrag;
   for (double w : curve_w) {
     tmax.push_back(bmep_shape(q, w) * t_peak);
@@ -316,11 +317,11 @@ EngineModel make_physics_engine(const EngineParams& p) {
   for (double w : ws)
     for (double t : ts) fuel.push_back(physics_fuel_rate(q, w, t));
 
-  return EngineModel("hhv default diesel (physics map)", q.idle_speed, q.max_speed,
-                     Table1("engine max torque", {Axis("speed_rad_per_s", curve_w)}, tmax, Extrapolate::Clamp),
-                     Table1("engine drag torque", {Axis("speed_rad_per_s", curve_w)}, tdrag, Extrapolate::Clamp),
-                     Table2("engine fuel rate", {Axis("speed_rad_per_s", ws), Axis("torque_Nm", ts)}, fuel,
-                            Extrapolate::Clamp));
+  return EngineModel(
+      "hhv default diesel (physics map)", q.idle_speed, q.max_speed,
+      Table1("engine max torque", {Axis("speed_rad_per_s", curve_w)}, tmax, Extrapolate::Clamp),
+      Table1("engine drag torque", {Axis("speed_rad_per_s", curve_w)}, tdrag, Extrapolate::Clamp),
+      Table2("engine fuel rate", {Axis("speed_rad_per_s", ws), Axis("torque_Nm", ts)}, fuel, Extrapolate::Clamp));
 }
 
 // ---- CSV maps --------------------------------------------------------------------------------
@@ -367,8 +368,8 @@ EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std
   for (std::size_t r = 0; r < mt.rows(); ++r) {
     HHV_THROW_UNLESS(mt_n[r] > 0.0, mt.where(r) + ": speed_rpm = " + num(mt_n[r]) + " must be > 0");
     HHV_THROW_UNLESS(r == 0 || mt_n[r] > mt_n[r - 1], mt.where(r) + ": speed_rpm = " + num(mt_n[r]) +
-                                                          " must be greater than the previous row's " + num(mt_n[r - 1]) +
-                                                          " (strictly increasing)");
+                                                          " must be greater than the previous row's " +
+                                                          num(mt_n[r - 1]) + " (strictly increasing)");
     HHV_THROW_UNLESS(mt_t[r] >= 0.0, mt.where(r) + ": max_torque_Nm = " + num(mt_t[r]) + " must be >= 0");
     curve_w.push_back(rpm_to_rad_per_s(mt_n[r]));
     tmax.push_back(mt_t[r]);
@@ -403,16 +404,17 @@ EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std
   for (auto& [n, row] : rows) {
     std::sort(row.begin(), row.end(), [](const MapPoint& a, const MapPoint& b) { return a.torque < b.torque; });
     for (std::size_t i = 1; i < row.size(); ++i) {
-      HHV_THROW_UNLESS(row[i].torque != row[i - 1].torque,
-                       fm.where(std::max(row[i].row, row[i - 1].row)) + ": duplicate point (speed_rpm = " + num(n) +
-                           ", torque_Nm = " + num(row[i].torque) + "), also at " +
-                           fm.where(std::min(row[i].row, row[i - 1].row)));
+      HHV_THROW_UNLESS(row[i].torque != row[i - 1].torque, fm.where(std::max(row[i].row, row[i - 1].row)) +
+                                                               ": duplicate point (speed_rpm = " + num(n) +
+                                                               ", torque_Nm = " + num(row[i].torque) + "), also at " +
+                                                               fm.where(std::min(row[i].row, row[i - 1].row)));
     }
     // One point is enough only where it already reaches the full-load torque (the governor end of
     // a VECTO map, where T_max = 0 and the point is the 0 N·m fuel): nothing feasible is left to grid.
     HHV_THROW_UNLESS(row.size() >= 2 || row.front().torque >= full_load(rpm_to_rad_per_s(n)) - 1e-9,
                      fm.where(row.front().row) + ": speed_rpm = " + num(n) + " has " + std::to_string(row.size()) +
-                         " point with torque_Nm >= 0 below its full-load torque " + num(full_load(rpm_to_rad_per_s(n))) +
+                         " point with torque_Nm >= 0 below its full-load torque " +
+                         num(full_load(rpm_to_rad_per_s(n))) +
                          " N·m; the map is gridded by speed rows and each row needs at least 2 (scattered maps are "
                          "not supported: regrid them first)");
     for (const MapPoint& pnt : row) torque_axis.push_back(pnt.torque);
@@ -430,7 +432,8 @@ EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std
     const MapPoint p0 = it->second.front();
     std::size_t i = 0;
     while (i + 2 < nearest->size() && (*nearest)[i + 1].torque < p0.torque) ++i;
-    const double slope = ((*nearest)[i + 1].fuel - (*nearest)[i].fuel) / ((*nearest)[i + 1].torque - (*nearest)[i].torque);
+    const double slope =
+        ((*nearest)[i + 1].fuel - (*nearest)[i].fuel) / ((*nearest)[i + 1].torque - (*nearest)[i].torque);
     it->second.push_back({p0.torque + 1.0, p0.fuel + slope, p0.row});
   }
   for (const auto& [n, r] : first_row_of_speed) {

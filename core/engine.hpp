@@ -58,11 +58,11 @@ struct EngineParams {
   // ---- physics map: geometry. A 4-cylinder medium-duty DI diesel (the thesis's ch. 4 engine has
   // four cylinders, §4.2.1). Bore × stroke 112 × 132 mm → 5.20 L, our choice in the 4.5–5.2 L
   // class of 4-cylinder truck diesels, sized so that point 'a' of §3.3.3 is met (engine.cpp). ----
-  int cylinders = 4;                 // engine.cylinders
-  double bore = 0.112;               // engine.bore_mm
-  double stroke = 0.132;             // engine.stroke_mm
-  double compression_ratio = 17.5;   // engine.compression_ratio — DI truck diesels run 16–18
-                                     // (Heywood 1988, ICE Fundamentals, ch. 1 typical designs)
+  int cylinders = 4;                // engine.cylinders
+  double bore = 0.112;              // engine.bore_mm
+  double stroke = 0.132;            // engine.stroke_mm
+  double compression_ratio = 17.5;  // engine.compression_ratio — DI truck diesels run 16–18
+                                    // (Heywood 1988, ICE Fundamentals, ch. 1 typical designs)
 
   // ---- physics map: full-load curve, bmep_max(n) = bmep_peak · f(n) --------------------------
   double bmep_peak = 1.85e6;         // engine.bmep_peak_MPa — turbocharged intercooled truck
@@ -73,35 +73,35 @@ struct EngineParams {
                                      // speed; calibrated so that point 'a' gives 25 000 N (engine.cpp)
   double peak_torque_speed_low = units::rpm_to_rad_per_s(1200.0);   // engine.peak_torque_speed_low_rpm
   double peak_torque_speed_high = units::rpm_to_rad_per_s(1700.0);  // engine.peak_torque_speed_high_rpm
-  double rated_speed = units::rpm_to_rad_per_s(2300.0);  // engine.rated_speed_rpm — constant power
-                                                         // from the plateau's end to here
+  double rated_speed = units::rpm_to_rad_per_s(2300.0);             // engine.rated_speed_rpm — constant power
+                                                                    // from the plateau's end to here
 
   // ---- physics map: indicated efficiency η_i = η_rel(c_m) · η_Diesel(r_c, β, γ) --------------
-  double cycle_gamma = 1.35;         // engine.cycle_gamma — effective ratio of specific heats for
-                                     // the air-standard cycle: between air (1.4) and burned gas
-                                     // (≈1.3), Heywood 1988 ch. 5 (ideal-cycle models)
-  double intake_pressure = 0.22e6;   // engine.intake_pressure_kPa — mean boost pressure, sets the
-                                     // trapped charge mass and so β(p_mf); our choice (turbo 2.2 bar)
-  double volumetric_efficiency = 0.90;  // engine.volumetric_efficiency — typical 0.8–0.9 for
-                                        // four-stroke diesels (Heywood 1988 ch. 6)
-  double relative_efficiency_peak = 0.845;  // engine.relative_efficiency_peak — real/ideal-cycle
-                                     // efficiency at its best piston speed; calibrated (engine.cpp)
+  double cycle_gamma = 1.35;                      // engine.cycle_gamma — effective ratio of specific heats for
+                                                  // the air-standard cycle: between air (1.4) and burned gas
+                                                  // (≈1.3), Heywood 1988 ch. 5 (ideal-cycle models)
+  double intake_pressure = 0.22e6;                // engine.intake_pressure_kPa — mean boost pressure, sets the
+                                                  // trapped charge mass and so β(p_mf); our choice (turbo 2.2 bar)
+  double volumetric_efficiency = 0.90;            // engine.volumetric_efficiency — typical 0.8–0.9 for
+                                                  // four-stroke diesels (Heywood 1988 ch. 6)
+  double relative_efficiency_peak = 0.845;        // engine.relative_efficiency_peak — real/ideal-cycle
+                                                  // efficiency at its best piston speed; calibrated (engine.cpp)
   double relative_efficiency_piston_speed = 7.5;  // engine.relative_efficiency_piston_speed_m_per_s
   double relative_efficiency_curvature = 0.005;   // engine.relative_efficiency_curvature_s2_per_m2
-                                     // η_rel = peak − curvature·(c_m − c_m*)²: heat transfer at low
-                                     // speed, combustion time at high speed; calibrated (engine.cpp)
+                                                  // η_rel = peak − curvature·(c_m − c_m*)²: heat transfer at low
+                                                  // speed, combustion time at high speed; calibrated (engine.cpp)
 
   // ---- physics map: friction ------------------------------------------------------------------
-  double friction_scale = 0.80;      // engine.friction_scale — multiplies the 1968 Millington–
-                                     // Hartles correlation (modern low-friction designs); calibrated
-  double fuel_lhv = 42.6e6;          // engine.fuel_lhv_MJ_per_kg — diesel LHV (42.6–43 MJ/kg; 42.6
-                                     // is the value behind PROVENANCE.md's efficiency checks)
+  double friction_scale = 0.80;  // engine.friction_scale — multiplies the 1968 Millington–
+                                 // Hartles correlation (modern low-friction designs); calibrated
+  double fuel_lhv = 42.6e6;      // engine.fuel_lhv_MJ_per_kg — diesel LHV (42.6–43 MJ/kg; 42.6
+                                 // is the value behind PROVENANCE.md's efficiency checks)
 
   // ---- physics map: tabulation grid ----------------------------------------------------------
-  int grid_speeds = 37;              // engine.grid_speeds — speed points from idle to max speed
-  int grid_torques = 49;             // engine.grid_torques — torque points from 0 to T_peak
+  int grid_speeds = 37;   // engine.grid_speeds — speed points from idle to max speed
+  int grid_torques = 49;  // engine.grid_torques — torque points from 0 to T_peak
 
-  double displacement() const;       ///< V_d (m³)
+  double displacement() const;               ///< V_d (m³)
   double mean_piston_speed(double w) const;  ///< c_m = 2 S n (m/s) at w (rad/s)
 
   /// @throws InputError naming the TOML key, its value (in the key's units) and the rule broken,
@@ -131,11 +131,11 @@ class EngineModel {
               Table2 fuel_rate);
 
   const std::string& name() const { return name_; }
-  double idle_speed() const { return idle_speed_; }  ///< rad/s
-  double max_speed() const { return max_speed_; }    ///< rad/s
-  double peak_torque() const { return peak_torque_; }  ///< N·m, max of T_max over [idle, max]
+  double idle_speed() const { return idle_speed_; }                ///< rad/s
+  double max_speed() const { return max_speed_; }                  ///< rad/s
+  double peak_torque() const { return peak_torque_; }              ///< N·m, max of T_max over [idle, max]
   double peak_torque_speed() const { return peak_torque_speed_; }  ///< rad/s (lowest such speed)
-  double rated_power() const { return rated_power_; }  ///< W, max of T_max·ω over [idle, max]
+  double rated_power() const { return rated_power_; }              ///< W, max of T_max·ω over [idle, max]
   /// rad/s: the highest speed within 0.1 % of rated_power() (the end of a constant-power stretch)
   double rated_power_speed() const { return rated_power_speed_; }
 

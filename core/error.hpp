@@ -49,8 +49,8 @@ enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitInput = 2, kExitInfea
 
 /// Throws hhv::InputError(message) unless cond holds. `message` is any expression convertible to
 /// std::string and is evaluated only on failure.
-#define HHV_THROW_UNLESS(cond, message)                  \
-  do {                                                   \
+#define HHV_THROW_UNLESS(cond, message)                         \
+  do {                                                          \
     if (!(cond)) throw ::hhv::InputError(std::string(message)); \
   } while (false)
 

@@ -139,7 +139,7 @@ Table3 Hpm::efficiency_table(HpmEfficiency which, std::vector<double> x_axis, st
     for (double dp : axes[1].points) {
       for (double w : axes[2].points) {
         const HpmPoint p = evaluate(x, dp, w);
-        values.push_back(which == HpmEfficiency::Overall ? p.eta
+        values.push_back(which == HpmEfficiency::Overall      ? p.eta
                          : which == HpmEfficiency::Mechanical ? p.eta_mech
                                                               : p.eta_vol);
       }

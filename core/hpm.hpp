@@ -65,24 +65,24 @@ namespace hhv {
 /// (via PTO-Comparison HHEA_WEC_noHECM/Calc_Eff.m; see ../shared/data/PROVENANCE.md §4).
 /// SI inside; each comment names the TOML key (with its unit suffix where not SI).
 struct HpmParams {
-  double displacement = 107e-6;             // hpm.displacement_cc (m³/rev inside) — Table 2.2
-  double pressure_nominal = 40e6;           // hpm.pressure_nominal_MPa (Pa inside) — Table 2.2
-  double pressure_peak = 45e6;              // hpm.pressure_peak_MPa (Pa inside) — Table 2.2
+  double displacement = 107e-6;                      // hpm.displacement_cc (m³/rev inside) — Table 2.2
+  double pressure_nominal = 40e6;                    // hpm.pressure_nominal_MPa (Pa inside) — Table 2.2
+  double pressure_peak = 45e6;                       // hpm.pressure_peak_MPa (Pa inside) — Table 2.2
   double speed_max = 3550.0 * units::kRpmToRadPerS;  // hpm.speed_max_rpm (rad/s inside) — Table 2.2
-  double gear_ratio = 2.0;                  // hpm.gear_ratio (HPM speed / driveshaft speed) — §2.3.2
-  double gear_efficiency = 0.98;            // hpm.gear_efficiency — one spur mesh (our choice, ≈0.98–0.99)
-  bool isolate_at_zero_displacement = true; // hpm.isolate_at_zero_displacement (valve closed at x = 0)
+  double gear_ratio = 2.0;                           // hpm.gear_ratio (HPM speed / driveshaft speed) — §2.3.2
+  double gear_efficiency = 0.98;             // hpm.gear_efficiency — one spur mesh (our choice, ≈0.98–0.99)
+  bool isolate_at_zero_displacement = true;  // hpm.isolate_at_zero_displacement (valve closed at x = 0)
 
   // Loss coefficients, Pourmovahed et al. (1992b), 107 cm³/rev variable-displacement axial piston.
-  double coeff_laminar_leak = 4.26e-9;      // hpm.loss_laminar_leak_Cs (−), Q = Cs·d·Δp/μ
-  double coeff_turbulent_leak = 0.0;        // hpm.loss_turbulent_leak_Cst (−), Q = Cst·d^(2/3)·√(2Δp/ρ); source sets 0
-  double coeff_viscous = 23.5e3;            // hpm.loss_viscous_Cv (−), T = Cv·μ·d·ω
-  double coeff_coulomb = 53.7e-3;           // hpm.loss_coulomb_Cf (−), T = Cf·d·Δp
-  double coeff_hydrodynamic = 53.6;         // hpm.loss_hydrodynamic_Ch (−), T = x·Ch·ρ·d^(5/3)·ω²/2
+  double coeff_laminar_leak = 4.26e-9;  // hpm.loss_laminar_leak_Cs (−), Q = Cs·d·Δp/μ
+  double coeff_turbulent_leak = 0.0;  // hpm.loss_turbulent_leak_Cst (−), Q = Cst·d^(2/3)·√(2Δp/ρ); source sets 0
+  double coeff_viscous = 23.5e3;      // hpm.loss_viscous_Cv (−), T = Cv·μ·d·ω
+  double coeff_coulomb = 53.7e-3;     // hpm.loss_coulomb_Cf (−), T = Cf·d·Δp
+  double coeff_hydrodynamic = 53.6;   // hpm.loss_hydrodynamic_Ch (−), T = x·Ch·ρ·d^(5/3)·ω²/2
   // Fluid the coefficients were identified with (same source).
-  double oil_kinematic_viscosity = 32e-6;   // hpm.oil_viscosity_cSt (m²/s inside)
-  double oil_density = 870.0;               // hpm.oil_density (kg/m³)
-  double oil_bulk_modulus = 1.7e9;          // hpm.oil_bulk_modulus_GPa (Pa inside)
+  double oil_kinematic_viscosity = 32e-6;  // hpm.oil_viscosity_cSt (m²/s inside)
+  double oil_density = 870.0;              // hpm.oil_density (kg/m³)
+  double oil_bulk_modulus = 1.7e9;         // hpm.oil_bulk_modulus_GPa (Pa inside)
 
   /// Ideal torque at nominal pressure and full displacement, D·p_nom/(2π) (Table 2.2: 681 N·m).
   double torque_nominal() const;
@@ -145,7 +145,9 @@ class Hpm {
   /// N·m, x·D·Δp/(2π), eq (2.15) without losses.
   double torque_ideal(double x, double dp) const noexcept { return x * d_ * dp; }
   double torque_shaft(double x, double dp, double omega) const noexcept { return evaluate(x, dp, omega).torque_shaft; }
-  double flow_from_hpa(double x, double dp, double omega) const noexcept { return evaluate(x, dp, omega).flow_from_hpa; }
+  double flow_from_hpa(double x, double dp, double omega) const noexcept {
+    return evaluate(x, dp, omega).flow_from_hpa;
+  }
   double efficiency(double x, double dp, double omega) const noexcept { return evaluate(x, dp, omega).eta; }
 
   /// Displacement fraction that gives shaft torque `torque` [N·m] at (dp, omega). The loss model
@@ -190,13 +192,13 @@ class Hpm {
 
  private:
   HpmParams params_;
-  double d_ = 0.0;        // m³/rad
-  double k_visc_ = 0.0;   // N·m per rad/s
-  double k_coul_ = 0.0;   // N·m per Pa
-  double k_hydro_ = 0.0;  // N·m per (rad/s)²
-  double k_lam_ = 0.0;    // m³/s per Pa
-  double k_turb_ = 0.0;   // m³/s per √Pa
-  double inv_bulk_ = 0.0; // 1/Pa
+  double d_ = 0.0;         // m³/rad
+  double k_visc_ = 0.0;    // N·m per rad/s
+  double k_coul_ = 0.0;    // N·m per Pa
+  double k_hydro_ = 0.0;   // N·m per (rad/s)²
+  double k_lam_ = 0.0;     // m³/s per Pa
+  double k_turb_ = 0.0;    // m³/s per √Pa
+  double inv_bulk_ = 0.0;  // 1/Pa
 };
 
 // ---- inline hot path -----------------------------------------------------------------------

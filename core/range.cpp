@@ -40,8 +40,8 @@ void require_each_in_range(const std::string& key, const std::vector<double>& si
   const Range si = range.scaled(unit);
   for (std::size_t i = 0; i < si_values.size(); ++i) {
     if (si.admits(si_values[i])) continue;
-    throw ParameterError(key, key + "[" + std::to_string(i) + "] = " + shown(si_values[i], unit) + " " +
-                                  range.describe());
+    throw ParameterError(key,
+                         key + "[" + std::to_string(i) + "] = " + shown(si_values[i], unit) + " " + range.describe());
   }
 }
 

@@ -25,8 +25,8 @@ struct Range {
   bool min_exclusive = false;
   bool max_exclusive = false;
 
-  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }              ///< [lo, hi]
-  static Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }         ///< (lo, hi]
+  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }                          ///< [lo, hi]
+  static Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }                      ///< (lo, hi]
   static Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }  ///< > lo
   static Range at_least(double lo) { return {lo, std::numeric_limits<double>::infinity(), false, false}; }
 

@@ -28,8 +28,8 @@ void string_attribute(hid_t object, const std::string& name, const std::string& 
   H5Tset_size(type, value.empty() ? 1 : value.size());
   H5Tset_cset(type, H5T_CSET_UTF8);
   const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = checked(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT),
-                             "create attribute " + name);
+  const hid_t attr =
+      checked(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute " + name);
   checked_status(H5Awrite(attr, type, value.empty() ? "" : value.c_str()), "write attribute " + name);
   H5Aclose(attr);
   H5Sclose(space);
@@ -39,8 +39,8 @@ void string_attribute(hid_t object, const std::string& name, const std::string& 
 template <class T>
 void scalar_attribute(hid_t object, const std::string& name, hid_t mem_type, hid_t file_type, T value) {
   const hid_t space = H5Screate(H5S_SCALAR);
-  const hid_t attr = checked(H5Acreate2(object, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT),
-                             "create attribute " + name);
+  const hid_t attr =
+      checked(H5Acreate2(object, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute " + name);
   checked_status(H5Awrite(attr, mem_type, &value), "write attribute " + name);
   H5Aclose(attr);
   H5Sclose(space);
@@ -121,9 +121,12 @@ long long ResultFile::group(const std::string& path) {
   std::size_t pos = 0;
   while ((pos = path.find('/', pos + 1)) != std::string::npos) {
     const std::string prefix = path.substr(0, pos);
-    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) H5Gclose(checked(H5Gcreate2(file, prefix.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + prefix));
+    if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0)
+      H5Gclose(
+          checked(H5Gcreate2(file, prefix.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + prefix));
   }
-  if (H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0) return checked(H5Gopen2(file, path.c_str(), H5P_DEFAULT), "open group " + path);
+  if (H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0)
+    return checked(H5Gopen2(file, path.c_str(), H5P_DEFAULT), "open group " + path);
   return checked(H5Gcreate2(file, path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + path);
 }
 
@@ -191,20 +194,21 @@ void ResultFile::write_summary(const Summary& summary) {
   const hid_t g = static_cast<hid_t>(group("/summary"));
   if (!summary.title().empty()) string_attribute(g, "title", summary.title());
   for (const auto& item : summary.items()) {
-    std::visit(Overloaded{
-                   [&](double v) { number_attribute(g, item.key, v, item.units); },
-                   [&](long long v) {
-                     scalar_attribute(g, item.key, H5T_NATIVE_LLONG, H5T_STD_I64LE, v);
-                     if (!item.units.empty()) string_attribute(g, item.key + ".units", item.units);
-                   },
-                   [&](bool v) { scalar_attribute(g, item.key, H5T_NATIVE_INT8, H5T_STD_I8LE, static_cast<std::int8_t>(v)); },
-                   [&](const std::string& v) { string_attribute(g, item.key, v); },
-                   [&](const NamedValues& values) {
-                     const hid_t sub = static_cast<hid_t>(group("/summary/" + item.key));
-                     for (const auto& [name, v] : values) number_attribute(sub, name, v, "");
-                     if (!item.units.empty()) string_attribute(sub, "units", item.units);
-                     H5Gclose(sub);
-                   }},
+    std::visit(Overloaded{[&](double v) { number_attribute(g, item.key, v, item.units); },
+                          [&](long long v) {
+                            scalar_attribute(g, item.key, H5T_NATIVE_LLONG, H5T_STD_I64LE, v);
+                            if (!item.units.empty()) string_attribute(g, item.key + ".units", item.units);
+                          },
+                          [&](bool v) {
+                            scalar_attribute(g, item.key, H5T_NATIVE_INT8, H5T_STD_I8LE, static_cast<std::int8_t>(v));
+                          },
+                          [&](const std::string& v) { string_attribute(g, item.key, v); },
+                          [&](const NamedValues& values) {
+                            const hid_t sub = static_cast<hid_t>(group("/summary/" + item.key));
+                            for (const auto& [name, v] : values) number_attribute(sub, name, v, "");
+                            if (!item.units.empty()) string_attribute(sub, "units", item.units);
+                            H5Gclose(sub);
+                          }},
                item.value);
   }
   H5Gclose(g);

@@ -15,7 +15,7 @@ using NamedValues = std::vector<std::pair<std::string, double>>;
 
 struct SummaryItem {
   using Value = std::variant<double, long long, bool, std::string, NamedValues>;
-  std::string key;    // e.g. "fuel_g": the unit is part of the key where it is not a plain number
+  std::string key;  // e.g. "fuel_g": the unit is part of the key where it is not a plain number
   Value value;
   std::string units;  // e.g. "g", "kWh", "1" for fractions; empty for text
 };

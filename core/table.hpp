@@ -29,7 +29,8 @@ enum class Extrapolate {
 /// n equally spaced points from a to b inclusive (n ≥ 2), the usual way to make an axis.
 inline std::vector<double> linspace(double a, double b, std::size_t n) {
   std::vector<double> v(n);
-  for (std::size_t i = 0; i < n; ++i) v[i] = i + 1 == n ? b : a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    v[i] = i + 1 == n ? b : a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
   return v;
 }
 
@@ -83,8 +84,7 @@ class Table {
 
   /// Interpolated value at a point (N coordinates).
   template <class... Coords>
-    requires(sizeof...(Coords) == N)
-  double operator()(Coords... coords) const {
+  requires(sizeof...(Coords) == N) double operator()(Coords... coords) const {
     const std::array<double, N> x{static_cast<double>(coords)...};
     return at(x);
   }
@@ -130,13 +130,13 @@ using Table3 = Table<3>;
 
 inline Axis::Axis(std::string axis_name, std::vector<double> axis_points)
     : name(std::move(axis_name)), points(std::move(axis_points)) {
-  HHV_THROW_UNLESS(points.size() >= 2, "axis '" + name + "' needs at least 2 points, has " +
-                                           std::to_string(points.size()));
+  HHV_THROW_UNLESS(points.size() >= 2,
+                   "axis '" + name + "' needs at least 2 points, has " + std::to_string(points.size()));
   for (std::size_t i = 0; i < points.size(); ++i) {
     HHV_THROW_UNLESS(std::isfinite(points[i]), "axis '" + name + "' point " + std::to_string(i) + " is not finite");
-    HHV_THROW_UNLESS(i == 0 || points[i] > points[i - 1],
-                     "axis '" + name + "' must be strictly increasing (point " + std::to_string(i) + " = " +
-                         std::to_string(points[i]) + " after " + std::to_string(points[i - 1]) + ")");
+    HHV_THROW_UNLESS(i == 0 || points[i] > points[i - 1], "axis '" + name + "' must be strictly increasing (point " +
+                                                              std::to_string(i) + " = " + std::to_string(points[i]) +
+                                                              " after " + std::to_string(points[i - 1]) + ")");
   }
 }
 

@@ -9,9 +9,9 @@
 // and the added HPM:
 //   δ = 1 + [J_wheels + (J_o + J_f + J_h i_h²) i_f² + (J_e + J_c + J_i) i_g² i_f²] / (M R_w²),
 // with J_e + J_c counted only while the engine clutch is engaged, J_h only while the HPM clutch is
-// engaged, and J_i always (the AMT input shaft turns with the engaged gear). The inertias are those of Table 4.4 (J_o, J_f at driveshaft speed, J_h at
-// HPM speed, J_e, J_c, J_i at engine speed); at 7000 kg this gives δ ≈ 1.63 in 1st and 1.06 in
-// 5th gear, in the range textbooks quote for trucks.
+// engaged, and J_i always (the AMT input shaft turns with the engaged gear). The inertias are those of Table 4.4 (J_o,
+// J_f at driveshaft speed, J_h at HPM speed, J_e, J_c, J_i at engine speed); at 7000 kg this gives δ ≈ 1.63 in 1st
+// and 1.06 in 5th gear, in the range textbooks quote for trucks.
 //
 // Efficiency convention: power flowing from a machine to the wheels loses (1 − η); power flowing
 // back (engine braking, HPM pumping) is divided by η, so the machine sees more torque than the
@@ -27,36 +27,36 @@ namespace hhv {
 
 /// Body and tyres: Table 2.1. TOML section [vehicle].
 struct VehicleParams {
-  double mass = 7000.0;                 // vehicle.mass_kg — half load, the design point (§2.3.1)
-  double rolling_resistance = 0.018;    // vehicle.rolling_resistance (f_r, Table 2.1)
-  double frontal_area = 5.63;           // vehicle.frontal_area_m2 (A_f, Table 2.1)
-  double drag_coefficient = 0.7;        // vehicle.drag_coefficient (C_D, Table 2.1)
-  double air_density = 1.2255;          // vehicle.air_density_kg_per_m3 (ρ_air, Table 2.1)
-  double wheel_radius = 0.439;          // vehicle.wheel_radius_m (R_w, Table 2.1)
-  double wheelbase = 4.06;              // vehicle.wheelbase_m (L, Table 2.1)
+  double mass = 7000.0;               // vehicle.mass_kg — half load, the design point (§2.3.1)
+  double rolling_resistance = 0.018;  // vehicle.rolling_resistance (f_r, Table 2.1)
+  double frontal_area = 5.63;         // vehicle.frontal_area_m2 (A_f, Table 2.1)
+  double drag_coefficient = 0.7;      // vehicle.drag_coefficient (C_D, Table 2.1)
+  double air_density = 1.2255;        // vehicle.air_density_kg_per_m3 (ρ_air, Table 2.1)
+  double wheel_radius = 0.439;        // vehicle.wheel_radius_m (R_w, Table 2.1)
+  double wheelbase = 4.06;            // vehicle.wheelbase_m (L, Table 2.1)
   // Six wheels with 7.50R16-class tyres, about 6.5 kg·m² each (wheel + tyre ≈ 60 kg at 0.44 m,
   // radius of gyration ≈ 0.75 R): our choice; the thesis gives no wheel inertia.
-  double wheels_inertia = 39.0;         // vehicle.wheels_inertia_kgm2
+  double wheels_inertia = 39.0;  // vehicle.wheels_inertia_kgm2
   bool operator==(const VehicleParams&) const = default;
 };
 
 /// Gearbox, final drive and the rotating inertias that enter δ. TOML section [driveline].
 struct DrivelineParams {
   std::vector<double> gear_ratios{6.62, 4.1, 2.36, 1.53, 1.0, 0.72};  // driveline.gear_ratios (Table 2.1)
-  double final_drive_ratio = 4.55;      // driveline.final_drive_ratio (i_f, Table 2.1)
+  double final_drive_ratio = 4.55;                                    // driveline.final_drive_ratio (i_f, Table 2.1)
   // Mechanical efficiencies (not in the thesis): a manual/AMT gear mesh pair ≈ 0.98, an indirect
   // gear has two meshes plus bearings and churning ≈ 0.96, the direct gear ≈ 0.98; a hypoid final
   // drive ≈ 0.96 (Gillespie, Fundamentals of Vehicle Dynamics, §2; Naunheimer et al., Automotive
   // Transmissions, Table 3.3 ranges). Per gear so that the direct 5th gear is better.
   std::vector<double> gear_efficiencies{0.96, 0.96, 0.96, 0.96, 0.98, 0.96};  // driveline.gear_efficiencies
-  double final_drive_efficiency = 0.96; // driveline.final_drive_efficiency
+  double final_drive_efficiency = 0.96;                                       // driveline.final_drive_efficiency
   // Inertias of Table 4.4 (kg·m²).
-  double engine_inertia = 0.7927;       // driveline.engine_inertia_kgm2 (J_e, crankshaft + flywheel)
-  double clutch_inertia = 0.03;         // driveline.clutch_inertia_kgm2 (J_c)
+  double engine_inertia = 0.7927;          // driveline.engine_inertia_kgm2 (J_e, crankshaft + flywheel)
+  double clutch_inertia = 0.03;            // driveline.clutch_inertia_kgm2 (J_c)
   double gearbox_input_inertia = 0.03567;  // driveline.gearbox_input_inertia_kgm2 (J_i)
-  double driveshaft_inertia = 0.4959;   // driveline.driveshaft_inertia_kgm2 (J_o, AMT output + driveshaft)
-  double final_drive_inertia = 0.2203;  // driveline.final_drive_inertia_kgm2 (J_f)
-  double hpm_inertia = 0.126;           // driveline.hpm_inertia_kgm2 (J_h)
+  double driveshaft_inertia = 0.4959;      // driveline.driveshaft_inertia_kgm2 (J_o, AMT output + driveshaft)
+  double final_drive_inertia = 0.2203;     // driveline.final_drive_inertia_kgm2 (J_f)
+  double hpm_inertia = 0.126;              // driveline.hpm_inertia_kgm2 (J_h)
 
   std::size_t gear_count() const { return gear_ratios.size(); }
   bool operator==(const DrivelineParams&) const = default;
@@ -66,10 +66,10 @@ struct DrivelineParams {
 /// clutch (two friction faces, organic facing μ ≈ 0.3, mean radius 0.14 m); the clamp force is
 /// chosen so the clutch holds ≈ 1.5 × the default engine's 766 N·m peak, the usual design margin.
 struct ClutchParams {
-  double friction_surfaces = 2;         // clutch.friction_surfaces (N_c)
-  double friction_coefficient = 0.3;    // clutch.friction_coefficient (μ_c)
-  double mean_radius = 0.14;            // clutch.mean_radius_m (R_c)
-  double max_normal_force = 13500.0;    // clutch.max_normal_force_N (F_c at full engagement): 1134 N·m
+  double friction_surfaces = 2;       // clutch.friction_surfaces (N_c)
+  double friction_coefficient = 0.3;  // clutch.friction_coefficient (μ_c)
+  double mean_radius = 0.14;          // clutch.mean_radius_m (R_c)
+  double max_normal_force = 13500.0;  // clutch.max_normal_force_N (F_c at full engagement): 1134 N·m
   bool operator==(const ClutchParams&) const = default;
 };
 

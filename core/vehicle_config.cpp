@@ -169,8 +169,9 @@ void check_consistency(const VehicleConfig& c, const config::TomlReader& reader)
                        std::to_string(d.gear_ratios.size()));
   for (std::size_t g = 1; g < d.gear_ratios.size(); ++g) {
     HHV_THROW_UNLESS(d.gear_ratios[g] < d.gear_ratios[g - 1],
-                     reader.where("driveline.gear_ratios") + ": driveline.gear_ratios must decrease from 1st gear up (" +
-                         std::to_string(g + 1) + ". gear ratio is not below the " + std::to_string(g) + ".)");
+                     reader.where("driveline.gear_ratios") +
+                         ": driveline.gear_ratios must decrease from 1st gear up (" + std::to_string(g + 1) +
+                         ". gear ratio is not below the " + std::to_string(g) + ".)");
   }
 }
 
@@ -180,8 +181,9 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
   bind(reader, config);
   if (!config.has_hydraulics()) {
     for (const char* section : {"hpm", "hpa", "lpa"}) {
-      HHV_THROW_UNLESS(!reader.has(section), reader.where(section) + ": [" + section +
-                                                 "] given for a vehicle of kind 'original' (it has no hydraulic drive)");
+      HHV_THROW_UNLESS(!reader.has(section),
+                       reader.where(section) + ": [" + section +
+                           "] given for a vehicle of kind 'original' (it has no hydraulic drive)");
     }
   }
   reader.finish();
@@ -207,11 +209,10 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
 // Without a value it only looks for the key (require_numeric_key).
 class NumericKeySetter {
  public:
-  NumericKeySetter(std::string_view key, std::optional<double> value) : key_(key), value_(value.value_or(0.0)),
-                                                                          set_(value.has_value()) {}
+  NumericKeySetter(std::string_view key, std::optional<double> value)
+      : key_(key), value_(value.value_or(0.0)), set_(value.has_value()) {}
 
-  void number(std::string_view key, double& si_value, double to_si,
-              const config::Rule& rule = config::any_finite()) {
+  void number(std::string_view key, double& si_value, double to_si, const config::Rule& rule = config::any_finite()) {
     if (key != key_) return;
     found_ = true;
     if (!set_) return;
@@ -303,9 +304,9 @@ void find_numeric_key(VehicleConfig& config, std::string_view key, std::optional
   std::string known;
   for (const auto& k : numeric_keys(config))
     if (!section.empty() && k.starts_with(section)) known += (known.empty() ? "" : ", ") + k.substr(section.size());
-  throw InputError("unknown key '" + std::string(key) + "'" +
-                   (known.empty() ? std::string(" (no numeric key in such a section)")
-                                  : " (numeric keys there: " + known + ")"));
+  throw InputError(
+      "unknown key '" + std::string(key) + "'" +
+      (known.empty() ? std::string(" (no numeric key in such a section)") : " (numeric keys there: " + known + ")"));
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ namespace hhv {
 enum class VehicleKind { Phhv, Original };
 
 struct VehicleConfig {
-  std::string name = "phhv";          // vehicle.name
+  std::string name = "phhv";             // vehicle.name
   VehicleKind kind = VehicleKind::Phhv;  // vehicle.kind = "phhv" | "original"
   VehicleParams vehicle;
   DrivelineParams driveline;

@@ -6,29 +6,28 @@
 #include <limits>
 #include <optional>
 
+#include "controllers/ems_case.hpp"
 #include "core/accumulator.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/hpm.hpp"
 #include "core/units.hpp"
 #include "core/vehicle.hpp"
-#include "controllers/ems_case.hpp"
 #include "dp/problems/vehicle_problem.hpp"
 
 namespace hhv::design {
 namespace {
 
-constexpr double kSteelDensity = 7850.0;     // kg/m³
+constexpr double kSteelDensity = 7850.0;         // kg/m³
 constexpr double kShellAllowableStress = 300e6;  // Pa, our choice (see evaluate.hpp)
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-
 // The per-strategy columns of a case, their units and values.
-constexpr const char* kStrategyColumns[] = {"feasible", "fuel_g", "fuel_corrected_g", "fuel_L_per_100km", "p_final_MPa",
-                                            "recovery_rate"};
+constexpr const char* kStrategyColumns[] = {"feasible",         "fuel_g",      "fuel_corrected_g",
+                                            "fuel_L_per_100km", "p_final_MPa", "recovery_rate"};
 constexpr const char* kStrategyUnits[] = {"1", "g", "g", "L/100km", "MPa", "1"};
 
 std::vector<double> strategy_values(const StrategyMetrics& m) {
@@ -89,9 +88,8 @@ Evaluator::Evaluator(const Study& study)
   }
   // Tables are shared only when every design key is an accumulator's (what their key leaves out);
   // otherwise each point would build one that no other point uses.
-  share_tables_ = std::all_of(keys_.begin(), keys_.end(), [](const std::string& k) {
-    return k.starts_with("hpa.") || k.starts_with("lpa.");
-  });
+  share_tables_ = std::all_of(keys_.begin(), keys_.end(),
+                              [](const std::string& k) { return k.starts_with("hpa.") || k.starts_with("lpa."); });
   for (const auto& c : study_.cases) {
     DriveCycle cyc = load_drive_cycle(c.cycle, study_.data_dir);
     const auto& t = cyc.time_s();
@@ -179,7 +177,8 @@ DesignMetrics Evaluator::design_metrics(std::span<const double> x) const {
     const Hpm hpm(v.hpm);
     const LowPressureAccumulator lpa(v.lpa);
     const double dp = pressure_difference(hpa, lpa, v.hpa.pressure_min);
-    const double w_d = v.driveline.final_drive_ratio * units::kmh_to_mps(cons.braking_speed_kmh) / v.vehicle.wheel_radius;
+    const double w_d =
+        v.driveline.final_drive_ratio * units::kmh_to_mps(cons.braking_speed_kmh) / v.vehicle.wheel_radius;
     const double w_h = hpm.speed_from_driveshaft(w_d);
     const double t_shaft = hpm.clutch_engaged(w_h) ? hpm.evaluate(-1.0, dp, w_h).torque_shaft : 0.0;
     d.brake_torque_available_Nm =
@@ -234,9 +233,9 @@ std::vector<std::string> Evaluator::columns() const {
     c.emplace_back("rule_objective_L_per_100km");
     c.emplace_back("rule_fuel_g");
   }
-  for (const char* n : {"gas_volume_L", "usable_oil_L", "capacity_kJ", "shell_volume_L", "accumulator_mass_kg",
-                        "brake_torque_available_Nm", "brake_torque_required_Nm", "brake_margin", "meets_braking",
-                        "meets_constraints"})
+  for (const char* n :
+       {"gas_volume_L", "usable_oil_L", "capacity_kJ", "shell_volume_L", "accumulator_mass_kg",
+        "brake_torque_available_Nm", "brake_torque_required_Nm", "brake_margin", "meets_braking", "meets_constraints"})
     c.emplace_back(n);
   for (const auto& sc : study_.cases) {
     if (runs_dp())
@@ -272,9 +271,9 @@ std::vector<double> Evaluator::row(const PointMetrics& p) const {
     r.push_back(p.rule_objective);
     r.push_back(p.rule_fuel_g);
   }
-  for (double v : {d.gas_volume_L, d.usable_oil_L, d.capacity_kJ, d.shell_volume_L, d.mass_proxy_kg,
-                   d.brake_torque_available_Nm, d.brake_torque_required_Nm, d.brake_margin, braking_ok ? 1.0 : 0.0,
-                   d.meets_constraints() ? 1.0 : 0.0})
+  for (double v :
+       {d.gas_volume_L, d.usable_oil_L, d.capacity_kJ, d.shell_volume_L, d.mass_proxy_kg, d.brake_torque_available_Nm,
+        d.brake_torque_required_Nm, d.brake_margin, braking_ok ? 1.0 : 0.0, d.meets_constraints() ? 1.0 : 0.0})
     r.push_back(v);
   for (const auto& m : p.cases) {
     if (runs_dp())

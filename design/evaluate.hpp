@@ -42,21 +42,21 @@
 #include <vector>
 
 #include "core/drive_cycle.hpp"
+#include "core/plant/vehicle_plant.hpp"
 #include "core/vehicle_config.hpp"
 #include "design/study.hpp"
-#include "core/plant/vehicle_plant.hpp"
 
 namespace hhv::design {
 
 struct DesignMetrics {
-  double gas_volume_L = 0;         ///< V0 at P0
+  double gas_volume_L = 0;  ///< V0 at P0
   double pressure_min_MPa = 0, pressure_max_MPa = 0;
-  double usable_oil_L = 0;         ///< oil between P0 and P_max
-  double capacity_kJ = 0;          ///< energy between P0 and P_max, eq (2.16)
-  double shell_volume_L = 0;       ///< ≈ V0
+  double usable_oil_L = 0;    ///< oil between P0 and P_max
+  double capacity_kJ = 0;     ///< energy between P0 and P_max, eq (2.16)
+  double shell_volume_L = 0;  ///< ≈ V0
   double mass_proxy_kg = 0;
   double brake_torque_available_Nm = 0, brake_torque_required_Nm = 0;  ///< at the wheels
-  double brake_margin = 0;         ///< available / required − 1 (+inf without a requirement)
+  double brake_margin = 0;  ///< available / required − 1 (+inf without a requirement)
   /// Constraint values g ≤ 0 (scaled to O(1)): braking, gas volume, mass; 0 where not set.
   std::vector<double> constraints;
   bool meets_constraints(double tol = 1e-9) const;
@@ -69,7 +69,7 @@ struct StrategyMetrics {
   double fuel_corrected_g = NAN;  ///< eq (3.17), to the initial pressure
   double fuel_L_per_100km = NAN;  ///< of fuel_corrected_g
   double p_final_MPa = NAN, recovery_rate = NAN;
-  double seconds = 0;             ///< DP solve or simulation
+  double seconds = 0;  ///< DP solve or simulation
 };
 
 struct CaseMetrics {

@@ -258,27 +258,13 @@ std::string run_nlopt(Problem& p, const std::string& alg, std::vector<double> u0
   double f = 0;
   try {
     switch (opt.optimize(u0, f)) {
-      case nlopt::SUCCESS:
-        status = "success";
-        break;
-      case nlopt::STOPVAL_REACHED:
-        status = "stopval_reached";
-        break;
-      case nlopt::FTOL_REACHED:
-        status = "ftol_reached";
-        break;
-      case nlopt::XTOL_REACHED:
-        status = "xtol_reached";
-        break;
-      case nlopt::MAXEVAL_REACHED:
-        status = "maxeval_reached";
-        break;
-      case nlopt::MAXTIME_REACHED:
-        status = "maxtime_reached";
-        break;
-      default:
-        status = "failure";
-        break;
+      case nlopt::SUCCESS: status = "success"; break;
+      case nlopt::STOPVAL_REACHED: status = "stopval_reached"; break;
+      case nlopt::FTOL_REACHED: status = "ftol_reached"; break;
+      case nlopt::XTOL_REACHED: status = "xtol_reached"; break;
+      case nlopt::MAXEVAL_REACHED: status = "maxeval_reached"; break;
+      case nlopt::MAXTIME_REACHED: status = "maxtime_reached"; break;
+      default: status = "failure"; break;
     }
   } catch (const nlopt::roundoff_limited&) {
     status = "roundoff_limited";

@@ -50,7 +50,8 @@ void write_point_table(ResultFile& f, const std::string& group, const PointTable
   if (!t.fingerprint.empty()) f.write_attribute(group, "fingerprint", t.fingerprint);
 }
 
-std::string read_string_attribute(const std::filesystem::path& file, const std::string& object, const std::string& name) {
+std::string read_string_attribute(const std::filesystem::path& file, const std::string& object,
+                                  const std::string& name) {
   SilenceHdf5 quiet;
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (f < 0) return {};
@@ -97,7 +98,8 @@ PointTable read_point_table(const std::filesystem::path& file, const std::string
   H5Gclose(g);
   H5Fclose(f);
   HHV_THROW_UNLESS(ok && !t.columns.empty(), file.string() + ": " + group + " is not a point table");
-  for (const auto& v : t.values) HHV_THROW_UNLESS(v.size() == t.rows(), file.string() + ": " + group + " has ragged columns");
+  for (const auto& v : t.values)
+    HHV_THROW_UNLESS(v.size() == t.rows(), file.string() + ": " + group + " has ragged columns");
   return t;
 }
 

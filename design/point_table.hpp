@@ -36,6 +36,7 @@ void write_point_table(ResultFile& f, const std::string& group, const PointTable
 PointTable read_point_table(const std::filesystem::path& file, const std::string& group = "/points");
 
 /// A string attribute of an object in an HDF5 file; empty when absent.
-std::string read_string_attribute(const std::filesystem::path& file, const std::string& object, const std::string& name);
+std::string read_string_attribute(const std::filesystem::path& file, const std::string& object,
+                                  const std::string& name);
 
 }  // namespace hhv::design

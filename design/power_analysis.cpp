@@ -78,8 +78,10 @@ PowerAnalysis analyse_power(const VehicleConfig& config, const DriveCycle& cycle
   r.traction_power_p90_W = percentile(traction_power, 90);
   r.traction_power_p95_W = percentile(traction_power, 95);
   r.traction_power_p99_W = percentile(traction_power, 99);
-  r.hpm_torque_coverage = driving_steps ? static_cast<double>(driving_covered) / static_cast<double>(driving_steps) : 0.0;
-  r.hpm_braking_coverage = braking_steps ? static_cast<double>(braking_covered) / static_cast<double>(braking_steps) : 0.0;
+  r.hpm_torque_coverage =
+      driving_steps ? static_cast<double>(driving_covered) / static_cast<double>(driving_steps) : 0.0;
+  r.hpm_braking_coverage =
+      braking_steps ? static_cast<double>(braking_covered) / static_cast<double>(braking_steps) : 0.0;
   return r;
 }
 

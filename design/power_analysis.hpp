@@ -36,11 +36,11 @@ struct PowerAnalysis {
   double max_wheel_power_W = 0.0, max_wheel_torque_Nm = 0.0, min_wheel_torque_Nm = 0.0;
   double max_hpm_torque_Nm = 0.0, max_hpm_speed_rad_per_s = 0.0;
   double traction_energy_J = 0.0, braking_energy_J = 0.0;
-  double share_above_power_threshold = 0.0;         ///< of driving time (P > 0)
+  double share_above_power_threshold = 0.0;  ///< of driving time (P > 0)
   double traction_power_p50_W = 0.0, traction_power_p90_W = 0.0, traction_power_p95_W = 0.0,
-         traction_power_p99_W = 0.0;                ///< percentiles of P over driving steps
-  double hpm_torque_coverage = 0.0;                 ///< share of driving steps whose HPM torque ≤ max (if given)
-  double hpm_braking_coverage = 0.0;                ///< same for braking steps (|T| ≤ max)
+         traction_power_p99_W = 0.0;  ///< percentiles of P over driving steps
+  double hpm_torque_coverage = 0.0;   ///< share of driving steps whose HPM torque ≤ max (if given)
+  double hpm_braking_coverage = 0.0;  ///< same for braking steps (|T| ≤ max)
 
   Summary summary(const PowerAnalysisOptions& options) const;
 };

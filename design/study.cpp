@@ -5,13 +5,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "controllers/shift_schedule.hpp"
 #include "core/config.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/vehicle_config.hpp"
 #include "core/version.hpp"
-#include "controllers/shift_schedule.hpp"
 
 namespace hhv::design {
 namespace {
@@ -101,7 +101,8 @@ std::string Study::fingerprint() const {
   // The build too: results of another hhv (other physics, perhaps) are never mixed into a sweep.
   s << "build=" << git_commit() << "\n";
   s << "vehicle=" << to_toml(load_vehicle(vehicle, set, data_dir)) << "\nobjective=" << to_string(objective) << "\n";
-  for (const auto& c : cases) s << "case " << c.cycle << " " << format_number(c.mass_kg) << " " << format_number(c.weight) << "\n";
+  for (const auto& c : cases)
+    s << "case " << c.cycle << " " << format_number(c.mass_kg) << " " << format_number(c.weight) << "\n";
   s << "dp " << dp.grid_pressure << " " << dp.grid_displacement << " " << format_number(dp.final_tolerance_MPa) << " "
     << (dp.p0_MPa ? format_number(*dp.p0_MPa) : "-") << " " << dp.cap_demand << "\n";
   if (objective != ObjectiveKind::Dp)
@@ -112,8 +113,9 @@ std::string Study::fingerprint() const {
     for (double v : a.values) s << " " << format_number(v);
     s << "\n";
   }
-  s << "constraints " << format_number(constraints.braking_intensity) << " " << format_number(constraints.braking_speed_kmh)
-    << " " << format_number(constraints.gas_volume_max_L) << " " << format_number(constraints.accumulator_mass_max_kg) << "\n";
+  s << "constraints " << format_number(constraints.braking_intensity) << " "
+    << format_number(constraints.braking_speed_kmh) << " " << format_number(constraints.gas_volume_max_L) << " "
+    << format_number(constraints.accumulator_mass_max_kg) << "\n";
   return fnv1a_hex(s.str());
 }
 
@@ -139,7 +141,8 @@ Study parse_study(const std::string& text, const std::string& source, const std:
       const auto* arr = set->as_array();
       HHV_THROW_UNLESS(arr != nullptr, line_of(*set, source) + ": study.set must be an array of \"key=value\" strings");
       for (const auto& el : *arr) {
-        HHV_THROW_UNLESS(el.is_string(), line_of(*set, source) + ": study.set must be an array of \"key=value\" strings");
+        HHV_THROW_UNLESS(el.is_string(),
+                         line_of(*set, source) + ": study.set must be an array of \"key=value\" strings");
         s.set.push_back(*el.value<std::string>());
       }
       st->as_table()->erase("set");
@@ -152,7 +155,9 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   r.text("study.data_dir", s.data_dir);
   std::string objective = "dp";
   r.text("study.objective", objective, {"dp", "rule", "both"});
-  s.objective = objective == "rule" ? ObjectiveKind::Rule : objective == "both" ? ObjectiveKind::Both : ObjectiveKind::Dp;
+  s.objective = objective == "rule"   ? ObjectiveKind::Rule
+                : objective == "both" ? ObjectiveKind::Both
+                                      : ObjectiveKind::Dp;
   r.integer("study.threads", s.threads, 0, 4096);
   int gp = static_cast<int>(s.dp.grid_pressure), gd = static_cast<int>(s.dp.grid_displacement);
   r.integer("dp.grid_pressure", gp, 2, 100000);
@@ -253,12 +258,13 @@ Study parse_study(const std::string& text, const std::string& source, const std:
       ar.number("from", from, 1.0, config::any_finite());
       ar.number("to", to, 1.0, config::any_finite());
       ar.integer("points", points, 1, 100000);
-      for (int i = 0; i < points; ++i)
-        a.values.push_back(points == 1 ? from : from + (to - from) * i / (points - 1));
+      for (int i = 0; i < points; ++i) a.values.push_back(points == 1 ? from : from + (to - from) * i / (points - 1));
     }
     ar.finish();
-    HHV_THROW_UNLESS(a.key != "vehicle.mass_kg", ar.where("key") + ": axis key vehicle.mass_kg: sweep mass with [[case]] mass_kg");
-    for (const auto& o : s.axes) HHV_THROW_UNLESS(o.key != a.key, ar.where("key") + ": axis " + a.key + " is listed twice");
+    HHV_THROW_UNLESS(a.key != "vehicle.mass_kg",
+                     ar.where("key") + ": axis key vehicle.mass_kg: sweep mass with [[case]] mass_kg");
+    for (const auto& o : s.axes)
+      HHV_THROW_UNLESS(o.key != a.key, ar.where("key") + ": axis " + a.key + " is listed twice");
     for (double v : a.values) check_vehicle_key(base, a.key, v, ar.where("key"));
     s.axes.push_back(std::move(a));
   }
@@ -274,11 +280,11 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     v.start = 0.5 * (v.lower + v.upper);
     vr.number("start", v.start, 1.0, config::any_finite());
     vr.finish();
-    HHV_THROW_UNLESS(v.lower < v.upper, vr.where("upper") + ": variable " + v.key + ": upper = " + format_number(v.upper) +
-                                            " must be > lower = " + format_number(v.lower));
+    HHV_THROW_UNLESS(v.lower < v.upper, vr.where("upper") + ": variable " + v.key + ": upper = " +
+                                            format_number(v.upper) + " must be > lower = " + format_number(v.lower));
     HHV_THROW_UNLESS(v.start >= v.lower && v.start <= v.upper,
-                     vr.where("start") + ": variable " + v.key + ": start = " + format_number(v.start) + " must be in [" +
-                         format_number(v.lower) + ", " + format_number(v.upper) + "]");
+                     vr.where("start") + ": variable " + v.key + ": start = " + format_number(v.start) +
+                         " must be in [" + format_number(v.lower) + ", " + format_number(v.upper) + "]");
     for (const auto& o : s.variables)
       HHV_THROW_UNLESS(o.key != v.key, vr.where("key") + ": variable " + v.key + " is listed twice");
     for (double x : {v.lower, v.upper, v.start}) check_vehicle_key(base, v.key, x, vr.where("key"));
@@ -289,7 +295,8 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     HHV_THROW_UNLESS(!s.axes.empty(), source + ": a sweep needs at least one [[axis]] (key, values or from/to/points)");
     HHV_THROW_UNLESS(s.variables.empty(), source + ": [[variable]] belongs to optimization studies, not sweeps");
   } else if (kind == "optimize") {
-    HHV_THROW_UNLESS(!s.variables.empty(), source + ": an optimization needs at least one [[variable]] (key, lower, upper)");
+    HHV_THROW_UNLESS(!s.variables.empty(),
+                     source + ": an optimization needs at least one [[variable]] (key, lower, upper)");
     HHV_THROW_UNLESS(s.axes.empty(), source + ": [[axis]] belongs to sweep studies, not optimizations");
     if (s.optimize.method == "pareto") {
       HHV_THROW_UNLESS(!s.optimize.front_gas_volume_max_L.empty(),

@@ -42,10 +42,10 @@ enum class ObjectiveKind { Dp, Rule, Both };
 const char* to_string(ObjectiveKind k);
 
 struct StudyCase {
-  std::string cycle;   ///< name on the data path or CSV file
+  std::string cycle;  ///< name on the data path or CSV file
   double mass_kg = 7000;
   double weight = 1;
-  std::string label;   ///< "<cycle>_<mass>kg", prefix of the case's columns
+  std::string label;  ///< "<cycle>_<mass>kg", prefix of the case's columns
 };
 
 struct StudyAxis {
@@ -69,27 +69,27 @@ struct DpSettings {
 
 struct RuleSettings {
   std::string schedule = ctl::RuleOptions{}.schedule;  ///< dp (from a DP run) | economic | dynamic | CSV file
-  std::size_t schedule_gears = 0;    ///< CSV: the gears it schedules (checked against the vehicle)
-  std::string schedule_hash;         ///< CSV: FNV-1a of its contents (in the fingerprint)
+  std::size_t schedule_gears = 0;                      ///< CSV: the gears it schedules (checked against the vehicle)
+  std::string schedule_hash;                           ///< CSV: FNV-1a of its contents (in the fingerprint)
   double hysteresis_kmh = ctl::RuleOptions{}.hysteresis_kmh;
   double pressure_reserve_MPa = units::Pa_to_MPa(ctl::RuleOptions{}.pressure_reserve);
 };
 
 struct DesignConstraints {
-  double braking_intensity = 0;     ///< z; 0 = no braking requirement
-  double braking_speed_kmh = 30;    ///< vehicle speed at which the HPM's braking torque is evaluated
+  double braking_intensity = 0;   ///< z; 0 = no braking requirement
+  double braking_speed_kmh = 30;  ///< vehicle speed at which the HPM's braking torque is evaluated
   double gas_volume_max_L = std::numeric_limits<double>::infinity();
   double accumulator_mass_max_kg = std::numeric_limits<double>::infinity();
 };
 
 struct OptimizeSettings {
-  std::string method = "nlopt";       ///< nlopt | ipopt | pareto
-  std::string algorithm = "LN_COBYLA";///< NLopt algorithm (nlopt, pareto)
-  int max_evaluations = 60;           ///< DP evaluations per optimizer run
-  double xtol_rel = 1e-3;             ///< relative step tolerance on the scaled variables
-  double penalty = 100;               ///< exact-penalty weight (objective units per unit violation)
-  int surrogate_rounds = 8;           ///< ipopt: trust-region rounds of the quadratic surrogate
-  double trust_radius = 0.25;         ///< ipopt: initial half-width, fraction of each variable's range
+  std::string method = "nlopt";                ///< nlopt | ipopt | pareto
+  std::string algorithm = "LN_COBYLA";         ///< NLopt algorithm (nlopt, pareto)
+  int max_evaluations = 60;                    ///< DP evaluations per optimizer run
+  double xtol_rel = 1e-3;                      ///< relative step tolerance on the scaled variables
+  double penalty = 100;                        ///< exact-penalty weight (objective units per unit violation)
+  int surrogate_rounds = 8;                    ///< ipopt: trust-region rounds of the quadratic surrogate
+  double trust_radius = 0.25;                  ///< ipopt: initial half-width, fraction of each variable's range
   std::vector<double> front_gas_volume_max_L;  ///< pareto: ε values of the volume constraint
 };
 
@@ -117,7 +117,8 @@ struct Study {
   /// Keys of the design vector: the axes' (sweeps) or the variables' (optimizations).
   std::vector<std::string> design_keys() const;
   /// 16 hex digits over everything that determines a point's results (vehicle, cases, DP and rule
-  /// settings, axes, objective, constraints, the hhv build's git commit; not threads): a checkpoint of another study is refused.
+  /// settings, axes, objective, constraints, the hhv build's git commit; not threads): a checkpoint of another study is
+  /// refused.
   std::string fingerprint() const;
 };
 

@@ -28,13 +28,13 @@ struct DpTrajectory {
 struct DpResult {
   DpStatus status = DpStatus::kOptimal;
   std::string message;
-  double cost = kInf;                ///< forward run: Σ stage costs + φ(x_N)
-  double terminal_cost = kInf;       ///< φ(x_N) of the forward run
-  double cost_to_go_initial = kInf;  ///< interpolated J_0(x_0) from the backward pass
-  std::size_t infeasible_step = 0;   ///< when kInfeasible: first step found infeasible
-  std::uint64_t evaluations = 0;     ///< state-control evaluations (backward, lines, forward)
+  double cost = kInf;                  ///< forward run: Σ stage costs + φ(x_N)
+  double terminal_cost = kInf;         ///< φ(x_N) of the forward run
+  double cost_to_go_initial = kInf;    ///< interpolated J_0(x_0) from the backward pass
+  std::size_t infeasible_step = 0;     ///< when kInfeasible: first step found infeasible
+  std::uint64_t evaluations = 0;       ///< state-control evaluations (backward, lines, forward)
   std::uint64_t infeasible_nodes = 0;  ///< Σ over steps of nodes with J = +inf (every control infeasible)
-  std::vector<std::uint32_t> infeasible_nodes_per_step;  ///< steps+1
+  std::vector<std::uint32_t> infeasible_nodes_per_step;              ///< steps+1
   std::vector<double> line_lo, line_hi, line_cost_lo, line_cost_hi;  ///< boundary lines (kLine), steps+1
   int threads = 0;
   double setup_seconds = 0, backward_seconds = 0, forward_seconds = 0;

@@ -7,9 +7,9 @@ namespace hhv::dp {
 
 Axis Axis::uniform(double lo, double hi, std::size_t n) {
   HHV_THROW_UNLESS(n >= 2, "dp grid: a uniform axis needs at least 2 points, got " + std::to_string(n));
-  HHV_THROW_UNLESS(std::isfinite(lo) && std::isfinite(hi) && lo < hi,
-                   "dp grid: a uniform axis needs finite lo < hi, got [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "]");
+  HHV_THROW_UNLESS(
+      std::isfinite(lo) && std::isfinite(hi) && lo < hi,
+      "dp grid: a uniform axis needs finite lo < hi, got [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   Axis a;
   a.points_.resize(n);
   const double dx = (hi - lo) / static_cast<double>(n - 1);
@@ -67,9 +67,9 @@ bool Axis::locate_general(double x, std::size_t& i, double& f) const {
 }
 
 StateGrid::StateGrid(std::vector<Axis> axes) : axes_(std::move(axes)) {
-  HHV_THROW_UNLESS(!axes_.empty() && axes_.size() <= kMaxStateDims,
-                   "dp grid: a state grid needs 1 to " + std::to_string(kMaxStateDims) + " axes, got " +
-                       std::to_string(axes_.size()));
+  HHV_THROW_UNLESS(!axes_.empty() && axes_.size() <= kMaxStateDims, "dp grid: a state grid needs 1 to " +
+                                                                        std::to_string(kMaxStateDims) + " axes, got " +
+                                                                        std::to_string(axes_.size()));
   size_ = 1;
   for (const Axis& a : axes_) {
     HHV_THROW_UNLESS(a.size() >= 2, "dp grid: every state axis needs at least 2 points");
@@ -98,7 +98,8 @@ ControlGrid::ControlGrid(std::vector<std::vector<double>> values, std::vector<st
   names_.resize(values_.size());
   size_ = 1;
   for (std::size_t j = 0; j < values_.size(); ++j) {
-    if (names_[j].empty()) names_[j] = std::string("u").append(std::to_string(j));  // (GCC 12 -Wrestrict false positive on "u" + s)
+    if (names_[j].empty())
+      names_[j] = std::string("u").append(std::to_string(j));  // (GCC 12 -Wrestrict false positive on "u" + s)
     HHV_THROW_UNLESS(!values_[j].empty(), "dp controls: control '" + names_[j] + "' has no value");
     for (double v : values_[j])
       HHV_THROW_UNLESS(std::isfinite(v), "dp controls: control '" + names_[j] + "' has a non-finite value");

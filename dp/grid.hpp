@@ -59,7 +59,7 @@ class Axis {
 
   /// Fast path for uniform axes, written for the hot loop (no member access).
   [[gnu::always_inline]] static bool locate_uniform(double x, double lo, double inv_dx, std::size_t n, std::size_t& i,
-                             double& f) {
+                                                    double& f) {
     double t = (x - lo) * inv_dx;
     const double last = static_cast<double>(n - 1);
     if (!(t >= -kSnap && t <= last + kSnap)) return false;  // also rejects NaN

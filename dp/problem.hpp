@@ -79,8 +79,8 @@ concept HasNextStateControls = requires(const P& p) {
 };
 
 template <class P>
-concept HasSignals = requires(const P& p, std::size_t k, const typename P::StepCache& cache,
-                              std::span<const double> x, std::span<double> out) {
+concept HasSignals = requires(const P& p, std::size_t k, const typename P::StepCache& cache, std::span<const double> x,
+                              std::span<double> out) {
   { p.signal_names() } -> std::convertible_to<std::vector<std::string>>;
   p.signals(k, cache, x, k, out);
 };

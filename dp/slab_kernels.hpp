@@ -102,7 +102,9 @@ struct LineInterp {
       axis->locate(x, i, f);
     return lerp_inf(J[i], J[i + 1], f);
   }
-  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const { return at(nx[0][idx]); }
+  [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
+    return at(nx[0][idx]);
+  }
 };
 
 /// Minimum over controls for every point of a slab. With Reach, also the highest next state
@@ -115,9 +117,9 @@ struct LineInterp {
 /// r is feasible. Adding the same J(x'_m) is monotone in floating point, so the minimum is bitwise
 /// the one of the plain loop; ties go to the lowest m, then the lowest r. jn: 2·S doubles.
 template <bool Reach, class Interp>
-inline void minimize_slab(const SlabView& v, const Interp& interp, double* best, std::int32_t* arg,
-                          double* rmax, double* rmin, double lo1, double hi1, double tol,
-                          std::size_t shared = 0, double* jn = nullptr) {
+inline void minimize_slab(const SlabView& v, const Interp& interp, double* best, std::int32_t* arg, double* rmax,
+                          double* rmin, double lo1, double hi1, double tol, std::size_t shared = 0,
+                          double* jn = nullptr) {
   const std::size_t S = v.num_states;
   for (std::size_t s = 0; s < S; ++s) {
     best[s] = kInf;
@@ -148,8 +150,8 @@ inline void minimize_slab(const SlabView& v, const Interp& interp, double* best,
     }
     return;
   }
-  double* gmin = jn;       // min over r of the stage cost, per point
-  double* gidx = jn + S;   // its combination index (a double, so the loop has one element type)
+  double* gmin = jn;      // min over r of the stage cost, per point
+  double* gidx = jn + S;  // its combination index (a double, so the loop has one element type)
   const std::size_t R = v.num_controls / shared;
   for (std::size_t m = 0; m < shared; ++m) {
     for (std::size_t s = 0; s < S; ++s) {

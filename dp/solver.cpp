@@ -33,8 +33,9 @@ void DpOptions::validate(std::size_t dims) const {
                    "dp option final_state: window_lo and window_hi must be given together");
   for (std::size_t d = 0; d < fs.window_lo.size(); ++d)
     HHV_THROW_UNLESS(fs.window_lo[d] <= fs.window_hi[d],
-                     "dp option final_state.window: window_lo[" + std::to_string(d) + "] = " +
-                         std::to_string(fs.window_lo[d]) + " must be <= window_hi = " + std::to_string(fs.window_hi[d]));
+                     "dp option final_state.window: window_lo[" + std::to_string(d) +
+                         "] = " + std::to_string(fs.window_lo[d]) +
+                         " must be <= window_hi = " + std::to_string(fs.window_hi[d]));
   if (boundary == BoundaryMethod::kLine)
     HHV_THROW_UNLESS(dims == 1, "dp option boundary = line works for 1-D states only, the state has " +
                                     std::to_string(dims) + " dimensions");

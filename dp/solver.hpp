@@ -71,7 +71,8 @@ class DpSolver {
     }
     if constexpr (HasNextStateControls<P>) {
       const std::size_t j = p_.next_state_controls();
-      HHV_THROW_UNLESS(j >= 1 && j <= cg.num_controls(), "dp: next_state_controls() must be in [1, number of controls]");
+      HHV_THROW_UNLESS(j >= 1 && j <= cg.num_controls(),
+                       "dp: next_state_controls() must be in [1, number of controls]");
       std::size_t m = 1;
       for (std::size_t i = 0; i < j; ++i) m *= cg.count(i);
       shared_ = m < nc_ ? m : 0;
@@ -198,7 +199,9 @@ class DpSolver {
                     policy_.capacity() * sizeof(std::int32_t) + (reach_max_.capacity() + reach_min_.capacity()) * 8;
     auto buf = [](const Buffer& b) {
       return (b.next.capacity() + b.cost.capacity() + b.best.capacity() + b.rmax.capacity() + b.rmin.capacity() +
-              b.scratch.capacity() + b.jn.capacity()) * sizeof(double) + b.arg.capacity() * sizeof(std::int32_t);
+              b.scratch.capacity() + b.jn.capacity()) *
+                 sizeof(double) +
+             b.arg.capacity() * sizeof(std::int32_t);
     };
     for (const Buffer& b : bufs_) m += buf(b);
     for (const Buffer& b : line_bufs_) m += buf(b);
@@ -239,7 +242,8 @@ class DpSolver {
 
   template <class T>
   double interp_value(const T* J, std::size_t k, const std::array<double*, kMaxStateDims>& rows) const {
-    return with_interp(J + k * ns_, use_lines() ? lines_[k] : detail::Line{}, [&](const auto& in) { return in(rows, 0); });
+    return with_interp(J + k * ns_, use_lines() ? lines_[k] : detail::Line{},
+                       [&](const auto& in) { return in(rows, 0); });
   }
 
   template <class T>
@@ -337,8 +341,8 @@ class DpSolver {
               std::copy_n(b.rmax.data(), S, rmax + s0);
               std::copy_n(b.rmin.data(), S, rmin + s0);
             } else
-              detail::minimize_slab<false>(v, interp, b.best.data(), b.arg.data(), nullptr, nullptr, 0, 0, 0,
-                                           shared_, b.jn.data());
+              detail::minimize_slab<false>(v, interp, b.best.data(), b.arg.data(), nullptr, nullptr, 0, 0, 0, shared_,
+                                           b.jn.data());
             for (std::size_t s = 0; s < S; ++s) Jk[s0 + s] = static_cast<T>(b.best[s]);
             if (opt_.store_policy) std::copy(b.arg.begin(), b.arg.begin() + S, policy_.begin() + k * ns_ + s0);
           }
@@ -378,8 +382,8 @@ class DpSolver {
   // returns the minimum and argmin, and with rmax/rmin the reach of the point.
   template <class T>
   double point_min(const T* J, std::size_t k, const typename P::StepCache& cache, const double* x,
-                   const detail::Line& L1, Buffer& pb, std::uint64_t& evals, std::int32_t& arg,
-                   double* rmax = nullptr, double* rmin = nullptr) const {
+                   const detail::Line& L1, Buffer& pb, std::uint64_t& evals, std::int32_t& arg, double* rmax = nullptr,
+                   double* rmin = nullptr) const {
     SlabView v = slab(pb, 1, 1);
     for (std::size_t d = 0; d < D_; ++d) v.x[d] = x + d;
     p_.evaluate(k, cache, v);
@@ -390,8 +394,8 @@ class DpSolver {
         detail::minimize_slab<true>(v, interp, pb.best.data(), pb.arg.data(), rmax, rmin, L1.lo, L1.hi,
                                     kSnap * p_.state_grid().axis(0).step(), shared_, pb.jn.data());
       } else {
-        detail::minimize_slab<false>(v, interp, pb.best.data(), pb.arg.data(), nullptr, nullptr, 0, 0, 0,
-                                     shared_, pb.jn.data());
+        detail::minimize_slab<false>(v, interp, pb.best.data(), pb.arg.data(), nullptr, nullptr, 0, 0, 0, shared_,
+                                     pb.jn.data());
       }
       arg = pb.arg[0];
       return pb.best[0];
@@ -402,8 +406,7 @@ class DpSolver {
   // arrays of step k). Const: every thread of the backward pass calls it (see backward()).
   template <class T>
   detail::Line compute_line(const T* J, std::size_t k, const typename P::StepCache& cache, const detail::Line& L1,
-                            const double* reach_max, const double* reach_min, Buffer& pb,
-                            std::uint64_t& evals) const {
+                            const double* reach_max, const double* reach_min, Buffer& pb, std::uint64_t& evals) const {
     const Axis& a = p_.state_grid().axis(0);
     const double tol = kSnap * a.step();
     const std::size_t n = a.size();
@@ -425,13 +428,15 @@ class DpSolver {
     while (i < n && !(reach_max[i] - L1.lo >= -tol && reach_max[i] <= L1.hi + tol)) ++i;
     if (i == n) return L;
     const double lo = i == 0 ? a[0]
-                             : refine(a[i - 1], a[i], reach_max[i - 1] - L1.lo, reach_max[i] - L1.lo, tol,
-                                      [&](double x) { return reach(x, false); }, false);
+                             : refine(
+                                   a[i - 1], a[i], reach_max[i - 1] - L1.lo, reach_max[i] - L1.lo, tol,
+                                   [&](double x) { return reach(x, false); }, false);
     std::size_t j = n;
     while (j > 0 && !(L1.hi - reach_min[j - 1] >= -tol && reach_min[j - 1] >= L1.lo - tol)) --j;
     const double hi = j == n ? a[n - 1]
-                             : refine(a[j - 1], a[j], L1.hi - reach_min[j - 1], L1.hi - reach_min[j], tol,
-                                      [&](double x) { return reach(x, true); }, true);
+                             : refine(
+                                   a[j - 1], a[j], L1.hi - reach_min[j - 1], L1.hi - reach_min[j], tol,
+                                   [&](double x) { return reach(x, true); }, true);
     if (!(lo <= hi)) return L;
     L.lo = lo;
     L.hi = hi;
@@ -501,7 +506,8 @@ class DpSolver {
       const std::size_t c = static_cast<std::size_t>(arg);
       const double g = point_.cost[c];
       tr.control[k] = static_cast<std::uint32_t>(c);
-      for (std::size_t j = 0; j < cg.num_controls(); ++j) tr.control_value[k * cg.num_controls() + j] = cg.combo_values(j)[c];
+      for (std::size_t j = 0; j < cg.num_controls(); ++j)
+        tr.control_value[k * cg.num_controls() + j] = cg.combo_values(j)[c];
       tr.stage_cost[k] = g;
       if constexpr (HasSignals<P>) {
         const std::size_t ns = tr.signal_names.size();
@@ -530,8 +536,10 @@ class DpSolver {
                         "leads to a feasible state)";
     } else {
       result_.infeasible_step = k_forward;
-      result_.message = "no feasible control sequence from the initial state: the forward run finds every "
-                        "control infeasible at step " + std::to_string(k_forward);
+      result_.message =
+          "no feasible control sequence from the initial state: the forward run finds every "
+          "control infeasible at step " +
+          std::to_string(k_forward);
     }
   }
 

@@ -21,11 +21,11 @@ struct ExpectedFigure {
 };
 
 struct Experiment {
-  std::string name;                   ///< e.g. "fuel_economy_table3_1"
-  std::string reference;              ///< thesis section, table or figure
-  std::string summary;                ///< one line: what it shows
-  std::vector<std::string> command;   ///< `hhv` arguments that run it (JSON summary with --json)
-  std::string inputs_note;            ///< how hhv's inputs differ from the source's ("" if they do not)
+  std::string name;                  ///< e.g. "fuel_economy_table3_1"
+  std::string reference;             ///< thesis section, table or figure
+  std::string summary;               ///< one line: what it shows
+  std::vector<std::string> command;  ///< `hhv` arguments that run it (JSON summary with --json)
+  std::string inputs_note;           ///< how hhv's inputs differ from the source's ("" if they do not)
   std::vector<ExpectedFigure> expected;
 };
 

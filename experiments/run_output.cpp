@@ -91,9 +91,10 @@ void write_braking_curves(ResultFile& f, const plant::VehiclePlant& plant, const
   w("rear_lock_line_front_N", b.lock_front, "N");
   w("rear_lock_line_rear_N", b.lock_rear, "N");
   const BrakingGeometry& g = plant.braking();
-  f.write_attribute(group, "geometry", "L_a = " + format_number(g.la) + " m, L_b = " + format_number(g.lb) +
-                                           " m, H_g = " + format_number(g.hg) + " m, beta = " + format_number(g.beta) +
-                                           ", mass = " + format_number(g.mass) + " kg");
+  f.write_attribute(group, "geometry",
+                    "L_a = " + format_number(g.la) + " m, L_b = " + format_number(g.lb) +
+                        " m, H_g = " + format_number(g.hg) + " m, beta = " + format_number(g.beta) +
+                        ", mass = " + format_number(g.mass) + " kg");
 }
 
 }  // namespace hhv::experiments

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
-
 #include <nlopt.hpp>
 
 #include "core/error.hpp"
@@ -134,7 +133,8 @@ CalibrationResult calibrate(const Network& prior, const CalibrationSpec& spec) {
       const int d = reduced.dof_of(name);
       double s = 0.0;
       for (std::size_t m = 0; m < reduced.members[static_cast<std::size_t>(d)].size(); ++m)
-        if (reduced.members[static_cast<std::size_t>(d)][m] == name) s = reduced.member_scale[static_cast<std::size_t>(d)][m];
+        if (reduced.members[static_cast<std::size_t>(d)][m] == name)
+          s = reduced.member_scale[static_cast<std::size_t>(d)][m];
       members.push_back(it->second);
       scales.push_back(s);
       total += prior.inertias[it->second].inertia * s * s;

@@ -32,14 +32,14 @@ struct CalibrationSpec {
   double prior_weight = 1e-2;
   double bound_factor = 10.0;
   int restarts = 12;
-  int max_evaluations = 4000;   // per start
+  int max_evaluations = 4000;  // per start
   /// Keep only the part with this node (the vehicle) when computing frequencies.
   std::string keep_part_with = "vehicle";
 };
 
 struct CalibrationResult {
-  Network network;                       // calibrated
-  std::vector<double> frequencies_Hz;    // damped natural frequencies, flexible modes, ascending
+  Network network;                     // calibrated
+  std::vector<double> frequencies_Hz;  // damped natural frequencies, flexible modes, ascending
   std::vector<double> prior_frequencies_Hz;
   double cost = 0.0;
   double prior_cost = 0.0;

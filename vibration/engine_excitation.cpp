@@ -24,7 +24,9 @@ double travel_rate(const EngineExcitationParams& p, double z) {
 
 double clearance_volume(const EngineExcitationParams& p) { return p.swept_volume() / (p.compression_ratio - 1.0); }
 
-double volume(const EngineExcitationParams& p, double z) { return clearance_volume(p) + p.piston_area() * travel(p, z); }
+double volume(const EngineExcitationParams& p, double z) {
+  return clearance_volume(p) + p.piston_area() * travel(p, z);
+}
 double volume_rate(const EngineExcitationParams& p, double z) { return p.piston_area() * travel_rate(p, z); }
 
 double burn_rate(const EngineExcitationParams& p, double z) {  // dx_b/dζ
@@ -88,9 +90,10 @@ void fill_torques(const EngineExcitationParams& p, double speed, EngineTorque& t
     const double z = -2.0 * kPi + k * h;
     t.crank_angle[static_cast<std::size_t>(k)] = z;
     gas1[static_cast<std::size_t>(k)] = a * t.pressure[static_cast<std::size_t>(k)] * travel_rate(p, z);  // (4.17)
-    inert1[static_cast<std::size_t>(k)] = p.reciprocating_mass * r * r * speed * speed *
-                                          (lam / 4.0 * std::sin(z) - 0.5 * std::sin(2.0 * z) -
-                                           0.75 * lam * std::sin(3.0 * z) - lam * lam / 4.0 * std::sin(4.0 * z));  // (4.18)
+    inert1[static_cast<std::size_t>(k)] =
+        p.reciprocating_mass * r * r * speed * speed *
+        (lam / 4.0 * std::sin(z) - 0.5 * std::sin(2.0 * z) - 0.75 * lam * std::sin(3.0 * z) -
+         lam * lam / 4.0 * std::sin(4.0 * z));  // (4.18)
   }
   const int shift = n / p.cylinders;  // equal firing intervals
   t.gas_torque.assign(static_cast<std::size_t>(n), 0.0);
@@ -104,7 +107,8 @@ void fill_torques(const EngineExcitationParams& p, double speed, EngineTorque& t
     }
   }
   for (int k = 0; k < n; ++k)
-    t.torque[static_cast<std::size_t>(k)] = t.gas_torque[static_cast<std::size_t>(k)] + t.inertia_torque[static_cast<std::size_t>(k)];
+    t.torque[static_cast<std::size_t>(k)] =
+        t.gas_torque[static_cast<std::size_t>(k)] + t.inertia_torque[static_cast<std::size_t>(k)];
   t.peak_pressure = *std::max_element(t.pressure.begin(), t.pressure.end());
   const double vmax = volume(p, kPi);
   const double p_evo = t.pressure[static_cast<std::size_t>(3 * n / 4)];
@@ -175,12 +179,13 @@ EngineTorque engine_torque(const EngineExcitationParams& p, const EngineModel& e
                            double speed, double load) {
   p.validate();
   const double rpm = speed * 30.0 / kPi;
-  HHV_THROW_UNLESS(std::isfinite(speed) && speed >= engine.idle_speed() * (1.0 - 1e-9) &&
-                       speed <= engine.max_speed() * (1.0 + 1e-9),
-                   "engine speed " + format_number(rpm, 6) + " rpm must be within the engine's idle .. max speed (" +
-                       format_number(engine.idle_speed() * 30.0 / kPi, 6) + " .. " +
-                       format_number(engine.max_speed() * 30.0 / kPi, 6) + " rpm)");
-  HHV_THROW_UNLESS(std::isfinite(load) && load >= 0.0 && load <= 1.0, "load " + format_number(load) + " must be in [0, 1]");
+  HHV_THROW_UNLESS(
+      std::isfinite(speed) && speed >= engine.idle_speed() * (1.0 - 1e-9) && speed <= engine.max_speed() * (1.0 + 1e-9),
+      "engine speed " + format_number(rpm, 6) + " rpm must be within the engine's idle .. max speed (" +
+          format_number(engine.idle_speed() * 30.0 / kPi, 6) + " .. " +
+          format_number(engine.max_speed() * 30.0 / kPi, 6) + " rpm)");
+  HHV_THROW_UNLESS(std::isfinite(load) && load >= 0.0 && load <= 1.0,
+                   "load " + format_number(load) + " must be in [0, 1]");
   const double brake = load * engine.max_torque(speed);
   const double friction = motored_fmep(ep, speed) * p.swept_volume() * p.cylinders / (4.0 * kPi);
   // Mean gas torque is affine in Q: T(Q) = T_motored + Q T_unit.

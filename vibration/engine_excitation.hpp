@@ -40,25 +40,25 @@ namespace hhv::vibration {
 
 struct EngineExcitationParams {
   int cylinders = 4;
-  double bore = 0.112;                 // m (engine.bore_mm)
-  double stroke = 0.132;               // m (engine.stroke_mm), r_c = stroke / 2
-  double compression_ratio = 17.5;     // (engine.compression_ratio)
-  double gamma = 1.35;                 // (engine.cycle_gamma)
-  double intake_pressure = 0.22e6;     // Pa (engine.intake_pressure_kPa)
-  double exhaust_pressure = 0.20e6;    // Pa, our choice (turbocharged: slightly below boost)
-  double conrod_length = 0.215;        // m, our choice
-  double reciprocating_mass = 2.4;     // kg per cylinder, our choice
-  double wiebe_a = 6.908;              // x_b(Δζ) = 0.999
+  double bore = 0.112;               // m (engine.bore_mm)
+  double stroke = 0.132;             // m (engine.stroke_mm), r_c = stroke / 2
+  double compression_ratio = 17.5;   // (engine.compression_ratio)
+  double gamma = 1.35;               // (engine.cycle_gamma)
+  double intake_pressure = 0.22e6;   // Pa (engine.intake_pressure_kPa)
+  double exhaust_pressure = 0.20e6;  // Pa, our choice (turbocharged: slightly below boost)
+  double conrod_length = 0.215;      // m, our choice
+  double reciprocating_mass = 2.4;   // kg per cylinder, our choice
+  double wiebe_a = 6.908;            // x_b(Δζ) = 0.999
   double wiebe_m = 1.0;
-  double combustion_start = -5.0 * 3.14159265358979323846 / 180.0;    // rad from firing TDC
-  double combustion_duration = 60.0 * 3.14159265358979323846 / 180.0; // rad
-  int samples_per_cycle = 7200;        // 0.1° over 720°; a multiple of 2·cylinders
+  double combustion_start = -5.0 * 3.14159265358979323846 / 180.0;     // rad from firing TDC
+  double combustion_duration = 60.0 * 3.14159265358979323846 / 180.0;  // rad
+  int samples_per_cycle = 7200;                                        // 0.1° over 720°; a multiple of 2·cylinders
 
   /// Geometry, γ and boost of the project's engine; the rest as above.
   static EngineExcitationParams from_engine(const EngineParams& engine);
   double crank_radius() const { return 0.5 * stroke; }
   double piston_area() const;
-  double swept_volume() const;         ///< one cylinder, m³
+  double swept_volume() const;  ///< one cylinder, m³
   /// @throws InputError naming the field and the rule.
   void validate() const;
 };
@@ -84,8 +84,8 @@ std::vector<double> cylinder_pressure(const EngineExcitationParams& p, double he
 /// The engine torque at speed `speed` (rad/s) delivering `load` × the full-load brake torque of
 /// `engine` (load in [0, 1]; the friction torque of the map is added to get the indicated target).
 /// @throws InputError for bad params, speed outside the map's [idle, max] or load outside [0, 1].
-EngineTorque engine_torque(const EngineExcitationParams& p, const EngineModel& engine, const EngineParams& engine_params,
-                           double speed, double load);
+EngineTorque engine_torque(const EngineExcitationParams& p, const EngineModel& engine,
+                           const EngineParams& engine_params, double speed, double load);
 
 /// The same for a given heat release per cylinder and cycle (no engine map): used by tests.
 EngineTorque engine_torque_for_heat(const EngineExcitationParams& p, double speed, double heat_per_cycle);

@@ -33,10 +33,10 @@ double default_max_order(ExcitationSource source);
 /// The operating point of the source, its speed apart. Defaults: engine at full load; HPM motoring
 /// at full displacement between 30 MPa (HPA) and 1 MPa (LPA).
 struct ExcitationOptions {
-  double engine_load = 1.0;                          ///< fraction of the full-load brake torque, [0, 1]
-  double hpm_high_pressure = 30e6;                   ///< Pa, high-pressure (HPA) port
-  double hpm_low_pressure = 1e6;                     ///< Pa, low-pressure (LPA) port
-  double hpm_displacement_fraction = 1.0;            ///< x in (0, 1]
+  double engine_load = 1.0;                ///< fraction of the full-load brake torque, [0, 1]
+  double hpm_high_pressure = 30e6;         ///< Pa, high-pressure (HPA) port
+  double hpm_low_pressure = 1e6;           ///< Pa, low-pressure (LPA) port
+  double hpm_displacement_fraction = 1.0;  ///< x in (0, 1]
   HpmOperation hpm_operation = HpmOperation::Motor;
   /// HPM integration and sample step (rad); unset: HpmExcitationParams' own (0.01°).
   std::optional<double> hpm_step;
@@ -45,21 +45,21 @@ struct ExcitationOptions {
 /// One period of a source's torque and its order spectrum at a shaft speed.
 struct ExcitationSignal {
   ExcitationSource source = ExcitationSource::Engine;
-  double speed_rpm = 0.0;                   ///< of the source's own shaft
-  double revolutions_per_period = 1.0;      ///< 2 for the four-stroke engine
-  std::vector<double> angle_rad;            ///< crank angle ζ (engine) or shaft angle θ (HPM)
-  std::vector<double> torque;               ///< N·m
-  std::vector<double> pressure;             ///< Pa: cylinder 1 / piston 0
-  OrderSpectrum spectrum;                   ///< of `torque`
+  double speed_rpm = 0.0;               ///< of the source's own shaft
+  double revolutions_per_period = 1.0;  ///< 2 for the four-stroke engine
+  std::vector<double> angle_rad;        ///< crank angle ζ (engine) or shaft angle θ (HPM)
+  std::vector<double> torque;           ///< N·m
+  std::vector<double> pressure;         ///< Pa: cylinder 1 / piston 0
+  OrderSpectrum spectrum;               ///< of `torque`
   // engine only
   std::vector<double> gas_torque, inertia_torque;  ///< N·m, eq (4.17) and (4.18)
-  double brake_torque = 0.0;                ///< N·m, load × full-load torque of the engine map
-  double friction_torque = 0.0;             ///< N·m
-  double heat_per_cycle = 0.0;              ///< J per cylinder and cycle
-  double peak_pressure = 0.0;               ///< Pa
+  double brake_torque = 0.0;                       ///< N·m, load × full-load torque of the engine map
+  double friction_torque = 0.0;                    ///< N·m
+  double heat_per_cycle = 0.0;                     ///< J per cylinder and cycle
+  double peak_pressure = 0.0;                      ///< Pa
   // HPM only
   std::vector<double> discharge_area_a, discharge_area_b;  ///< normalized valve-plate areas
-  double ideal_torque = 0.0;                ///< N·m, ± Δp x D / 2π
+  double ideal_torque = 0.0;                               ///< N·m, ± Δp x D / 2π
 };
 
 /// The excitation of `source` of `vehicle` at `speed_rpm`.

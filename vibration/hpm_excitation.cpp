@@ -70,7 +70,8 @@ void HpmExcitationParams::validate() const {
   need(step > 0.0 && step <= 1.0 * kDeg, "step must be in (0, 1] deg");
   for (std::size_t k = 0; k < port_a_timing.size(); ++k) {
     const auto& [x, y] = port_a_timing[k];
-    need(x >= 0.0 && x <= kPi && y >= 0.0 && y <= 1.0, "port timing points must lie in [0, 180] deg with area in [0, 1]");
+    need(x >= 0.0 && x <= kPi && y >= 0.0 && y <= 1.0,
+         "port timing points must lie in [0, 180] deg with area in [0, 1]");
     need(k == 0 || x >= port_a_timing[k - 1].first, "port timing angles must not decrease");
   }
 }
@@ -121,7 +122,10 @@ HpmTorque hpm_torque(const HpmExcitationParams& p, const HpmOperatingPoint& op) 
         double dq = 0.0;
         const double q = flow(ad, x, pa, dq) + flow(bd, x, pb, dq);
         const double g = x - prev - h * c * (disp - q);
-        if (g > 0.0) hi = x; else lo = x;
+        if (g > 0.0)
+          hi = x;
+        else
+          lo = x;
         const double step = g / (1.0 + h * c * dq);
         double next = x - step;
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);

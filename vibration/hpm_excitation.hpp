@@ -41,15 +41,15 @@ enum class HpmOperation { Motor, Pump };
 
 struct HpmExcitationParams {
   int pistons = 9;
-  double displacement = 107e-6;          // m³/rev at full stroke (hpm.displacement_cc)
-  double piston_diameter = 0.022;        // m
+  double displacement = 107e-6;                                    // m³/rev at full stroke (hpm.displacement_cc)
+  double piston_diameter = 0.022;                                  // m
   double max_swash_angle = 20.0 * 3.14159265358979323846 / 180.0;  // rad
-  double dead_volume = 6e-6;             // m³ per cylinder at full stroke
-  double port_area = 2.0e-4;             // m², A_d at a_d = 1
-  double discharge_coefficient = 0.7;    // C_d
-  double transition_pressure = 0.05e6;   // Pa, p_t
-  double oil_density = 870.0;            // kg/m³ (hpm.oil_density)
-  double bulk_modulus = 1.7e9;           // Pa (hpm.oil_bulk_modulus_GPa)
+  double dead_volume = 6e-6;                                       // m³ per cylinder at full stroke
+  double port_area = 2.0e-4;                                       // m², A_d at a_d = 1
+  double discharge_coefficient = 0.7;                              // C_d
+  double transition_pressure = 0.05e6;                             // Pa, p_t
+  double oil_density = 870.0;                                      // kg/m³ (hpm.oil_density)
+  double bulk_modulus = 1.7e9;                                     // Pa (hpm.oil_bulk_modulus_GPa)
   /// Port A normalized area: (φ in rad, a_d) points, linear between them, closed elsewhere in
   /// [0, π]; port B is port A shifted by π.
   std::vector<std::pair<double, double>> port_a_timing;
@@ -70,10 +70,10 @@ struct HpmExcitationParams {
 };
 
 struct HpmOperatingPoint {
-  double speed = 0.0;                    // rad/s, HPM shaft
-  double high_pressure = 30e6;           // Pa (HPA)
-  double low_pressure = 1e6;             // Pa (LPA)
-  double displacement_fraction = 1.0;    // x in (0, 1]: tan α = x tan α_max
+  double speed = 0.0;                  // rad/s, HPM shaft
+  double high_pressure = 30e6;         // Pa (HPA)
+  double low_pressure = 1e6;           // Pa (LPA)
+  double displacement_fraction = 1.0;  // x in (0, 1]: tan α = x tan α_max
   HpmOperation operation = HpmOperation::Motor;
 };
 
@@ -82,8 +82,8 @@ struct HpmTorque {
   std::vector<double> pressure;          // Pa, piston 0 (φ = θ)
   std::vector<double> discharge_area_a;  // normalized, port A at φ = θ (Fig. 4.4(a))
   std::vector<double> discharge_area_b;
-  std::vector<double> torque;            // N·m, T_h
-  double ideal_torque = 0.0;             // N·m, ± Δp x D / 2π (+ motor, − pump)
+  std::vector<double> torque;  // N·m, T_h
+  double ideal_torque = 0.0;   // N·m, ± Δp x D / 2π (+ motor, − pump)
 };
 
 /// One revolution of the HPM torque at a steady operating point. @throws InputError.

@@ -1,10 +1,9 @@
 #include "vibration/modal.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Eigenvalues>
 
 #include "core/error.hpp"
 
@@ -29,7 +28,8 @@ ModalResult modal_analysis(const System& sys, const ModalOptions& options) {
   if (n == 0) throw InputError("modal analysis: the system has no degree of freedom");
   Eigen::LLT<Eigen::MatrixXd> llt(sys.J);
   if (llt.info() != Eigen::Success) throw InputError("modal analysis: the inertia matrix is not positive definite");
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(sys.K, sys.J, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(sys.K, sys.J,
+                                                                   Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
   if (solver.info() != Eigen::Success) throw InputError("modal analysis: the eigensolver did not converge");
   ModalResult r;
   r.omega_squared = solver.eigenvalues();
@@ -133,7 +133,8 @@ Eigen::MatrixXcd frf_modal_sum(const System& sys, int input, const std::vector<d
     const double w2 = omega[k] * omega[k];
     for (int r = 0; r < n; ++r) {
       const double denom = m.omega_squared(r) - w2;
-      H.col(static_cast<Eigen::Index>(k)) += (m.shapes(input, r) / denom) * m.shapes.col(r).cast<std::complex<double>>();
+      H.col(static_cast<Eigen::Index>(k)) +=
+          (m.shapes(input, r) / denom) * m.shapes.col(r).cast<std::complex<double>>();
     }
   }
   return H;

@@ -16,39 +16,38 @@
 // (OpenMP) and independently, so the result does not depend on the thread count.
 #pragma once
 
+#include <Eigen/Dense>
 #include <complex>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "vibration/network.hpp"
 
 namespace hhv::vibration {
 
 struct ModalResult {
-  Eigen::VectorXd omega_squared;        // rad²/s², ascending
-  Eigen::VectorXd frequencies_Hz;       // √ω²/2π, rigid-body modes exactly 0
-  std::vector<bool> rigid;              // per mode
+  Eigen::VectorXd omega_squared;   // rad²/s², ascending
+  Eigen::VectorXd frequencies_Hz;  // √ω²/2π, rigid-body modes exactly 0
+  std::vector<bool> rigid;         // per mode
   int rigid_modes = 0;
-  Eigen::MatrixXd shapes;               // mass-normalized, one column per mode
-  Eigen::MatrixXd plot_shapes;          // max |component| = 1 per column, that component > 0
+  Eigen::MatrixXd shapes;       // mass-normalized, one column per mode
+  Eigen::MatrixXd plot_shapes;  // max |component| = 1 per column, that component > 0
 };
 
 struct ModalOptions {
-  double rigid_tolerance = 1e-9;        // relative to the largest ω²
+  double rigid_tolerance = 1e-9;  // relative to the largest ω²
 };
 
 /// Undamped modal analysis. @throws InputError if J is not positive definite.
 ModalResult modal_analysis(const System& system, const ModalOptions& options = {});
 
 struct DampedMode {
-  std::complex<double> eigenvalue;      // 1/s
-  double frequency_Hz = 0.0;            // damped, |Im λ| / 2π
-  double natural_frequency_Hz = 0.0;    // |λ| / 2π
-  double damping_ratio = 0.0;           // −Re λ / |λ| (0 for rigid-body modes)
-  Eigen::VectorXcd shape;               // displacement part of the eigenvector, max |·| = 1
-  bool rigid = false;                   // rigid-body mode (λ = 0, listed once)
-  bool overdamped = false;              // real λ ≠ 0 (each of the pair is listed)
+  std::complex<double> eigenvalue;    // 1/s
+  double frequency_Hz = 0.0;          // damped, |Im λ| / 2π
+  double natural_frequency_Hz = 0.0;  // |λ| / 2π
+  double damping_ratio = 0.0;         // −Re λ / |λ| (0 for rigid-body modes)
+  Eigen::VectorXcd shape;             // displacement part of the eigenvector, max |·| = 1
+  bool rigid = false;                 // rigid-body mode (λ = 0, listed once)
+  bool overdamped = false;            // real λ ≠ 0 (each of the pair is listed)
 };
 
 /// Damped modes from the state-space eigenproblem, one per conjugate pair (Im λ ≥ 0), sorted by

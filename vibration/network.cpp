@@ -1,5 +1,7 @@
 #include "vibration/network.hpp"
 
+#include <toml++/toml.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -8,8 +10,6 @@
 #include <functional>
 #include <set>
 #include <sstream>
-
-#include <toml++/toml.h>
 
 #include "core/data_path.hpp"
 #include "core/error.hpp"
@@ -115,7 +115,9 @@ Inertia* Network::find_inertia(const std::string& node) {
 }
 
 void validate(const Network& net, const std::string& source) {
-  auto fail = [&](const std::string& key, const std::string& rule) { throw InputError(source + ": " + key + ": " + rule); };
+  auto fail = [&](const std::string& key, const std::string& rule) {
+    throw InputError(source + ": " + key + ": " + rule);
+  };
   std::set<std::string> nodes;
   if (net.inertias.empty()) fail("inertia", "the network has no inertia");
   for (std::size_t i = 0; i < net.inertias.size(); ++i) {
@@ -186,12 +188,13 @@ void apply_mode(Network& net, const std::string& mode) {
     net.mode = mode;
     return;
   }
-  throw InputError("network '" + net.name + "': unknown mode '" + mode + "' (valid: " +
-                   (list.empty() ? std::string("none defined") : list) + ")");
+  throw InputError("network '" + net.name + "': unknown mode '" + mode +
+                   "' (valid: " + (list.empty() ? std::string("none defined") : list) + ")");
 }
 
 void set_gear(Network& net, int gear) {
-  if (net.gear_ratios.empty()) throw InputError("network '" + net.name + "' has no gearbox: there is no gear to select");
+  if (net.gear_ratios.empty())
+    throw InputError("network '" + net.name + "' has no gearbox: there is no gear to select");
   if (gear < 1 || gear > static_cast<int>(net.gear_ratios.size()))
     throw InputError("gear " + std::to_string(gear) + " must be in 1.." + std::to_string(net.gear_ratios.size()));
   net.gear = gear;
@@ -223,12 +226,13 @@ Network parse_network(const std::string& text, const std::string& source) {
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": TOML parse error: " +
-                     std::string(e.description()));
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) +
+                     ": TOML parse error: " + std::string(e.description()));
   }
   Reader r{source};
-  r.only_keys(root, "", {"name", "description", "source", "vehicle_node", "gearbox", "inertia", "shaft", "clutch",
-                         "modes", "default_mode", "reduction"});
+  r.only_keys(root, "",
+              {"name", "description", "source", "vehicle_node", "gearbox", "inertia", "shaft", "clutch", "modes",
+               "default_mode", "reduction"});
   Network net;
   net.name = r.string(root, "", "name", true);
   net.description = r.string(root, "", "description", false);
@@ -242,7 +246,8 @@ Network parse_network(const std::string& text, const std::string& source) {
     if (ratios == nullptr || ratios->empty()) r.fail("gearbox.ratios", "missing (an array of numbers > 0)", g);
     for (std::size_t i = 0; i < ratios->size(); ++i) {
       auto v = (*ratios)[i].value<double>();
-      if (!v || !positive_finite(*v)) r.fail("gearbox.ratios[" + std::to_string(i) + "]", "must be a number > 0", &(*ratios)[i]);
+      if (!v || !positive_finite(*v))
+        r.fail("gearbox.ratios[" + std::to_string(i) + "]", "must be a number > 0", &(*ratios)[i]);
       net.gear_ratios.push_back(*v);
     }
     if (const toml::node* gear = gt->get("gear")) {
@@ -287,7 +292,8 @@ Network parse_network(const std::string& text, const std::string& source) {
       s.damping = r.non_negative(t, p, "damping_Nms_per_rad");
       if (const toml::node* n = t.get("ratio")) {
         if (n->is_string()) {
-          if (n->value<std::string>().value() != "gearbox") r.fail(p + "ratio", "must be a number > 0 or \"gearbox\"", n);
+          if (n->value<std::string>().value() != "gearbox")
+            r.fail(p + "ratio", "must be a number > 0 or \"gearbox\"", n);
           s.gearbox_ratio = true;
         } else {
           s.ratio = r.positive(t, p, "ratio");
@@ -319,7 +325,8 @@ Network parse_network(const std::string& text, const std::string& source) {
       std::map<std::string, bool> s;
       for (const auto& [clutch, engaged] : *st) {
         if (!engaged.is_boolean())
-          r.fail("modes." + std::string(mode.str()) + "." + std::string(clutch.str()), "must be true or false", &engaged);
+          r.fail("modes." + std::string(mode.str()) + "." + std::string(clutch.str()), "must be true or false",
+                 &engaged);
         s[std::string(clutch.str())] = engaged.value<bool>().value();
       }
       net.modes.emplace_back(std::string(mode.str()), s);
@@ -477,7 +484,8 @@ System assemble(const Network& net, const AssembleOptions& options) {
   int keep_part = -1;
   if (!options.keep_part_with.empty()) {
     auto it = node_index.find(options.keep_part_with);
-    if (it == node_index.end()) throw InputError("network '" + net.name + "': unknown node '" + options.keep_part_with + "'");
+    if (it == node_index.end())
+      throw InputError("network '" + net.name + "': unknown node '" + options.keep_part_with + "'");
     keep_part = part[dof[it->second]];
   }
   System out;
@@ -581,8 +589,10 @@ Network reduce(const Network& net, const std::vector<std::string>& rigid_shafts)
       continue;
     }
     wanted.erase(s.name);
-    if (s.gearbox_ratio) throw InputError("reduce: shaft '" + s.name + "' carries the gearbox ratio; it cannot be made rigid");
-    if (s.from == kGround || s.to == kGround) throw InputError("reduce: shaft '" + s.name + "' is grounded; it cannot be made rigid");
+    if (s.gearbox_ratio)
+      throw InputError("reduce: shaft '" + s.name + "' carries the gearbox ratio; it cannot be made rigid");
+    if (s.from == kGround || s.to == kGround)
+      throw InputError("reduce: shaft '" + s.name + "' is grounded; it cannot be made rigid");
     Clutch c;
     c.name = s.name;
     c.from = s.from;
@@ -711,7 +721,8 @@ Network load_driveline(const std::string& name) {
     if (std::filesystem::is_regular_file(file)) return load_network(file.string());
     std::error_code ec;
     for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-      if (entry.path().extension() == ".toml") available += (available.empty() ? "" : ", ") + entry.path().stem().string();
+      if (entry.path().extension() == ".toml")
+        available += (available.empty() ? "" : ", ") + entry.path().stem().string();
     }
   }
   throw InputError("unknown driveline '" + name + "': no " + name + ".toml in " + searched +

@@ -22,33 +22,32 @@
 // (J_v = M R_w² = 7000 kg × 0.439² m = 1349 kg·m², Table 4.4), so set_vehicle_mass() changes it.
 #pragma once
 
+#include <Eigen/Dense>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace hhv::vibration {
 
 /// A rotating inertia. J in kg·m² (TOML `inertia_kg_m2`, or `mass_kg` and `radius_m` for J = m r²).
 struct Inertia {
   std::string name;
-  double inertia = 0.0;               // kg·m²
-  std::optional<double> mass;         // kg, when the inertia is m r² (the vehicle body)
-  std::optional<double> radius;       // m
+  double inertia = 0.0;          // kg·m²
+  std::optional<double> mass;    // kg, when the inertia is m r² (the vehicle body)
+  std::optional<double> radius;  // m
   std::string description;
 };
 
 /// A torsional spring-damper between two nodes, optionally across a gear pair.
 struct Shaft {
   std::string name;
-  std::string from;                   // node a
-  std::string to;                     // node b ("ground" allowed on either end)
-  double stiffness = 0.0;             // N·m/rad, seen on the `to` side
-  double damping = 0.0;               // N·m·s/rad, seen on the `to` side
-  double ratio = 1.0;                 // r = ω_from / ω_to
-  bool gearbox_ratio = false;         // ratio is the selected gear's (TOML ratio = "gearbox")
+  std::string from;            // node a
+  std::string to;              // node b ("ground" allowed on either end)
+  double stiffness = 0.0;      // N·m/rad, seen on the `to` side
+  double damping = 0.0;        // N·m·s/rad, seen on the `to` side
+  double ratio = 1.0;          // r = ω_from / ω_to
+  bool gearbox_ratio = false;  // ratio is the selected gear's (TOML ratio = "gearbox")
   std::string description;
 };
 
@@ -59,7 +58,7 @@ struct Clutch {
   std::string from;
   std::string to;
   bool engaged = true;
-  double ratio = 1.0;                 // ω_from / ω_to of the rigid connection (1 for a clutch)
+  double ratio = 1.0;  // ω_from / ω_to of the rigid connection (1 for a clutch)
   std::string description;
 };
 
@@ -70,12 +69,12 @@ struct Network {
   std::vector<Inertia> inertias;
   std::vector<Shaft> shafts;
   std::vector<Clutch> clutches;
-  std::vector<double> gear_ratios;    // AMT ratios, 1st gear first (Table 2.1)
-  int gear = 1;                       // selected gear, 1-based
-  std::string vehicle_node;           // node whose J = M R² follows set_vehicle_mass (optional)
+  std::vector<double> gear_ratios;  // AMT ratios, 1st gear first (Table 2.1)
+  int gear = 1;                     // selected gear, 1-based
+  std::string vehicle_node;         // node whose J = M R² follows set_vehicle_mass (optional)
   /// Working modes: mode name → (clutch name → engaged). Ordered as in the file.
   std::vector<std::pair<std::string, std::map<std::string, bool>>> modes;
-  std::string mode;                   // the mode applied last, empty if none
+  std::string mode;  // the mode applied last, empty if none
   /// Shafts treated as rigid by reduce() (TOML [reduction] rigid_shafts).
   std::vector<std::string> reduction_rigid_shafts;
 
@@ -119,11 +118,11 @@ struct Element {
 
 /// The assembled linear system J θ̈ + C θ̇ + K θ = T.
 struct System {
-  std::vector<std::string> dof_names;              // "engine+clutch", "input", ...
-  std::vector<std::vector<std::string>> members;   // nodes merged into each DOF
-  std::vector<std::vector<double>> member_scale;   // θ_member = scale · θ_dof
-  std::vector<Element> elements;                   // shafts kept in the system
-  Eigen::MatrixXd J, C, K;                         // kg·m², N·m·s/rad, N·m/rad
+  std::vector<std::string> dof_names;             // "engine+clutch", "input", ...
+  std::vector<std::vector<std::string>> members;  // nodes merged into each DOF
+  std::vector<std::vector<double>> member_scale;  // θ_member = scale · θ_dof
+  std::vector<Element> elements;                  // shafts kept in the system
+  Eigen::MatrixXd J, C, K;                        // kg·m², N·m·s/rad, N·m/rad
   /// Number of free-free connected parts (each has one rigid-body mode unless grounded).
   int free_parts = 0;
   int parts = 0;

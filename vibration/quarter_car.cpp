@@ -1,14 +1,14 @@
 #include "vibration/quarter_car.hpp"
 
+#include <toml++/toml.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <set>
 #include <sstream>
-
-#include <Eigen/Eigenvalues>
-#include <toml++/toml.h>
 
 #include "core/config.hpp"
 #include "core/data_path.hpp"
@@ -38,9 +38,15 @@ void QuarterCarParams::validate(const std::string& source) const {
 
 QuarterCarParams parse_quarter_car(const std::string& text, const std::string& source) {
   const toml::table root = config::parse_toml(text, source);
-  static const std::set<std::string> kKeys = {"name", "description", "source", "sprung_mass_kg", "unsprung_mass_kg",
-                                              "suspension_stiffness_N_per_m", "suspension_damping_Ns_per_m",
-                                              "tyre_stiffness_N_per_m", "tyre_damping_Ns_per_m"};
+  static const std::set<std::string> kKeys = {"name",
+                                              "description",
+                                              "source",
+                                              "sprung_mass_kg",
+                                              "unsprung_mass_kg",
+                                              "suspension_stiffness_N_per_m",
+                                              "suspension_damping_Ns_per_m",
+                                              "tyre_stiffness_N_per_m",
+                                              "tyre_damping_Ns_per_m"};
   for (const auto& [k, v] : root) {
     if (!kKeys.contains(std::string(k.str()))) {
       std::string list;
@@ -55,7 +61,8 @@ QuarterCarParams parse_quarter_car(const std::string& text, const std::string& s
       HHV_THROW_UNLESS(!required, source + ": " + key + ": missing (a number)");
       return 0.0;
     }
-    HHV_THROW_UNLESS(n->is_number(), source + ":" + std::to_string(n->source().begin.line) + ": " + key + ": must be a number");
+    HHV_THROW_UNLESS(n->is_number(),
+                     source + ":" + std::to_string(n->source().begin.line) + ": " + key + ": must be a number");
     return n->value<double>().value();
   };
   auto text_of = [&](const char* key) {
@@ -95,9 +102,9 @@ QuarterCarStateSpace state_space(const QuarterCarParams& q) {
   const double ms = q.sprung_mass, mu = q.unsprung_mass, ks = q.suspension_stiffness, cs = q.suspension_damping;
   const double kt = q.tyre_stiffness, ct = q.tyre_damping;
   QuarterCarStateSpace s;
-  s.A << 0, 1, 0, 0,                                  //
-      -ks / ms, -cs / ms, ks / ms, cs / ms,           //
-      0, 0, 0, 1,                                     //
+  s.A << 0, 1, 0, 0,                         //
+      -ks / ms, -cs / ms, ks / ms, cs / ms,  //
+      0, 0, 0, 1,                            //
       ks / mu, cs / mu, -(ks + kt) / mu, -(cs + ct) / mu;
   // With tyre damping the road velocity enters too; for the FRF it is folded into B(iω) below.
   s.B << 0, 0, 0, kt / mu;

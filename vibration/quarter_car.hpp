@@ -12,24 +12,23 @@
 // damped, |λ|/2π of the eigenvalues of A. FRFs Y(iω)/U = C (iω I − A)⁻¹ B + D (Fig. 7.12).
 #pragma once
 
+#include <Eigen/Dense>
 #include <array>
 #include <complex>
 #include <string>
 #include <vector>
-
-#include <Eigen/Dense>
 
 namespace hhv::vibration {
 
 struct QuarterCarParams {
   std::string name;
   std::string description;
-  double sprung_mass = 0.0;            // kg      (sprung_mass_kg)
-  double unsprung_mass = 0.0;          // kg      (unsprung_mass_kg)
-  double suspension_stiffness = 0.0;   // N/m     (suspension_stiffness_N_per_m)
-  double suspension_damping = 0.0;     // N·s/m   (suspension_damping_Ns_per_m)
-  double tyre_stiffness = 0.0;         // N/m     (tyre_stiffness_N_per_m)
-  double tyre_damping = 0.0;           // N·s/m   (tyre_damping_Ns_per_m, optional, default 0)
+  double sprung_mass = 0.0;           // kg      (sprung_mass_kg)
+  double unsprung_mass = 0.0;         // kg      (unsprung_mass_kg)
+  double suspension_stiffness = 0.0;  // N/m     (suspension_stiffness_N_per_m)
+  double suspension_damping = 0.0;    // N·s/m   (suspension_damping_Ns_per_m)
+  double tyre_stiffness = 0.0;        // N/m     (tyre_stiffness_N_per_m)
+  double tyre_damping = 0.0;          // N·s/m   (tyre_damping_Ns_per_m, optional, default 0)
 
   /// @throws InputError "<source>: <key> = v must be > 0".
   void validate(const std::string& source) const;

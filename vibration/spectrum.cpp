@@ -1,10 +1,10 @@
 #include "vibration/spectrum.hpp"
 
+#include <fftw3.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
-
-#include <fftw3.h>
 
 #include "core/error.hpp"
 

@@ -19,10 +19,10 @@
 namespace hhv::vibration {
 
 struct OrderSpectrum {
-  double mean = 0.0;                       // a_0, in the signal's unit
-  std::vector<double> orders;              // k / revolutions_per_period, k = 1..N/2
-  std::vector<double> amplitudes;          // a_k ≥ 0, same unit as the signal
-  std::vector<double> phases_rad;          // φ_k
+  double mean = 0.0;                               // a_0, in the signal's unit
+  std::vector<double> orders;                      // k / revolutions_per_period, k = 1..N/2
+  std::vector<double> amplitudes;                  // a_k ≥ 0, same unit as the signal
+  std::vector<double> phases_rad;                  // φ_k
   std::vector<std::complex<double>> coefficients;  // a_k e^{iφ_k} (the complex amplitude)
 
   /// max_k a_k / |a_0| (k ≥ 1); +inf if the mean is 0.

@@ -8,8 +8,8 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "core/range.hpp"
 #include "core/format.hpp"
+#include "core/range.hpp"
 #include "vibration/response.hpp"
 
 namespace hhv::vibration {
@@ -71,8 +71,7 @@ SpeedRange default_speed_range(const System& sys, ExcitationSource source, const
   return r;
 }
 
-SpeedResponse speed_response(const Network& n, const System& sys, const VehicleConfig& v,
-                             const SpeedSweepOptions& o) {
+SpeedResponse speed_response(const Network& n, const System& sys, const VehicleConfig& v, const SpeedSweepOptions& o) {
   const int input = sys.dof_of(source_name(o.source));
   const Eigen::VectorXd ratio = speed_ratios(sys, input);
   const SpeedRange defaults = default_speed_range(sys, o.source, v);

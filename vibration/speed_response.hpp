@@ -49,9 +49,9 @@ struct SpeedSweepOptions {
 
 /// Amplitudes over speed, DOFs in the system's order.
 struct SpeedResponse {
-  SpeedRange range;                                 ///< the range swept (defaults resolved)
-  double max_order = 0.0;                           ///< the order limit applied
-  std::vector<double> speeds_rpm;                   ///< source shaft speed, ascending
+  SpeedRange range;                ///< the range swept (defaults resolved)
+  double max_order = 0.0;          ///< the order limit applied
+  std::vector<double> speeds_rpm;  ///< source shaft speed, ascending
   /// Vehicle speed at each source speed; 0 when the network has no vehicle node with a radius.
   std::vector<double> vehicle_speed_km_per_h;
   std::vector<double> excitation_max_harmonic_ratio;  ///< largest harmonic / |mean| at each speed

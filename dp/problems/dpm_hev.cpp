@@ -19,8 +19,8 @@ namespace {
 
 // hev.m's constants.
 constexpr double kWheelRadius_m = 0.3;
-constexpr double kRollingForce_N = 144.0;   // constant road load
-constexpr double kAeroCoeff_N_s2_m2 = 0.48; // × v²
+constexpr double kRollingForce_N = 144.0;    // constant road load
+constexpr double kAeroCoeff_N_s2_m2 = 0.48;  // × v²
 constexpr double kMass_kg = 1800.0;
 constexpr std::array<double, 6> kGearRatio = {17.0, 9.6, 6.3, 4.6, 3.7, 3.5};
 constexpr double kGearboxEfficiency = 0.95;
@@ -59,8 +59,8 @@ Table2 motor_map(const CsvTable& csv) {
                    csv.source() + ": the rows must be the full (speed_rad_s × torque_abs_Nm) grid, speed-major");
   for (std::size_t i = 0; i < w.size(); ++i) {
     HHV_THROW_UNLESS(w[i] == ws[i / ts.size()] && t[i] == ts[i % ts.size()],
-                     csv.where(i) + ": expected speed_rad_s = " + fmt(ws[i / ts.size()]) + ", torque_abs_Nm = " +
-                         fmt(ts[i % ts.size()]) + " (full grid, speed-major)");
+                     csv.where(i) + ": expected speed_rad_s = " + fmt(ws[i / ts.size()]) +
+                         ", torque_abs_Nm = " + fmt(ts[i % ts.size()]) + " (full grid, speed-major)");
     HHV_THROW_UNLESS(e[i] > 0.0 && e[i] <= 1.0, csv.where(i) + ": efficiency = " + fmt(e[i]) + " must be in (0, 1]");
   }
   return Table2(csv.source(), {hhv::Axis("speed_rad_s", ws), hhv::Axis("torque_abs_Nm", ts)}, e, Extrapolate::Clamp);
@@ -83,8 +83,8 @@ void battery_row(std::size_t S, const double* x, const double* v, const double* 
     const __m128d disc = _mm_sub_pd(_mm_loadu_pd(v2 + s), _mm_mul_pd(_mm_loadu_pd(r4 + s), vp));
     const __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
     const __m128d current = _mm_div_pd(vnum, _mm_add_pd(_mm_loadu_pd(v + s), root));
-    const __m128d ok = _mm_and_pd(_mm_cmpge_pd(disc, zero),
-                                  _mm_and_pd(_mm_cmple_pd(current, vmax), _mm_cmpge_pd(current, vmin)));
+    const __m128d ok =
+        _mm_and_pd(_mm_cmpge_pd(disc, zero), _mm_and_pd(_mm_cmple_pd(current, vmax), _mm_cmpge_pd(current, vmin)));
     _mm_storeu_pd(cost + s, _mm_or_pd(_mm_and_pd(ok, vfuel), _mm_andnot_pd(ok, vinf)));
     _mm_storeu_pd(next + s, _mm_sub_pd(_mm_loadu_pd(x + s), _mm_mul_pd(current, vdsoc)));
   }
@@ -155,7 +155,8 @@ DpmHevData load_dpm_hev_data(const std::filesystem::path& folder) {
 void DpmHevSetup::validate() const {
   HHV_THROW_UNLESS(soc_points >= 2 && soc_points <= 100000,
                    "grid-soc = " + std::to_string(soc_points) + " must be in [2, 100000]");
-  HHV_THROW_UNLESS(u_points >= 2 && u_points <= 100000, "grid-u = " + std::to_string(u_points) + " must be in [2, 100000]");
+  HHV_THROW_UNLESS(u_points >= 2 && u_points <= 100000,
+                   "grid-u = " + std::to_string(u_points) + " must be in [2, 100000]");
   HHV_THROW_UNLESS(soc_min < soc_max, "soc_min must be < soc_max");
   HHV_THROW_UNLESS(soc_initial >= soc_min && soc_initial <= soc_max, "soc_initial must lie on the SoC grid");
   HHV_THROW_UNLESS(soc_final_min <= soc_final_max, "soc_final_min must be <= soc_final_max");
@@ -195,7 +196,8 @@ DpmHevProblem::Drive DpmHevProblem::drive(std::size_t k, double u) const {
   const double w = ratio * v / kWheelRadius_m, dw = ratio * a / kWheelRadius_m;
   r.speed_rad_s = w;
   if (!(w > 0.0)) return r;  // standstill: nothing moves, nothing is spent
-  const double tg = wheel_torque > 0 ? wheel_torque / (kGearboxEfficiency * ratio) : kGearboxEfficiency * wheel_torque / ratio;
+  const double tg =
+      wheel_torque > 0 ? wheel_torque / (kGearboxEfficiency * ratio) : kGearboxEfficiency * wheel_torque / ratio;
   const double te0 = kEngineInertia_kg_m2 * dw + data_.engine_drag_torque_Nm(w);
   const double tm0 = kMotorInertia_kg_m2 * dw;
   const double ttot = (u != 1.0 ? te0 : 0.0) + tm0 + tg;
@@ -282,7 +284,7 @@ void DpmHevProblem::evaluate(std::size_t, const StepCache& cache, const dp::Slab
 }
 
 std::vector<std::string> DpmHevProblem::signal_names() const {
-  return {"engine_speed_rad_s", "engine_torque_Nm", "motor_torque_Nm", "brake_torque_Nm",
+  return {"engine_speed_rad_s", "engine_torque_Nm", "motor_torque_Nm",  "brake_torque_Nm",
           "fuel_rate_kg_s",     "motor_power_W",    "battery_current_A"};
 }
 
@@ -294,8 +296,8 @@ void DpmHevProblem::signals(std::size_t k, const StepCache&, std::span<const dou
   const double r = p > 0 ? data_.battery_r_discharge_ohm(soc) : data_.battery_r_charge_ohm(soc);
   const double e = p > 0 ? 1.0 : kChargeEfficiency;
   const double current = 2.0 * e * p / (v + std::sqrt(std::max(v * v - 4.0 * r * p, 0.0)));
-  const double vals[] = {d.speed_rad_s, d.engine_torque_Nm, d.motor_torque_Nm, d.brake_torque_Nm,
-                         d.fuel_rate_kg_s, p, current};
+  const double vals[] = {d.speed_rad_s, d.engine_torque_Nm, d.motor_torque_Nm, d.brake_torque_Nm, d.fuel_rate_kg_s, p,
+                         current};
   std::copy(std::begin(vals), std::end(vals), out.begin());
 }
 

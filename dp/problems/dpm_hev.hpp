@@ -45,18 +45,18 @@ namespace hhv::dp {
 
 /// The example's data, read from the folder of PROBLEM.md (never copied into the repository).
 struct DpmHevData {
-  std::filesystem::path folder;        ///< where the tables were found
-  std::vector<double> speed_mps;       ///< per stage
-  std::vector<double> accel_mps2;      ///< per stage
-  std::vector<int> gear;               ///< per stage, 1..6 (0 = neutral)
-  Table1 engine_drag_torque_Nm;        ///< over ω (rad/s), clamped to the table's range
-  Table1 engine_efficiency;            ///< over ω, linearly extrapolated
-  Table1 engine_max_torque_Nm;         ///< over ω, linearly extrapolated
-  Table2 motor_efficiency;             ///< over (ω, |T_m|); off the map is infeasible
-  Table1 motor_max_torque_Nm;          ///< over ω, linearly extrapolated
-  Table1 battery_r_discharge_ohm;      ///< over SoC, linearly extrapolated
-  Table1 battery_r_charge_ohm;         ///< over SoC, linearly extrapolated
-  Table1 battery_v_oc_V;               ///< over SoC, linearly extrapolated
+  std::filesystem::path folder;    ///< where the tables were found
+  std::vector<double> speed_mps;   ///< per stage
+  std::vector<double> accel_mps2;  ///< per stage
+  std::vector<int> gear;           ///< per stage, 1..6 (0 = neutral)
+  Table1 engine_drag_torque_Nm;    ///< over ω (rad/s), clamped to the table's range
+  Table1 engine_efficiency;        ///< over ω, linearly extrapolated
+  Table1 engine_max_torque_Nm;     ///< over ω, linearly extrapolated
+  Table2 motor_efficiency;         ///< over (ω, |T_m|); off the map is infeasible
+  Table1 motor_max_torque_Nm;      ///< over ω, linearly extrapolated
+  Table1 battery_r_discharge_ohm;  ///< over SoC, linearly extrapolated
+  Table1 battery_r_charge_ohm;     ///< over SoC, linearly extrapolated
+  Table1 battery_v_oc_V;           ///< over SoC, linearly extrapolated
 };
 
 /// Where the example's folder is: its file jn1015_stages.csv looked up with core/data_path.hpp
@@ -148,9 +148,9 @@ dp::DpOptions dpm_hev_options(const DpmHevSetup& setup, DpmHevFinalState mode, i
 inline constexpr double kDpmMyInf = 1000.0;
 
 struct DpmHevRun {
-  double fuel_kg = 0;       ///< Σ stage costs of the forward run
+  double fuel_kg = 0;  ///< Σ stage costs of the forward run
   double soc_final = 0;
-  double solve_seconds = 0; ///< backward + forward
+  double solve_seconds = 0;  ///< backward + forward
   dp::DpResult result;
 };
 

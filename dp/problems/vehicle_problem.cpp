@@ -33,7 +33,8 @@ VehicleProblem::VehicleProblem(const plant::VehiclePlant& plant, VehicleProblemO
     // Standstill and an open HPM clutch allow x = 0 only: the grid must hold it.
     HHV_THROW_UNLESS(displacement_count_ % 2 == 1, "displacement_points = " + std::to_string(displacement_count_) +
                                                        " must be odd, so that the grid holds x = 0 (HPM valve closed)");
-    controls_ = ControlGrid({Axis::uniform(-1.0, 1.0, displacement_count_).points(), gears}, {"hpm_displacement", "gear"});
+    controls_ =
+        ControlGrid({Axis::uniform(-1.0, 1.0, displacement_count_).points(), gears}, {"hpm_displacement", "gear"});
   } else if (options_.gear_state) {
     HHV_THROW_UNLESS(gear_count_ >= 2, "gear_state needs at least 2 gears");
     grid_ = StateGrid({Axis::uniform(1.0, static_cast<double>(gear_count_), gear_count_)});  // node g-1 = gear g

@@ -1,11 +1,10 @@
 #include "experiments/cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
-
 #include <exception>
+#include <iostream>
 #include <string>
 #include <utility>
-#include <iostream>
 
 #include "core/error.hpp"
 #include "core/version.hpp"
@@ -25,12 +24,25 @@ std::string shell_quote(const std::string& arg) {
 // Library options (their validate() messages begin "<option> = …") and the flag that sets each:
 // the one place where library terms become command-line terms.
 constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
-    {"pressure_points", "--grid-pressure"},         {"displacement_points", "--grid-displacement"},
-    {"final_tolerance", "--final-tolerance-MPa"},   {"shift_penalty", "--shift-penalty-g"},
-    {"gear_state", "--gear-state"},                 {"pressure_min", "--p-min-MPa"},
-    {"pressure_max", "--p-max-MPa"},                {"p0", "--p0-MPa"},
-    {"initial_pressure", "--p0-MPa"},               {"hysteresis_kmh", "--hysteresis-kmh"},
-    {"pressure_reserve", "--pressure-reserve-MPa"}, {"schedule", "--schedule"},
+    {"pressure_points", "--grid-pressure"},
+    {"displacement_points", "--grid-displacement"},
+    {"final_tolerance", "--final-tolerance-MPa"},
+    {"shift_penalty", "--shift-penalty-g"},
+    {"gear_state", "--gear-state"},
+    {"pressure_min", "--p-min-MPa"},
+    {"pressure_max", "--p-max-MPa"},
+    {"p0", "--p0-MPa"},
+    {"initial_pressure", "--p0-MPa"},
+    {"hysteresis_kmh", "--hysteresis-kmh"},
+    {"pressure_reserve", "--pressure-reserve-MPa"},
+    {"schedule", "--schedule"},
+    // vibration/excitation.hpp, speed_response.hpp
+    {"source", "--excitation"},
+    {"speed_rpm", "--speed-rpm"},
+    {"speed_min_rpm", "--speed-min-rpm"},
+    {"speed_max_rpm", "--speed-max-rpm"},
+    {"points", "--points"},
+    {"max_order", "--max-order"},
 };
 
 // The message with every library option named as its flag ("pressure_points = 1 must be >= 2" →

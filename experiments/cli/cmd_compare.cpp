@@ -4,7 +4,6 @@
 // with --mass-sweep the same per mass (Fig. 3.19). Fuel of PHHV runs is corrected to the initial
 // pressure by eq (3.17). Fractions, not percent, in JSON and HDF5.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -14,9 +13,9 @@
 #include "core/table.hpp"
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
-#include "experiments/run_output.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
+#include "experiments/run_output.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -131,10 +130,11 @@ void print_table(const Point& p) {
   auto l100 = [&](double g) { return units::fuel_L_per_100km(g * 1e-3, p.distance_m); };
   std::printf("%-16s %10.2f %10.2f\n", "DP [L/100km]", l100(p.original_dp), l100(p.phhv_dp));
   std::printf("%-16s %10.2f %10.2f\n", "rule [L/100km]", l100(p.original_rule), l100(p.phhv_rule));
-  std::printf("PHHV rule-based: %.1f g before the eq (3.17) correction, HPA end pressure %.2f MPa; DP to the same end "
-              "pressure %.1f g (lower bound %s); braking recovery %.1f %%\n",
-              p.phhv_rule_raw, p.phhv_rule_p_final, p.phhv_dp_same_end, p.lower_bound ? "holds" : "VIOLATED",
-              100.0 * p.recovery_rate);
+  std::printf(
+      "PHHV rule-based: %.1f g before the eq (3.17) correction, HPA end pressure %.2f MPa; DP to the same end "
+      "pressure %.1f g (lower bound %s); braking recovery %.1f %%\n",
+      p.phhv_rule_raw, p.phhv_rule_p_final, p.phhv_dp_same_end, p.lower_bound ? "holds" : "VIOLATED",
+      100.0 * p.recovery_rate);
   std::fflush(stdout);
 }
 
@@ -151,7 +151,8 @@ std::vector<double> parse_sweep(const std::string& s) {
 }  // namespace
 
 void add_compare_command(CLI::App& app) {
-  auto* cc = app.add_subcommand("compare", "Original vs PHHV, DP vs rule-based EMS on the same plant (Table 3.1, Fig. 3.19)");
+  auto* cc =
+      app.add_subcommand("compare", "Original vs PHHV, DP vs rule-based EMS on the same plant (Table 3.1, Fig. 3.19)");
   auto cmd = std::make_shared<CompareCommand>();
   cmd->vehicle.add_to(*cc);
   cmd->cycle.add_to(*cc);
@@ -190,11 +191,12 @@ void add_compare_command(CLI::App& app) {
     const std::vector<double> masses = parse_sweep(cmd->mass_sweep);
     std::vector<Point> pts;
     for (std::size_t i = 0; i < masses.size(); ++i) {
-      std::fprintf(stderr, "hhv compare: %s at %.0f kg (%zu/%zu)\n", cycle.name().c_str(), masses[i], i + 1, masses.size());
+      std::fprintf(stderr, "hhv compare: %s at %.0f kg (%zu/%zu)\n", cycle.name().c_str(), masses[i], i + 1,
+                   masses.size());
       pts.push_back(compare_at(*cmd, cycle, masses[i], nullptr));
     }
-    const char* keys[] = {"mass_kg", "original_dp_g", "original_rule_g", "phhv_dp_g", "phhv_rule_g", "reduction_dp",
-                          "reduction_rule", "gap_phhv", "gap_original", "recovery_rate"};
+    const char* keys[] = {"mass_kg",      "original_dp_g",  "original_rule_g", "phhv_dp_g",    "phhv_rule_g",
+                          "reduction_dp", "reduction_rule", "gap_phhv",        "gap_original", "recovery_rate"};
     const auto values = [](const Point& p) {
       return std::vector<double>{p.mass,         p.original_dp,    p.original_rule, p.phhv_dp,      p.phhv_rule,
                                  p.reduction_dp, p.reduction_rule, p.gap_phhv,      p.gap_original, p.recovery_rate};
@@ -226,9 +228,9 @@ void add_compare_command(CLI::App& app) {
     std::printf("%-9s %12s %12s %10s %10s %8s %8s %8s %8s\n", "mass_kg", "orig_dp_g", "orig_rule_g", "phhv_dp_g",
                 "phhv_rule_g", "red_dp%", "red_rul%", "gap_h%", "gap_o%");
     for (const auto& p : pts)
-      std::printf("%-9.0f %12.1f %12.1f %10.1f %10.1f %8.2f %8.2f %8.2f %8.2f\n", p.mass, p.original_dp, p.original_rule,
-                  p.phhv_dp, p.phhv_rule, 100 * p.reduction_dp, 100 * p.reduction_rule, 100 * p.gap_phhv,
-                  100 * p.gap_original);
+      std::printf("%-9.0f %12.1f %12.1f %10.1f %10.1f %8.2f %8.2f %8.2f %8.2f\n", p.mass, p.original_dp,
+                  p.original_rule, p.phhv_dp, p.phhv_rule, 100 * p.reduction_dp, 100 * p.reduction_rule,
+                  100 * p.gap_phhv, 100 * p.gap_original);
     std::printf("lower bound (DP <= rule on the same plant) %s at every mass\n", all ? "holds" : "VIOLATED");
   });
 }

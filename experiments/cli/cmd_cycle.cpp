@@ -2,7 +2,6 @@
 // named along the data path of core/data_path.hpp, or a CSV file), optionally resamples it to a fixed
 // step, and prints its statistics (core/drive_cycle.hpp) as one line or as JSON.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 #include <string>
@@ -50,7 +49,8 @@ void add_cycle_command(CLI::App& app) {
   info->add_option("cycle", options->cycle, "built-in name (nedc, ece15, eudc), a name on the data path, or a CSV file")
       ->required();
   info->add_option("--data-dir", options->data_dir, "directory searched first for NAME.csv");
-  auto* step = info->add_option("--step", options->step_s, "resample to this fixed step [s] before computing statistics");
+  auto* step =
+      info->add_option("--step", options->step_s, "resample to this fixed step [s] before computing statistics");
   info->add_flag("--json", options->json, "print the summary as JSON");
   info->callback([options, step] {
     DriveCycle c = load_drive_cycle(options->cycle, options->data_dir);

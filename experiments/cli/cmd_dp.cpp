@@ -12,7 +12,6 @@
 // --set), both runs go to the one result file (the second under /compare/series) and a table of
 // fuel, L/100 km and reduction is printed.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -21,15 +20,14 @@
 #include "controllers/ems_case.hpp"
 #include "core/result_file.hpp"
 #include "core/units.hpp"
-#include "experiments/run_output.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/progress_bar.hpp"
 #include "experiments/cli/report.hpp"
+#include "experiments/run_output.hpp"
 
 namespace hhv::cli {
 namespace {
-
 
 struct DpCommand {
   VehicleOptions vehicle;
@@ -57,7 +55,8 @@ ctl::EmsOptions resolved(const DpCommand& cmd) {
   if (cmd.pmin_MPa) o.plant.pressure_min = units::MPa_to_Pa(*cmd.pmin_MPa);
   if (cmd.pmax_MPa) o.plant.pressure_max = units::MPa_to_Pa(*cmd.pmax_MPa);
   if (!cmd.engine_stop.empty())
-    o.plant.engine_stop = cmd.engine_stop == "idle" ? plant::EngineStopPolicy::Idle : plant::EngineStopPolicy::StartStop;
+    o.plant.engine_stop =
+        cmd.engine_stop == "idle" ? plant::EngineStopPolicy::Idle : plant::EngineStopPolicy::StartStop;
   o.problem.final_tolerance = units::MPa_to_Pa(cmd.final_tolerance_MPa);
   o.problem.shift_penalty = cmd.shift_penalty_g * 1e-3;
   o.keep_cost_to_go = cmd.save_cost_to_go;
@@ -137,20 +136,22 @@ void add_dp_command(CLI::App& app) {
   dp->add_option("--p-min-MPa", cmd->pmin_MPa, "lower end of the pressure grid [MPa] (default hpa.pressure_min_MPa)");
   dp->add_option("--p-max-MPa", cmd->pmax_MPa, "upper end of the pressure grid [MPa] (default hpa.pressure_max_MPa)");
   dp->add_option("--grid-pressure", cmd->ems.problem.pressure_points, "pressure grid points")->capture_default_str();
-  dp->add_option("--grid-displacement", cmd->ems.problem.displacement_points, "HPM displacement grid points on [-1, 1] (odd: the grid holds x = 0)")
+  dp->add_option("--grid-displacement", cmd->ems.problem.displacement_points,
+                 "HPM displacement grid points on [-1, 1] (odd: the grid holds x = 0)")
       ->capture_default_str();
   dp->add_option("--threads", cmd->ems.threads, "OpenMP threads (0 = OpenMP default)")->capture_default_str();
-  dp->add_option("--final-tolerance-MPa", cmd->final_tolerance_MPa,
-                 "final pressure window [p0, p0 + this] [MPa]")->capture_default_str();
+  dp->add_option("--final-tolerance-MPa", cmd->final_tolerance_MPa, "final pressure window [p0, p0 + this] [MPa]")
+      ->capture_default_str();
   dp->add_flag("--cap-demand", cmd->ems.plant.cap_demand,
-              "lower the acceleration of steps beyond the powertrain's capability instead of exit 3");
+               "lower the acceleration of steps beyond the powertrain's capability instead of exit 3");
   dp->add_option("--engine-stop", cmd->engine_stop,
                  "engine while declutched and at standstill: start-stop (off) or idle; default start-stop for "
                  "the PHHV, idle for the original vehicle")
       ->check(CLI::IsMember({"start-stop", "idle"}));
   dp->add_flag("--gear-state", cmd->ems.problem.gear_state,
                "original vehicle: the engaged gear is a DP state and each gear change costs --shift-penalty-g");
-  dp->add_option("--shift-penalty-g", cmd->shift_penalty_g, "fuel-equivalent cost of one gear change [g] (--gear-state)")
+  dp->add_option("--shift-penalty-g", cmd->shift_penalty_g,
+                 "fuel-equivalent cost of one gear change [g] (--gear-state)")
       ->capture_default_str();
   dp->add_flag("--save-cost-to-go", cmd->save_cost_to_go, "store the cost-to-go J_k(P) in the result file");
   dp->add_option("--compare-with", cmd->compare_with,

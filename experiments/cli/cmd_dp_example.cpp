@@ -2,7 +2,6 @@
 // [--data-dir DIR] [--json] [-o FILE.h5]`: DPM's standard HEV example (dp/problems/dpm_hev.hpp)
 // solved with the generic DP engine; docs/porting-from-dpm.md walks through it.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -10,8 +9,8 @@
 #include "core/error.hpp"
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
-#include "experiments/cli/cli.hpp"
 #include "dp/problems/dpm_hev.hpp"
+#include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 
@@ -88,7 +87,8 @@ void run_dpm_hev(const DpmHevCommand& c) {
   summary.add("fuel_kg", run.fuel_kg, "kg")
       .add("soc_final", run.soc_final, "1")
       .add("solve_seconds", run.solve_seconds, "s")
-      .add("grid", NamedValues{{"soc", static_cast<double>(c.setup.soc_points)}, {"u", static_cast<double>(c.setup.u_points)}},
+      .add("grid",
+           NamedValues{{"soc", static_cast<double>(c.setup.soc_points)}, {"u", static_cast<double>(c.setup.u_points)}},
            "points")
       .add("final_state", dp::to_string(mode))
       .add("threads", r.threads)
@@ -106,7 +106,8 @@ void run_dpm_hev(const DpmHevCommand& c) {
 }  // namespace
 
 void add_dp_example_command(CLI::App& app) {
-  auto* ex = app.add_subcommand("dp-example", "Worked DP examples ported from other DP tools (docs/porting-from-dpm.md)");
+  auto* ex =
+      app.add_subcommand("dp-example", "Worked DP examples ported from other DP tools (docs/porting-from-dpm.md)");
   ex->require_subcommand(1);
   auto* hev = ex->add_subcommand(
       "dpm-hev", "DPM's standard HEV example (parallel HEV, JN1015 cycle, SoC state, torque-split control)");
@@ -118,8 +119,9 @@ void add_dp_example_command(CLI::App& app) {
                   "myinf (DPM without boundary method: cost 1000 outside, interpolated), none")
       ->capture_default_str();
   hev->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
-  hev->add_option("--data-dir", c->data_dir,
-                  "folder holding dpm_hev_example/ (or the folder itself); default: HHV_DATA_PATH, data/, ../shared/data");
+  hev->add_option(
+      "--data-dir", c->data_dir,
+      "folder holding dpm_hev_example/ (or the folder itself); default: HHV_DATA_PATH, data/, ../shared/data");
   c->output.add_to(*hev);
   hev->callback([c] { run_dpm_hev(*c); });
 }

@@ -3,16 +3,14 @@
 // 4.4, 4.5). Prints the orders, the mean torque and the largest harmonic relative to it; JSON keys
 // mean_torque_Nm, orders, amplitudes_Nm, max_harmonic_ratio; HDF5 /excitation and /spectrum.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/result_file.hpp"
@@ -122,7 +120,8 @@ void run_excitation(const ExcitationCommand& c) {
 }  // namespace
 
 void add_excitation_commands(CLI::App& app) {
-  auto* ex = app.add_subcommand("excitation", "Engine or HPM torque over one period and its order spectrum (eq 4.17-4.21)");
+  auto* ex =
+      app.add_subcommand("excitation", "Engine or HPM torque over one period and its order spectrum (eq 4.17-4.21)");
   ex->require_subcommand(1);
   for (const char* source : {"engine", "hpm"}) {
     auto c = std::make_shared<ExcitationCommand>();
@@ -130,12 +129,13 @@ void add_excitation_commands(CLI::App& app) {
     auto* sub = ex->add_subcommand(source, std::string(source) == "engine"
                                                ? "Four-cylinder engine torque: Wiebe combustion, eq (4.17)-(4.18)"
                                                : "Nine-piston HPM torque: per-piston pressure ODE, eq (4.19)-(4.21)");
-    sub->add_option("--speed-rpm", c->speed_rpm, "shaft speed [rpm] (HPM speed = engine speed * i_h / i_g, eq 4.27)")->required();
+    sub->add_option("--speed-rpm", c->speed_rpm, "shaft speed [rpm] (HPM speed = engine speed * i_h / i_g, eq 4.27)")
+        ->required();
     sub->add_option("--max-order", c->max_order, "highest order listed (default 12 engine, 72 HPM)");
     c->excitation.add_to(*sub, source);
     sub->add_option("-o,--output", c->output, "write results to this HDF5 file");
     sub->add_flag("--json", c->json, "print the summary as JSON");
-    sub->callback([c] { run_reporting_flags([c] { run_excitation(*c); }); });
+    sub->callback([c] { run_excitation(*c); });
   }
 }
 

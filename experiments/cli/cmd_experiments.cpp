@@ -1,11 +1,9 @@
 // `hhv experiments [NAME] [--json]`: the study registry (experiments/experiment.hpp): each thesis study
 // and cross-check with the command that runs it and the figures its source reports.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <iostream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -36,7 +34,8 @@ nlohmann::ordered_json to_json(const experiments::Experiment& e) {
 }  // namespace
 
 void add_experiments_command(CLI::App& app) {
-  auto* c = app.add_subcommand("experiments", "The thesis studies and cross-checks hhv reproduces, and how to run each");
+  auto* c =
+      app.add_subcommand("experiments", "The thesis studies and cross-checks hhv reproduces, and how to run each");
   auto name = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
   c->add_option("name", *name, "one experiment (default: all)");

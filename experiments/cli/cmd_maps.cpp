@@ -4,7 +4,6 @@
 // volumetric efficiency as 3-D tables (displacement fraction × Δp × speed, the data behind
 // thesis Fig. 2.7).
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <iostream>
 #include <memory>

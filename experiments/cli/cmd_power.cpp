@@ -1,7 +1,6 @@
 // `hhv power --vehicle phhv --cycle NAME|FILE [--mass 7000] [-o FILE.h5] [--json]`: the power
 // analysis of thesis §2.3.1 (Fig. 2.6), design/power_analysis.hpp.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 
@@ -26,7 +25,8 @@ struct PowerCommand {
 void write_power_result(const std::string& path, const std::string& config_toml, const PowerAnalysis& r,
                         const Summary& summary) {
   ResultFile file(path, command_line(), config_toml);
-  std::vector<double> speed_kmh(r.speed_mps.size()), hpm_rpm(r.hpm_speed_rad_per_s.size()), power_kW(r.wheel_power_W.size());
+  std::vector<double> speed_kmh(r.speed_mps.size()), hpm_rpm(r.hpm_speed_rad_per_s.size()),
+      power_kW(r.wheel_power_W.size());
   for (std::size_t k = 0; k < speed_kmh.size(); ++k) {
     speed_kmh[k] = units::mps_to_kmh(r.speed_mps[k]);
     hpm_rpm[k] = units::rad_per_s_to_rpm(r.hpm_speed_rad_per_s[k]);
@@ -62,7 +62,9 @@ void add_power_command(CLI::App& app) {
     PowerAnalysisOptions options;
     options.power_threshold_W = command->threshold_kW * units::kKW;
     // What the HPM can give at the HPA's minimum pressure, the case §2.3.2 sizes it for.
-    if (vehicle.has_hydraulics()) options.hpm_max_torque_Nm = Hpm(vehicle.hpm).torque_ideal(1.0, vehicle.hpa.pressure_min - vehicle.lpa.pressure_precharge);
+    if (vehicle.has_hydraulics())
+      options.hpm_max_torque_Nm =
+          Hpm(vehicle.hpm).torque_ideal(1.0, vehicle.hpa.pressure_min - vehicle.lpa.pressure_precharge);
     const PowerAnalysis result = analyse_power(vehicle, cycle, options);
     Summary summary = result.summary(options);
     summary.add("vehicle", vehicle.name).add("cycle", cycle.name()).add("mass_kg", vehicle.vehicle.mass, "kg");

@@ -4,17 +4,15 @@
 // JSON: frequencies_Hz (damped natural |λ|/2π), undamped_frequencies_Hz, damping_ratios; with
 // --frf the FRF amplitudes too. HDF5 /quarter_car and /frf.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
@@ -95,9 +93,11 @@ void run_quarter_car(const QuarterCarCommand& c) {
   }
   if (!c.output.empty()) {
     ResultFile file(c.output, command_line(), params_toml(q));
-    file.write_dataset("/quarter_car/frequencies_Hz", modes.natural_frequencies_Hz, {modes.natural_frequencies_Hz.size()}, "Hz");
+    file.write_dataset("/quarter_car/frequencies_Hz", modes.natural_frequencies_Hz,
+                       {modes.natural_frequencies_Hz.size()}, "Hz");
     file.write_dataset("/quarter_car/damping_ratios", modes.damping_ratios, {modes.damping_ratios.size()}, "1");
-    file.write_dataset("/quarter_car/undamped_frequencies_Hz", std::vector<double>(undamped.begin(), undamped.end()), {2}, "Hz");
+    file.write_dataset("/quarter_car/undamped_frequencies_Hz", std::vector<double>(undamped.begin(), undamped.end()),
+                       {2}, "Hz");
     file.write_dataset("/frf/frequencies_Hz", f, {f.size()}, "Hz");
     for (int o = 0; o < 4; ++o) {
       std::vector<double> a(w.size()), ph(w.size());
@@ -118,7 +118,8 @@ void run_quarter_car(const QuarterCarCommand& c) {
 
 void add_quarter_car_commands(CLI::App& app) {
   auto c = std::make_shared<QuarterCarCommand>();
-  auto* sub = app.add_subcommand("quarter-car", "Quarter-vehicle natural frequencies and road FRFs (thesis 7.5, Fig. 7.12)");
+  auto* sub =
+      app.add_subcommand("quarter-car", "Quarter-vehicle natural frequencies and road FRFs (thesis 7.5, Fig. 7.12)");
   sub->add_option("--vehicle", c->vehicle, "cev, iev, ihv (Table 7.5) or a TOML file")->capture_default_str();
   sub->add_option("--f-min", c->f_min, "lowest FRF frequency [Hz]")->capture_default_str();
   sub->add_option("--f-max", c->f_max, "highest FRF frequency [Hz]")->capture_default_str();

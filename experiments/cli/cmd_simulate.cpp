@@ -4,7 +4,6 @@
 // controllers/ems_case.hpp). `--schedule dp` (default) extracts the two-parameter schedule of
 // Fig. 3.9 from a DP run of the same vehicle on the same cycle, as the thesis does.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -12,9 +11,9 @@
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
-#include "experiments/run_output.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
+#include "experiments/run_output.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -31,7 +30,8 @@ struct SimulateCommand {
 }  // namespace
 
 void add_simulate_command(CLI::App& app) {
-  auto* sc = app.add_subcommand("simulate", "A practical EMS in the forward simulator on the DP's plant (thesis §3.3-3.5)");
+  auto* sc =
+      app.add_subcommand("simulate", "A practical EMS in the forward simulator on the DP's plant (thesis §3.3-3.5)");
   auto cmd = std::make_shared<SimulateCommand>();
   cmd->vehicle.add_to(*sc);
   cmd->cycle.add_to(*sc);

@@ -1,7 +1,6 @@
 // `hhv vehicle show NAME|FILE [--set k=v ...] [--mass KG]`: prints the fully resolved vehicle
 // configuration as TOML (every key, in its external unit), the text stored in every result file.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <memory>
 

@@ -10,19 +10,17 @@
 // add_vibration_command() also registers `excitation` (cmd_excitation.cpp) and `quarter-car`
 // (cmd_quarter_car.cpp).
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -93,7 +91,8 @@ void run_modes(const ModelOptions& opt, const Output& out) {
   if (out.json) {
     nlohmann::ordered_json j = to_json(s);
     j["dof_names"] = sys.dof_names;
-    j["frequencies_Hz"] = std::vector<double>(m.frequencies_Hz.data(), m.frequencies_Hz.data() + m.frequencies_Hz.size());
+    j["frequencies_Hz"] =
+        std::vector<double>(m.frequencies_Hz.data(), m.frequencies_Hz.data() + m.frequencies_Hz.size());
     j["damped_natural_frequencies_Hz"] = damped_f;
     j["damping_ratios"] = zeta;
     nlohmann::ordered_json shapes = nlohmann::ordered_json::array();
@@ -110,7 +109,8 @@ void run_modes(const ModelOptions& opt, const Output& out) {
       const std::size_t ku = static_cast<std::size_t>(k);
       std::printf("%-4d %14.3f %16.3f %8.4f ", k, m.frequencies_Hz(k), ku < damped_f.size() ? damped_f[ku] : NAN,
                   ku < zeta.size() ? zeta[ku] : NAN);
-      for (int d = 0; d < sys.size(); ++d) std::printf(" %s=%+.3f", sys.dof_names[static_cast<std::size_t>(d)].c_str(), m.plot_shapes(d, k));
+      for (int d = 0; d < sys.size(); ++d)
+        std::printf(" %s=%+.3f", sys.dof_names[static_cast<std::size_t>(d)].c_str(), m.plot_shapes(d, k));
       std::printf("\n");
     }
     print_summary(std::cout, s, false);
@@ -326,8 +326,7 @@ void run_response(const ModelOptions& opt, const ExcitationFlags& ef, const Resp
     f.write_series("vehicle_speed_km_per_h", r.vehicle_speed_km_per_h, "km/h");
     f.write_series("excitation_max_harmonic_ratio", r.excitation_max_harmonic_ratio, "1");
     for (std::size_t d = 0; d < nd; ++d)
-      f.write_series("amplitude_" + sys.dof_names[d],
-                     std::span<const double>(amp.data() + d * ns, ns), "rad/(N*m)");
+      f.write_series("amplitude_" + sys.dof_names[d], std::span<const double>(amp.data() + d * ns, ns), "rad/(N*m)");
     f.write_dataset("/response/amplitude", amp, {nd, ns}, "rad/(N*m)");
     f.write_attribute("/response", "dof_names", join(sys.dof_names));
     f.write_attribute("/response", "excitation", ro.excitation);
@@ -355,7 +354,10 @@ void run_sensitivity(const ModelOptions& base, const SensitivityOptions& so, con
   Network first;
   for (std::size_t i = 0; i < so.values.size(); ++i) {
     ModelOptions o = base;
-    if (stiffness) o.hpm_clutch_stiffness = so.values[i]; else o.mass_kg = so.values[i];
+    if (stiffness)
+      o.hpm_clutch_stiffness = so.values[i];
+    else
+      o.mass_kg = so.values[i];
     const Network n = o.network();
     const System sys = o.system(n);
     if (i == 0) {
@@ -374,7 +376,11 @@ void run_sensitivity(const ModelOptions& base, const SensitivityOptions& so, con
   NamedValues hpm_mode;  // the lowest flexible undamped frequency per value, for the one-line summary
   for (std::size_t i = 0; i < nv; ++i) {
     double f1 = 0.0;
-    for (double f : undamped[i]) if (f > 0.0) { f1 = f; break; }
+    for (double f : undamped[i])
+      if (f > 0.0) {
+        f1 = f;
+        break;
+      }
     hpm_mode.emplace_back(format_number(so.values[i]), f1);
   }
   s.add("first_flexible_frequency_Hz", hpm_mode, "Hz");
@@ -395,7 +401,8 @@ void run_sensitivity(const ModelOptions& base, const SensitivityOptions& so, con
   }
   if (!out.output.empty()) {
     ResultFile f(out.output, command_line(), vibration::to_toml(first));
-    f.write_dataset("/points/" + std::string(stiffness ? "hpm_clutch_stiffness_Nm_per_rad" : "vehicle_mass_kg"), so.values, {nv}, units);
+    f.write_dataset("/points/" + std::string(stiffness ? "hpm_clutch_stiffness_Nm_per_rad" : "vehicle_mass_kg"),
+                    so.values, {nv}, units);
     std::vector<double> fu, fdm;
     for (std::size_t i = 0; i < nv; ++i)
       for (std::size_t k = 0; k < nd; ++k) {
@@ -410,7 +417,8 @@ void run_sensitivity(const ModelOptions& base, const SensitivityOptions& so, con
     for (std::size_t i = 0; i < nv; ++i) {
       std::vector<double> a;
       for (std::size_t d = 0; d < nd; ++d)
-        for (std::size_t k = 0; k < nf; ++k) a.push_back(std::abs(H[i](static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k))));
+        for (std::size_t k = 0; k < nf; ++k)
+          a.push_back(std::abs(H[i](static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k))));
       f.write_dataset("/points/" + std::to_string(i) + "/frf_amplitude", a, {nd, nf}, "rad/(N*m)");
     }
     f.write_attribute("/points", "dof_names", join(dofs));
@@ -426,7 +434,8 @@ void run_sensitivity(const ModelOptions& base, const SensitivityOptions& so, con
 void add_vibration_command(CLI::App& app) {
   auto mo = std::make_shared<ModelOptions>();
   auto mout = std::make_shared<Output>();
-  auto* modal = app.add_subcommand("modal", "Natural frequencies, damping ratios and mode shapes of a driveline (ch. 4)");
+  auto* modal =
+      app.add_subcommand("modal", "Natural frequencies, damping ratios and mode shapes of a driveline (ch. 4)");
   mo->add_to(*modal);
   mout->add_to(*modal);
   modal->callback([mo, mout] { run_modes(*mo, *mout); });
@@ -447,7 +456,8 @@ void add_vibration_command(CLI::App& app) {
   auto* cal = app.add_subcommand("calibrate-driveline", "Calibrate the 14-DOF driveline to Table 4.3 (NLopt BOBYQA)");
   cal->add_option("--model", co->model, "uncalibrated 14-DOF network")->capture_default_str();
   cal->add_option("--write", co->write, "write the calibrated network as TOML here");
-  cal->add_option("--restarts", co->restarts, "perturbed restarts after the start from the prior")->capture_default_str();
+  cal->add_option("--restarts", co->restarts, "perturbed restarts after the start from the prior")
+      ->capture_default_str();
   cal->add_option("-o,--output", co->output, "write the frequencies to this HDF5 file");
   cal->add_flag("--json", co->json, "print the summary as JSON");
   cal->callback([co] { run_calibrate(*co); });
@@ -456,26 +466,32 @@ void add_vibration_command(CLI::App& app) {
   auto re = std::make_shared<ExcitationFlags>();
   auto ro = std::make_shared<ResponseOptions>();
   auto rout = std::make_shared<Output>();
-  auto* resp = app.add_subcommand("response", "Response to engine or HPM torque normalized to 1 N*m mean, over speed (Fig. 4.16)");
+  auto* resp = app.add_subcommand("response",
+                                  "Response to engine or HPM torque normalized to 1 N*m mean, over speed (Fig. 4.16)");
   rm->add_to(*resp);
-  resp->add_option("--excitation", ro->excitation, "engine or hpm")->check(CLI::IsMember({"engine", "hpm"}))->capture_default_str();
-  resp->add_option("--speed-min-rpm", ro->speed_min_rpm, "lowest source speed [rpm] (default: engine idle, or its HPM equivalent)");
+  resp->add_option("--excitation", ro->excitation, "engine or hpm")
+      ->check(CLI::IsMember({"engine", "hpm"}))
+      ->capture_default_str();
+  resp->add_option("--speed-min-rpm", ro->speed_min_rpm,
+                   "lowest source speed [rpm] (default: engine idle, or its HPM equivalent)");
   resp->add_option("--speed-max-rpm", ro->speed_max_rpm, "highest source speed [rpm]");
   resp->add_option("--points", ro->points, "speeds, geometrically spaced")->capture_default_str();
   resp->add_option("--max-order", ro->max_order, "highest excitation order used (default 12 engine, 72 HPM)");
   re->add_to(*resp);
   rout->add_to(*resp);
-  resp->callback([rm, re, ro, rout] { run_reporting_flags([&] { run_response(*rm, *re, *ro, *rout); }); });
+  resp->callback([rm, re, ro, rout] { run_response(*rm, *re, *ro, *rout); });
 
   auto sm = std::make_shared<ModelOptions>();
   auto so = std::make_shared<SensitivityOptions>();
   auto sf = std::make_shared<FrfOptions>();
   sf->input = "hpm";
   auto sout = std::make_shared<Output>();
-  auto* sens = app.add_subcommand("sensitivity", "Natural frequencies and FRFs over HPM clutch stiffness or vehicle mass (Fig. 4.17-4.18)");
+  auto* sens = app.add_subcommand(
+      "sensitivity", "Natural frequencies and FRFs over HPM clutch stiffness or vehicle mass (Fig. 4.17-4.18)");
   sm->add_to(*sens);
   sens->add_option("--parameter", so->parameter, "hpm-clutch-stiffness or mass")
-      ->check(CLI::IsMember({"hpm-clutch-stiffness", "mass"}))->required();
+      ->check(CLI::IsMember({"hpm-clutch-stiffness", "mass"}))
+      ->required();
   sens->add_option("--values", so->values, "parameter values, e.g. 3300,7000,10700")->delimiter(',')->required();
   sens->add_option("--input", sf->input, "excited node")->capture_default_str();
   sens->add_option("--f-min", sf->f_min, "lowest frequency [Hz]")->capture_default_str();

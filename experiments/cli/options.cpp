@@ -1,7 +1,6 @@
 #include "experiments/cli/options.hpp"
 
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <memory>
 
@@ -32,7 +31,8 @@ VehicleConfig VehicleOptions::load() const {
 }
 
 void CycleOptions::add_to(CLI::App& command) {
-  command.add_option("--cycle", cycle, "driving cycle: nedc, ece15, eudc, a name on the data path (udds, ...) or a CSV")
+  command
+      .add_option("--cycle", cycle, "driving cycle: nedc, ece15, eudc, a name on the data path (udds, ...) or a CSV")
       ->required();
   command.add_option("--step", step_s, "time step [s] the cycle is resampled to")->capture_default_str();
 }
@@ -69,7 +69,8 @@ void EmsCliOptions::add_to(CLI::App& command) {
   command.add_flag("--cap-demand", ems.plant.cap_demand,
                    "lower the acceleration of steps beyond the engine's capability (as hhv dp --cap-demand)");
   command.add_option("--grid-pressure", ems.problem.pressure_points, "DP pressure grid")->capture_default_str();
-  command.add_option("--grid-displacement", ems.problem.displacement_points, "DP displacement grid (odd)")->capture_default_str();
+  command.add_option("--grid-displacement", ems.problem.displacement_points, "DP displacement grid (odd)")
+      ->capture_default_str();
   command.add_option("--threads", ems.threads, "OpenMP threads of the DP (0 = OpenMP default)")->capture_default_str();
 }
 

@@ -35,18 +35,17 @@ std::string human_line(const Summary& summary) {
     line += first ? "" : ", ";
     first = false;
     line += item.key + " ";
-    std::visit(Overloaded{[&](double v) { line += format_number(v, 6); },
-                          [&](long long v) { line += std::to_string(v); },
-                          [&](bool v) { line += v ? "true" : "false"; },
-                          [&](const std::string& v) { line += v; },
-                          [&](const NamedValues& values) {
-                            line += "{";
-                            for (std::size_t i = 0; i < values.size(); ++i) {
-                              line += (i ? " " : "") + values[i].first + "=" + format_number(values[i].second, 6);
-                            }
-                            line += "}";
-                          }},
-               item.value);
+    std::visit(
+        Overloaded{[&](double v) { line += format_number(v, 6); }, [&](long long v) { line += std::to_string(v); },
+                   [&](bool v) { line += v ? "true" : "false"; }, [&](const std::string& v) { line += v; },
+                   [&](const NamedValues& values) {
+                     line += "{";
+                     for (std::size_t i = 0; i < values.size(); ++i) {
+                       line += (i ? " " : "") + values[i].first + "=" + format_number(values[i].second, 6);
+                     }
+                     line += "}";
+                   }},
+        item.value);
   }
   return line;
 }

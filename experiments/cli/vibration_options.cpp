@@ -1,7 +1,6 @@
 #include "experiments/cli/vibration_options.hpp"
 
 #include <CLI/CLI.hpp>
-
 #include <map>
 
 #include "core/error.hpp"
@@ -9,8 +8,10 @@
 namespace hhv::cli {
 
 void ModelOptions::add_to(CLI::App& c) {
-  c.add_option("--model", model, "driveline preset (phhv6, original6, phhv14, ...) or TOML file")->capture_default_str();
-  c.add_option("--mode", mode, "working mode of the network (phhv*: hybrid, hpm, engine; original6: engine, disengaged)");
+  c.add_option("--model", model, "driveline preset (phhv6, original6, phhv14, ...) or TOML file")
+      ->capture_default_str();
+  c.add_option("--mode", mode,
+               "working mode of the network (phhv*: hybrid, hpm, engine; original6: engine, disengaged)");
   c.add_option("--gear", gear, "AMT gear, 1..6");
   c.add_option("--mass", mass_kg, "vehicle mass [kg] (J_v = M R_w^2)");
   c.add_option("--hpm-clutch-stiffness", hpm_clutch_stiffness, "HPM clutch stiffness [N*m/rad] (Fig. 4.17)");
@@ -33,13 +34,17 @@ vibration::System ModelOptions::system(const vibration::Network& n) const {
 }
 
 void ExcitationFlags::add_to(CLI::App& c, const std::string& source) {
-  c.add_option("--vehicle", vehicle, "vehicle preset or TOML giving the engine and HPM parameters")->capture_default_str();
-  if (source != "hpm") c.add_option("--load", load, "engine: fraction of the full-load brake torque, 0..1")->capture_default_str();
+  c.add_option("--vehicle", vehicle, "vehicle preset or TOML giving the engine and HPM parameters")
+      ->capture_default_str();
+  if (source != "hpm")
+    c.add_option("--load", load, "engine: fraction of the full-load brake torque, 0..1")->capture_default_str();
   if (source == "engine") return;
   c.add_option("--pressure-MPa", pressure_MPa, "HPM: high-pressure (HPA) side [MPa]")->capture_default_str();
   c.add_option("--low-pressure-MPa", low_pressure_MPa, "HPM: low-pressure (LPA) side [MPa]")->capture_default_str();
   c.add_option("--displacement", displacement, "HPM: displacement fraction x, (0, 1]")->capture_default_str();
-  c.add_option("--operation", operation, "HPM: motor or pump")->check(CLI::IsMember({"motor", "pump"}))->capture_default_str();
+  c.add_option("--operation", operation, "HPM: motor or pump")
+      ->check(CLI::IsMember({"motor", "pump"}))
+      ->capture_default_str();
 }
 
 vibration::ExcitationOptions ExcitationFlags::operating_point() const {
@@ -50,23 +55,6 @@ vibration::ExcitationOptions ExcitationFlags::operating_point() const {
   o.hpm_displacement_fraction = displacement;
   o.hpm_operation = operation == "pump" ? vibration::HpmOperation::Pump : vibration::HpmOperation::Motor;
   return o;
-}
-
-void run_reporting_flags(const std::function<void()>& command) {
-  // The vibration library's option names (vibration/excitation.hpp, speed_response.hpp) and the
-  // flags that set them.
-  static const std::map<std::string, std::string, std::less<>> kFlagOf = {
-      {"source", "--excitation"},           {"speed_rpm", "--speed-rpm"},
-      {"speed_min_rpm", "--speed-min-rpm"}, {"speed_max_rpm", "--speed-max-rpm"},
-      {"points", "--points"},               {"max_order", "--max-order"},
-  };
-  try {
-    command();
-  } catch (const ParameterError& e) {
-    const auto it = kFlagOf.find(e.key());
-    if (it == kFlagOf.end()) throw;
-    throw InputError(it->second + ": " + e.what());
-  }
 }
 
 }  // namespace hhv::cli

@@ -4,7 +4,6 @@
 // add_vibration_command() (cli.hpp), which calls the add_*_commands below.
 #pragma once
 
-#include <functional>
 #include <optional>
 #include <string>
 
@@ -48,9 +47,6 @@ struct ExcitationFlags {
   vibration::ExcitationOptions operating_point() const;
 };
 
-/// Runs a vibration command; a library option it refuses (ParameterError) is reported under the
-/// flag that sets it ("--points: points = 1 must be in [2, 100000]"). Other errors pass unchanged.
-void run_reporting_flags(const std::function<void()>& command);
 
 void add_excitation_commands(CLI::App& app);   // experiments/cli/cmd_excitation.cpp
 void add_quarter_car_commands(CLI::App& app);  // experiments/cli/cmd_quarter_car.cpp

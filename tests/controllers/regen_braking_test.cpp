@@ -4,12 +4,13 @@
 // H_g = 1.14 m, β = 0.609, G = 7000 · 9.81 = 68 670 N); every segment boundary of eq (3.12)–(3.15)
 // and Fig. 3.3 (points A, B, C, the rear-lock line BD, the β line crossing the I curve) probed on
 // both sides against the thesis's closed forms.
+#include "controllers/regen_braking.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "controllers/regen_braking.hpp"
 #include "core/braking.hpp"
 #include "core/vehicle_config.hpp"
 
@@ -125,7 +126,6 @@ TEST(RegenBraking, CurvesOfFig34) {
   EXPECT_DOUBLE_EQ(c.regen_ratio[5], 1.0);    // OA: all regenerative
   EXPECT_DOUBLE_EQ(c.regen_ratio[100], 0.0);  // after C
 }
-
 
 // ---- segment boundaries of eq (3.12)–(3.15) and Fig. 3.3, each approached from both sides -------
 //

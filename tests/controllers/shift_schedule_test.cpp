@@ -1,13 +1,14 @@
 // Shift schedules (controllers/shift_schedule.hpp, thesis §3.3.3): hysteresis against hunting,
 // the economic (Fig. 3.6) and dynamic (eq 3.16, Fig. 3.7) constructions checked against the engine
 // map directly, extraction from a gear distribution (Fig. 3.8–3.9), CSV round trip.
+#include "controllers/shift_schedule.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "controllers/rule_based.hpp"
 #include "controllers/run_evaluation.hpp"
-#include "controllers/shift_schedule.hpp"
 #include "controllers/simulator.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -77,8 +78,9 @@ TEST(ShiftSchedule, EconomicUpshiftIsWhereTheHigherGearBurnsLess) {
   const EngineModel& e = f.plant.engine();
   const auto fuel = [&](int g, double v, double force) {
     const double w = v / f.v.vehicle.wheel_radius * dl.final_drive_ratio * dl.gear_ratios[g - 1];
-    const double t = force * f.v.vehicle.wheel_radius /
-                     (dl.gear_ratios[g - 1] * dl.final_drive_ratio * dl.gear_efficiencies[g - 1] * dl.final_drive_efficiency);
+    const double t =
+        force * f.v.vehicle.wheel_radius /
+        (dl.gear_ratios[g - 1] * dl.final_drive_ratio * dl.gear_efficiencies[g - 1] * dl.final_drive_efficiency);
     if (w < e.idle_speed() || w > e.max_speed() || t > e.max_torque(w)) return kInf;
     return e.fuel_rate(w, t);
   };
@@ -87,10 +89,10 @@ TEST(ShiftSchedule, EconomicUpshiftIsWhereTheHigherGearBurnsLess) {
     const int g = static_cast<int>(i) + 1;
     for (std::size_t j = 1; j < s.pedal().size(); ++j) {
       const double a = s.pedal()[j], vu = s.up()[i][j];
-      const double lo_limit = units::kmh_to_mps(3.0) + e.idle_speed() * f.v.vehicle.wheel_radius /
-                                                          (dl.final_drive_ratio * dl.gear_ratios[g]);
-      if (vu <= lo_limit + 1e-9 || vu >= 0.97 * e.max_speed() * f.v.vehicle.wheel_radius /
-                                              (dl.final_drive_ratio * dl.gear_ratios[g - 1]))
+      const double lo_limit = units::kmh_to_mps(3.0) +
+                              e.idle_speed() * f.v.vehicle.wheel_radius / (dl.final_drive_ratio * dl.gear_ratios[g]);
+      if (vu <= lo_limit + 1e-9 ||
+          vu >= 0.97 * e.max_speed() * f.v.vehicle.wheel_radius / (dl.final_drive_ratio * dl.gear_ratios[g - 1]))
         continue;  // held at a drivability limit, not at the fuel crossing
       ++interior;
       const double just_above = vu + 0.1 / 3.6, just_below = vu - 0.1 / 3.6;

@@ -3,6 +3,8 @@
 // the clutch states it reports, the energy balance closes, the torque-allocation rules hold step by
 // step, eq (3.17) with the thesis's numbers, the run evaluation's shift and gear definitions, and
 // DP is a lower bound of the rule-based fuel on the same plant.
+#include "controllers/simulator.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,7 +12,6 @@
 
 #include "controllers/rule_based.hpp"
 #include "controllers/run_evaluation.hpp"
-#include "controllers/simulator.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/units.hpp"
 #include "core/vehicle.hpp"
@@ -38,11 +39,12 @@ struct Case {
   VehiclePlant plant;
   dp::VehicleProblem problem;
   explicit Case(const VehicleConfig& v, const DriveCycle& c, dp::VehicleProblemOptions o = coarse())
-      : plant(v, c, [] {
-          plant::PlantOptions po;
-          po.cap_demand = true;
-          return po;
-        }()),
+      : plant(v, c,
+              [] {
+                plant::PlantOptions po;
+                po.cap_demand = true;
+                return po;
+              }()),
         problem(plant, o) {}
 };
 
@@ -87,12 +89,12 @@ TEST(Simulator, EveryStepsWheelTorqueIsEq21WithTheReportedClutchStates) {
         continue;
       }
       const double a = c.plant.accel(k);
-      const double delta = rotational_inertia_factor(v.vehicle, v.driveline, v.vehicle.mass,
-                                                     static_cast<std::size_t>(o.gear - 1), o.engine_coupled,
-                                                     o.hpm_engaged ? v.hpm.gear_ratio : 0.0);
+      const double delta =
+          rotational_inertia_factor(v.vehicle, v.driveline, v.vehicle.mass, static_cast<std::size_t>(o.gear - 1),
+                                    o.engine_coupled, o.hpm_engaged ? v.hpm.gear_ratio : 0.0);
       const double v_mean = 0.5 * (steps[k].v0_mps + steps[k].v1_mps);
-      const double expect = (delta * v.vehicle.mass * a + road_load_force(v.vehicle, v.vehicle.mass, v_mean)) *
-                            v.vehicle.wheel_radius;
+      const double expect =
+          (delta * v.vehicle.mass * a + road_load_force(v.vehicle, v.vehicle.mass, v_mean)) * v.vehicle.wheel_radius;
       EXPECT_NEAR(o.wheel_torque, expect, 1e-9 * std::abs(expect) + 1e-9) << name << " step " << k;
       EXPECT_EQ(o.delta, delta) << name << " step " << k;
       ++checked;
@@ -176,7 +178,9 @@ TEST_F(RuleOnEce, TorqueAllocationRulesHoldStepByStep) {
       const double xmax = plant.max_motor_displacement(d, r.pressure[k], plant.pressure_min() + 1.0e6);
       EXPECT_NEAR(o.hpm_displacement, xmax, 1e-12) << k;
       if (xmax > 0) ++hybrid;
-      EXPECT_GT(d.wheel_demand(static_cast<std::size_t>(o.gear - 1), false, true), plant.hpm_wheel_torque(d, r.pressure[k], xmax) - 1e-6) << k;
+      EXPECT_GT(d.wheel_demand(static_cast<std::size_t>(o.gear - 1), false, true),
+                plant.hpm_wheel_torque(d, r.pressure[k], xmax) - 1e-6)
+          << k;
     }
     if (o.wheel_torque < 0) {
       EXPECT_LE(o.hpm_displacement, 0.0) << k;  // braking never motors

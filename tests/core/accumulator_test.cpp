@@ -2,11 +2,11 @@
 // eq (3.17)), eq (2.16) against ∫P dV_oil, the pressure-step function, limits, the LPA model.
 #include "core/accumulator.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "core/units.hpp"

@@ -1,9 +1,10 @@
 // The [braking] section of the vehicle TOML (core/braking.hpp, read by core/vehicle_config.cpp):
 // presets carry it, it round-trips, and inconsistent lists are refused naming the key and rule.
+#include "core/braking.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/braking.hpp"
 #include "core/error.hpp"
 #include "core/vehicle_config.hpp"
 
@@ -35,7 +36,8 @@ TEST(BrakingConfig, PresetsCarryTheGeometryAndItRoundTrips) {
 
 TEST(BrakingConfig, InconsistentListsAreRefused) {
   EXPECT_THAT(error_of({"braking.cg_height_m=[1.0, 1.1]"}), HasSubstr("as many entries as braking.load_points_kg"));
-  EXPECT_THAT(error_of({"braking.load_points_kg=[7000, 3300, 10700]"}), HasSubstr("braking.load_points_kg must increase"));
+  EXPECT_THAT(error_of({"braking.load_points_kg=[7000, 3300, 10700]"}),
+              HasSubstr("braking.load_points_kg must increase"));
   EXPECT_THAT(error_of({"braking.cg_to_front_axle_m=[1.71, 4.5, 2.74]"}),
               HasSubstr("braking.cg_to_front_axle_m = 4.5 must be in (0, vehicle.wheelbase_m = 4.06)"));
   EXPECT_THAT(error_of({"braking.front_brake_share=[0.7, 0.99, 0.5]"}), HasSubstr("braking.front_brake_share"));

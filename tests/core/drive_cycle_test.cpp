@@ -224,7 +224,8 @@ TEST(DriveCycle, RejectsTooFewSamplesAndAbsurdSteps) {
 }
 
 TEST(DriveCycle, RejectsMissingOrAmbiguousColumns) {
-  EXPECT_THAT(error_of("t,v\n0,0\n1,1\n"), HasSubstr("c.csv:1: a cycle needs columns time_s and speed_kmh or speed_mps (have t, v)"));
+  EXPECT_THAT(error_of("t,v\n0,0\n1,1\n"),
+              HasSubstr("c.csv:1: a cycle needs columns time_s and speed_kmh or speed_mps (have t, v)"));
   EXPECT_THAT(error_of("time_s,speed_kmh,speed_mps\n0,0,0\n1,1,1\n"), HasSubstr("both speed_kmh and speed_mps"));
 }
 

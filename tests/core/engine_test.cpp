@@ -2,14 +2,14 @@
 // 'a' and the real maps of ../shared/data/engines; CSV loading, gridding and bad-input rules.
 #include "core/engine.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -33,7 +33,8 @@ void expect_input_error(F fn, const std::vector<std::string>& parts) {
     fn();
     ADD_FAILURE() << "no InputError thrown";
   } catch (const InputError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks '" << p << "'";
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks '" << p << "'";
   }
 }
 
@@ -252,7 +253,8 @@ TEST(EngineCsv, ExportedDefaultMapReloadsToTheSameModel) {
     const double w = rpm_to_rad_per_s(n);
     EXPECT_NEAR(back.max_torque(w), m.max_torque(w), 1e-5);
     EXPECT_NEAR(back.drag_torque(w), m.drag_torque(w), 1e-5);
-    for (double t = 5.0; t < m.peak_torque(); t += 61.0) EXPECT_NEAR(back.fuel_rate(w, t), m.fuel_rate(w, t), 1e-7 * m.fuel_rate(w, t));
+    for (double t = 5.0; t < m.peak_torque(); t += 61.0)
+      EXPECT_NEAR(back.fuel_rate(w, t), m.fuel_rate(w, t), 1e-7 * m.fuel_rate(w, t));
   }
 }
 
@@ -286,10 +288,12 @@ TEST(EngineCsv, CommittedDefaultMapFilesAreCurrent) {
 class EngineCsvBad : public ::testing::Test {
  protected:
   test::TempDir dir;
-  std::filesystem::path good_mt = dir.write("mt.csv", "speed_rpm,max_torque_Nm,motoring_torque_Nm\n800,500,-40\n1600,700,-60\n2400,500,-90\n");
-  std::filesystem::path good_fm = dir.write("fm.csv",
-                                            "speed_rpm,torque_Nm,fuel_g_per_s\n"
-                                            "800,0,0.2\n800,500,2.5\n1600,0,0.4\n1600,700,6.5\n2400,0,0.7\n2400,500,7.5\n");
+  std::filesystem::path good_mt =
+      dir.write("mt.csv", "speed_rpm,max_torque_Nm,motoring_torque_Nm\n800,500,-40\n1600,700,-60\n2400,500,-90\n");
+  std::filesystem::path good_fm =
+      dir.write("fm.csv",
+                "speed_rpm,torque_Nm,fuel_g_per_s\n"
+                "800,0,0.2\n800,500,2.5\n1600,0,0.4\n1600,700,6.5\n2400,0,0.7\n2400,500,7.5\n");
   EngineModel load(const std::filesystem::path& fm, const std::filesystem::path& mt) { return load_engine_csv(fm, mt); }
 };
 
@@ -334,7 +338,8 @@ TEST_F(EngineCsvBad, DuplicatePoint) {
 }
 
 TEST_F(EngineCsvBad, ScatteredPointsWithoutSpeedRows) {
-  const auto fm = dir.write("h.csv", "speed_rpm,torque_Nm,fuel_g_per_s\n800,0,0.2\n810,100,1\n1600,0,0.4\n1600,300,3\n");
+  const auto fm =
+      dir.write("h.csv", "speed_rpm,torque_Nm,fuel_g_per_s\n800,0,0.2\n810,100,1\n1600,0,0.4\n1600,300,3\n");
   expect_input_error([&] { load(fm, good_mt); }, {"h.csv:2", "speed_rpm = 800 has 1 point", "scattered"});
 }
 

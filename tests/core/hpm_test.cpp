@@ -5,11 +5,11 @@
 //   /usr/bin/python3 tests/core/generate_hpm_reference.py [DATA_DIR]
 #include "core/hpm.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -94,7 +94,7 @@ TEST(Hpm, MotorPointMatchesLossTerms) {
 TEST(Hpm, PumpPointMatchesLossTerms) {
   const HpmPoint p = hpm().evaluate(-0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0));
   EXPECT_EQ(p.mode, HpmMode::Pump);
-  EXPECT_NEAR(p.torque_shaft, -228.285720, 1e-5);  // |x|·d·Δp + T_loss absorbed
+  EXPECT_NEAR(p.torque_shaft, -228.285720, 1e-5);        // |x|·d·Δp + T_loss absorbed
   EXPECT_NEAR(p.flow_from_hpa, -1.534001263e-3, 1e-12);  // HPA charges by |x·d·ω| − Q_loss
   EXPECT_NEAR(p.eta_mech, 0.895172, 1e-6);
   EXPECT_NEAR(p.eta_vol, 0.955764, 1e-6);
@@ -358,8 +358,10 @@ TEST(Hpm, EfficiencyTableHoldsModelValuesOnItsGrid) {
                    hpm().efficiency(0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0)));
   // between grid points: linear interpolation of the neighbours
   const double mid = table(0.4, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0));
-  EXPECT_NEAR(mid, 0.5 * (hpm().efficiency(0.2, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0)) +
-                          hpm().efficiency(0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0))), 1e-12);
+  EXPECT_NEAR(mid,
+              0.5 * (hpm().efficiency(0.2, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0)) +
+                     hpm().efficiency(0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0))),
+              1e-12);
   EXPECT_THROW(table(0.6, MPa_to_Pa(45.0), 100.0), std::out_of_range);
 
   const Table3 mech = hpm().efficiency_table(HpmEfficiency::Mechanical);

@@ -1,11 +1,10 @@
 #include "core/result_file.hpp"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <hdf5.h>
 
 #include <fstream>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "core/version.hpp"

@@ -1,12 +1,12 @@
 // Every range a component's validate() holds for a key of the vehicle TOML, pinned at both ends from
 // the config path: the bound itself loads, a value 1e-9 beyond it (relative) is refused with the key,
 // its value, the rule and the file:line, and nothing else refuses it first.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "core/format.hpp"

@@ -61,12 +61,18 @@ TEST(VehicleConfig, UnknownKeysNameFileLineAndTheKnownKeys) {
 }
 
 TEST(VehicleConfig, WrongTypesAndImpossibleValuesAreRefusedWithTheRule) {
-  EXPECT_THAT(error_of("[vehicle]\nmass_kg = \"heavy\"\n"), HasSubstr("v.toml:2: vehicle.mass_kg must be a number, got a string"));
-  EXPECT_THAT(error_of("[vehicle]\nmass_kg = -5\n"), HasSubstr("v.toml:2: vehicle.mass_kg = -5 must be in [500, 60000]"));
-  EXPECT_THAT(error_of("[hpm]\ndisplacement_cc = 0\n"), HasSubstr("v.toml:2: hpm.displacement_cc = 0 must be in [1, 2000]"));
-  EXPECT_THAT(error_of("[driveline]\ngear_efficiencies = [0.9, 1.2]\n"), HasSubstr("driveline.gear_efficiencies[1] = 1.2 must be in (0, 1]"));
-  EXPECT_THAT(error_of("[driveline]\ngear_ratios = [3, 4]\ngear_efficiencies = [0.9, 0.9]\n"), HasSubstr("must decrease"));
-  EXPECT_THAT(error_of("[driveline]\ngear_ratios = [3, 2]\n"), HasSubstr("gear_efficiencies has 6 entries, driveline.gear_ratios has 2"));
+  EXPECT_THAT(error_of("[vehicle]\nmass_kg = \"heavy\"\n"),
+              HasSubstr("v.toml:2: vehicle.mass_kg must be a number, got a string"));
+  EXPECT_THAT(error_of("[vehicle]\nmass_kg = -5\n"),
+              HasSubstr("v.toml:2: vehicle.mass_kg = -5 must be in [500, 60000]"));
+  EXPECT_THAT(error_of("[hpm]\ndisplacement_cc = 0\n"),
+              HasSubstr("v.toml:2: hpm.displacement_cc = 0 must be in [1, 2000]"));
+  EXPECT_THAT(error_of("[driveline]\ngear_efficiencies = [0.9, 1.2]\n"),
+              HasSubstr("driveline.gear_efficiencies[1] = 1.2 must be in (0, 1]"));
+  EXPECT_THAT(error_of("[driveline]\ngear_ratios = [3, 4]\ngear_efficiencies = [0.9, 0.9]\n"),
+              HasSubstr("must decrease"));
+  EXPECT_THAT(error_of("[driveline]\ngear_ratios = [3, 2]\n"),
+              HasSubstr("gear_efficiencies has 6 entries, driveline.gear_ratios has 2"));
   EXPECT_THAT(error_of("[hpa]\npressure_min_MPa = 30\npressure_max_MPa = 20\n"),
               HasSubstr("v.toml:3: hpa.pressure_max_MPa = 20 must be > hpa.pressure_min_MPa = 30"));
   EXPECT_THAT(error_of("[vehicle]\nkind = \"bus\"\n"), HasSubstr("vehicle.kind = 'bus' must be one of phhv, original"));

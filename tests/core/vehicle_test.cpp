@@ -33,9 +33,9 @@ TEST(Vehicle, InertiaFactorFollowsGearAndClutchStates) {
   EXPECT_NEAR(first, 1.0 + j1 / (7000.0 * 0.439 * 0.439), 1e-12);
   EXPECT_NEAR(first, 1.63, 0.01);
   EXPECT_NEAR(fifth, 1.06, 0.01);
-  EXPECT_LT(rotational_inertia_factor(v, d, 7000.0, 0, false, 2.0), first);   // engine declutched
+  EXPECT_LT(rotational_inertia_factor(v, d, 7000.0, 0, false, 2.0), first);  // engine declutched
   EXPECT_LT(rotational_inertia_factor(v, d, 7000.0, 4, true, 0.0), fifth);   // HPM declutched
-  EXPECT_GT(rotational_inertia_factor(v, d, 3300.0, 0, true, 2.0), first);    // lighter truck
+  EXPECT_GT(rotational_inertia_factor(v, d, 3300.0, 0, true, 2.0), first);   // lighter truck
 }
 
 TEST(Vehicle, EfficiencyConventionIsSymmetricAndInverts) {

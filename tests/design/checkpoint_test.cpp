@@ -1,6 +1,8 @@
 // Sweep checkpoints (design/checkpoint.hpp): values come back bit for bit (NaN, −0, denormals,
 // infinities), a line torn by a kill is ignored and cut off before the next append, and the
 // checkpoint of another study (fingerprint or widths) is refused.
+#include "design/checkpoint.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "design/checkpoint.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace hhv::design {
@@ -26,7 +27,7 @@ TEST(Checkpoint, ValuesRoundTripBitForBitAndATornLineIsDropped) {
   const auto path = Checkpoint::path_for(dir.path() / "out.h5");
   EXPECT_EQ(path.filename(), "out.h5.checkpoint");
   const std::vector<double> odd{std::numeric_limits<double>::quiet_NaN(), -0.0, 4.9e-324,
-                                std::numeric_limits<double>::infinity(), 0.1, -1e300};
+                                std::numeric_limits<double>::infinity(),  0.1,  -1e300};
   {
     Checkpoint cp(path, "0123456789abcdef", 6, 2);
     cp.append({3, odd, {1.5, 2.5}});

@@ -5,6 +5,9 @@
 // start pressure lies below its P_min is infeasible, not an error; a design key that is no single
 // number of the vehicle is refused when the Evaluator is made, and a point whose values make no
 // vehicle is an InputError naming the point.
+#include "design/evaluate.hpp"
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,12 +15,9 @@
 #include <string>
 #include <vector>
 
-#include <gmock/gmock.h>
-
 #include "core/drive_cycle.hpp"
 #include "core/error.hpp"
 #include "core/units.hpp"
-#include "design/evaluate.hpp"
 #include "design/study.hpp"
 #include "tests/support/test_support.hpp"
 
@@ -25,9 +25,10 @@ namespace hhv::design {
 namespace {
 
 Study study(const std::string& objective, const std::string& dp_extra = "") {
-  return parse_study("[study]\nvehicle = 'phhv'\nobjective = '" + objective + "'\ndata_dir = '" HHV_SOURCE_DIR
-                     "/data'\n[[case]]\ncycle = 'ece15'\nmass_kg = 7000\n"
-                     "[dp]\ngrid_pressure = 47\ngrid_displacement = 11\n" +
+  return parse_study("[study]\nvehicle = 'phhv'\nobjective = '" + objective +
+                         "'\ndata_dir = '" HHV_SOURCE_DIR
+                         "/data'\n[[case]]\ncycle = 'ece15'\nmass_kg = 7000\n"
+                         "[dp]\ngrid_pressure = 47\ngrid_displacement = 11\n" +
                          dp_extra +
                          "[rule]\nschedule = 'economic'\n"
                          "[constraints]\nbraking_intensity = 0.1\ngas_volume_max_L = 80\n"
@@ -36,7 +37,8 @@ Study study(const std::string& objective, const std::string& dp_extra = "") {
                      "e.toml", "sweep");
 }
 
-void expect_same_bits(const std::vector<double>& a, const std::vector<double>& b, const std::vector<std::string>& names) {
+void expect_same_bits(const std::vector<double>& a, const std::vector<double>& b,
+                      const std::vector<std::string>& names) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (std::isnan(a[i]) && std::isnan(b[i])) continue;
@@ -137,14 +139,17 @@ TEST(Evaluator, KeysAreCheckedOnceAndAPointThatMakesNoVehicleIsNamed) {
               ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
                   "e.toml: design key driveline.gear_ratios: driveline.gear_ratios is an array of numbers")));
   const Evaluator ev(study("dp"));
-  EXPECT_THAT([&] { (void)ev.vehicle(std::vector<double>{45, 70}, 7000); },
-              ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
-                  "e.toml: design point hpa.pressure_min_MPa = 45, hpa.gas_volume_L = 70 (vehicle.mass_kg = 7000): "
-                  "hpa.pressure_max_MPa = 40 must be > hpa.pressure_min_MPa = 45")));
+  EXPECT_THAT(
+      [&] {
+        (void)ev.vehicle(std::vector<double>{45, 70}, 7000);
+      },
+      ::testing::ThrowsMessage<InputError>(::testing::HasSubstr(
+          "e.toml: design point hpa.pressure_min_MPa = 45, hpa.gas_volume_L = 70 (vehicle.mass_kg = 7000): "
+          "hpa.pressure_max_MPa = 40 must be > hpa.pressure_min_MPa = 45")));
   // The values go in by the loader's unit conversion: the same bits as an override would give.
   const VehicleConfig v = ev.vehicle(std::vector<double>{17.3, 71.1}, 6500);
-  const VehicleConfig loaded = load_vehicle("phhv", {"hpa.pressure_min_MPa=17.3", "hpa.gas_volume_L=71.1",
-                                                     "vehicle.mass_kg=6500"}, HHV_SOURCE_DIR "/data");
+  const VehicleConfig loaded = load_vehicle(
+      "phhv", {"hpa.pressure_min_MPa=17.3", "hpa.gas_volume_L=71.1", "vehicle.mass_kg=6500"}, HHV_SOURCE_DIR "/data");
   EXPECT_EQ(to_toml(v), to_toml(loaded));
   EXPECT_EQ(v.hpa.pressure_min, loaded.hpa.pressure_min);
   EXPECT_EQ(v.hpa.gas_volume, loaded.hpa.gas_volume);

@@ -35,7 +35,8 @@ TEST(PowerAnalysis, NetWheelEnergyEqualsRoadLoadWorkOverAClosedCycle) {
     braking -= (r.inertia_factor * 7000.0 * -2.0 + road_load_force(vehicle.vehicle, 7000.0, vbar)) * vbar;
   }
   EXPECT_NEAR(r.braking_energy_J, braking, 1e-6);
-  EXPECT_NEAR(r.max_wheel_torque_Nm, (r.inertia_factor * 7000.0 + road_load_force(vehicle.vehicle, 7000.0, 9.5)) * 0.439, 1e-9);
+  EXPECT_NEAR(r.max_wheel_torque_Nm,
+              (r.inertia_factor * 7000.0 + road_load_force(vehicle.vehicle, 7000.0, 9.5)) * 0.439, 1e-9);
 }
 
 TEST(PowerAnalysis, HpmTorqueFollowsTheDrivelineRatiosAndEfficiencies) {

@@ -1,6 +1,8 @@
 // Study files (design/study.hpp): sweep points enumerate the axes with the last one fastest, a
 // from/to/points axis is evenly spaced, the fingerprint follows what changes results (not the
 // thread count; the rule settings only when the rule runs), and bad values name file:line and key.
+#include "design/study.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "design/study.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace hhv::design {
@@ -19,7 +20,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::string kHead = "[study]\nvehicle = 'phhv'\ndata_dir = '" HHV_SOURCE_DIR "/data'\n"
+const std::string kHead = "[study]\nvehicle = 'phhv'\ndata_dir = '" HHV_SOURCE_DIR
+                          "/data'\n"
                           "[[case]]\ncycle = 'ece15'\nmass_kg = 7000\n";
 
 Study sweep(const std::string& extra) { return parse_study(kHead + extra, "s.toml", "sweep"); }
@@ -79,11 +81,13 @@ TEST(Study, RuleSectionIsReadInItsUnits) {
 
 TEST(Study, BadValuesNameTheLineAndTheKey) {
   const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
-  EXPECT_THAT(error_of(kHead + "[dp]\ngrid_displacement = 20\n" + axis), HasSubstr("s.toml:8: dp.grid_displacement = 20 must be odd"));
+  EXPECT_THAT(error_of(kHead + "[dp]\ngrid_displacement = 20\n" + axis),
+              HasSubstr("s.toml:8: dp.grid_displacement = 20 must be odd"));
   EXPECT_THAT(error_of(kHead + "[rule]\nhysteresis_kmh = -1\n" + axis), HasSubstr("s.toml:8: rule.hysteresis_kmh"));
   EXPECT_THAT(error_of(kHead + "[rule]\nschedule = 'no_such.csv'\n" + axis),
               HasSubstr("s.toml:8: rule.schedule = 'no_such.csv': not dp, economic, dynamic or an existing CSV file"));
-  EXPECT_THAT(error_of(kHead + "[[axis]]\nkey = 'vehicle.mass_kg'\nvalues = [5000]\n"), HasSubstr("sweep mass with [[case]] mass_kg"));
+  EXPECT_THAT(error_of(kHead + "[[axis]]\nkey = 'vehicle.mass_kg'\nvalues = [5000]\n"),
+              HasSubstr("sweep mass with [[case]] mass_kg"));
   EXPECT_THAT(error_of(kHead + axis + axis), HasSubstr("axis hpa.gas_volume_L is listed twice"));
   EXPECT_THAT(error_of(kHead + "[[variable]]\nkey = 'hpa.gas_volume_L'\nlower = 90\nupper = 50\n", "optimize"),
               HasSubstr("upper = 50 must be > lower = 90"));
@@ -96,7 +100,8 @@ TEST(Study, CsvScheduleIsCheckedAtLoadAndItsContentsFingerprinted) {
   test::TempDir dir;
   const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
   const auto bad = dir.write("bad.csv", "pedal,up_1_2_kmh\n0,abc\n");
-  EXPECT_THAT(error_of(kHead + "[rule]\nschedule = '" + bad.string() + "'\n" + axis), HasSubstr("s.toml:8: rule.schedule = '"));
+  EXPECT_THAT(error_of(kHead + "[rule]\nschedule = '" + bad.string() + "'\n" + axis),
+              HasSubstr("s.toml:8: rule.schedule = '"));
   const auto two = dir.write("two.csv", "pedal,up_1_2_kmh,down_2_1_kmh\n0,20,15\n1,40,30\n");
   EXPECT_THAT(error_of(kHead + "[rule]\nschedule = '" + two.string() + "'\n" + axis),
               HasSubstr("schedules 2 gears, the vehicle has 6"));
@@ -105,7 +110,8 @@ TEST(Study, CsvScheduleIsCheckedAtLoadAndItsContentsFingerprinted) {
   for (int g = 1; g < 6; ++g) six += ",down_" + std::to_string(g + 1) + "_" + std::to_string(g) + "_kmh";
   const std::string rows[2] = {"0,10,20,30,40,50,7,17,27,37,47\n", "1,20,30,40,50,60,15,25,35,45,55\n"};
   const auto csv = dir.write("six.csv", six + "\n" + rows[0] + rows[1]);
-  const std::string text = "[study]\nobjective = 'rule'\n" + kHead.substr(8) + "[rule]\nschedule = '" + csv.string() + "'\n" + axis;
+  const std::string text =
+      "[study]\nobjective = 'rule'\n" + kHead.substr(8) + "[rule]\nschedule = '" + csv.string() + "'\n" + axis;
   const Study s = parse_study(text, "s.toml", "sweep");
   EXPECT_EQ(s.rule.schedule_gears, 6u);
   (void)dir.write("six.csv", six + "\n" + rows[0] + "1,20,30,40,50,61,15,25,35,45,55\n");  // one speed changed

@@ -93,7 +93,7 @@ struct HevLike {
     for (std::size_t c = 0; c < v.num_controls; ++c) {
       double* nx = v.next_row(0, c);
       double* g = v.cost_row(c);
-      const double pb = 0.6 * u[c];  // battery power
+      const double pb = 0.6 * u[c];   // battery power
       const double e = cache.d - pb;  // engine power
       const double fuel = e > 0 ? 0.05 + e + 0.4 * e * e : (cache.d < 0 ? 0.0 : kInf);
       const double dsoc = -(pb > 0 ? pb / 0.9 : 0.9 * pb) * 0.004;
@@ -143,8 +143,8 @@ TEST(DpBoundaryLine, CoarseLineAgreesWithVeryFinePlainGrid) {
   const double line = solve_hev(61, BoundaryMethod::kLine, &soc_line);
   const double plain = solve_hev(61, BoundaryMethod::kNone, &soc_plain);
   const double line_fine = solve_hev(961, BoundaryMethod::kLine);
-  std::printf("fine plain %.7f (SoC_N %.5f), coarse line %.7f (%.5f), coarse plain %.7f (%.5f), 961 line %.7f\n",
-              fine, soc_fine, line, soc_line, plain, soc_plain, line_fine);
+  std::printf("fine plain %.7f (SoC_N %.5f), coarse line %.7f (%.5f), coarse plain %.7f (%.5f), 961 line %.7f\n", fine,
+              soc_fine, line, soc_line, plain, soc_plain, line_fine);
   for (double soc : {soc_fine, soc_line, soc_plain}) {
     EXPECT_GE(soc, 0.55 - 1e-12);
     EXPECT_LE(soc, 0.56 + 1e-12);

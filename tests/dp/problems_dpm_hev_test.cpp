@@ -1,14 +1,13 @@
 // DPM's standard HEV example on the generic DP engine (dp/problems/dpm_hev.hpp): the
 // optimum against DPM's own result (GNU Octave 7.3, recorded in PROBLEM.md) and the
 // model's structure. Skipped when ../shared/data is absent.
-#include "dp/problems/dpm_hev.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "dp/problems/dpm_hev.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace hhv::dp {
@@ -16,8 +15,8 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kDpmLineFuel61x21_kg = 0.1203050;    // PROBLEM.md, boundary line, 61 × 21
-constexpr double kDpmPlainFuel61x21_kg = 0.1360520;   // PROBLEM.md, no boundary method, 61 × 21
+constexpr double kDpmLineFuel61x21_kg = 0.1203050;   // PROBLEM.md, boundary line, 61 × 21
+constexpr double kDpmPlainFuel61x21_kg = 0.1360520;  // PROBLEM.md, no boundary method, 61 × 21
 
 std::filesystem::path folder() { return test::shared_data_dir() / "dpm_hev_example"; }
 

@@ -45,7 +45,8 @@ GridSetup coarse(std::size_t np, std::size_t nd, bool cap = false) {
 struct Problem {
   plant::VehiclePlant plant;
   VehicleProblem problem;
-  Problem(const VehicleConfig& v, const DriveCycle& c, const GridSetup& s = {}) : plant(v, c, s.plant), problem(plant, s.problem) {}
+  Problem(const VehicleConfig& v, const DriveCycle& c, const GridSetup& s = {})
+      : plant(v, c, s.plant), problem(plant, s.problem) {}
 };
 
 // The plant's scalar model at (step, pressure, displacement, gear).
@@ -122,7 +123,8 @@ TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
 // A 4-step launch-and-stop: the DP (boundary line, window) against every control sequence
 // enumerated with the scalar model.
 TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
-  const DriveCycle cyc("tiny", {0, 2, 4, 6, 8}, {0, units::kmh_to_mps(10), units::kmh_to_mps(18), units::kmh_to_mps(9), 0});
+  const DriveCycle cyc("tiny", {0, 2, 4, 6, 8},
+                       {0, units::kmh_to_mps(10), units::kmh_to_mps(18), units::kmh_to_mps(9), 0});
   const Problem p_(vehicle("phhv"), cyc, coarse(231, 5));
   const VehicleProblem& p = p_.problem;
   const double p0 = 30e6, lo = 29.5e6, hi = 30.5e6;
@@ -165,7 +167,7 @@ TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
   for (std::size_t k = 0; k < N; ++k) {
     const std::size_t c = r.trajectory.control[k];
     const OperatingPoint op = operating_point(p, k, P, p.control_grid().values(0)[p.control_grid().index(0, c)],
-                                                static_cast<int>(p.control_grid().index(1, c)) + 1);
+                                              static_cast<int>(p.control_grid().index(1, c)) + 1);
     ASSERT_TRUE(op.feasible);
     replay += op.cost;
     P = op.pressure_next;
@@ -226,15 +228,39 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
     ++modes[static_cast<int>(m)];
     const double te = tr.signal(k, i_te), x = tr.signal(k, i_x);
     switch (m) {
-      case DriveMode::Standstill: EXPECT_LT(tr.signal(k, i_v), 0.01); EXPECT_EQ(x, 0.0); break;
-      case DriveMode::HpmOnly: EXPECT_LE(te, 0.0); EXPECT_GT(x, 0.0); EXPECT_GT(tw, 0.0); break;
-      case DriveMode::EngineOnly: EXPECT_GT(te, 0.0); EXPECT_EQ(x, 0.0); break;
-      case DriveMode::Hybrid: EXPECT_GT(te, 0.0); EXPECT_GT(x, 0.0); break;
-      case DriveMode::EngineCharging: EXPECT_GT(te, 0.0); EXPECT_LT(x, 0.0); break;
-      case DriveMode::RegenerativeBraking: EXPECT_LE(te, 0.0); EXPECT_LT(x, 0.0); EXPECT_LE(tw, 0.0); break;
+      case DriveMode::Standstill:
+        EXPECT_LT(tr.signal(k, i_v), 0.01);
+        EXPECT_EQ(x, 0.0);
+        break;
+      case DriveMode::HpmOnly:
+        EXPECT_LE(te, 0.0);
+        EXPECT_GT(x, 0.0);
+        EXPECT_GT(tw, 0.0);
+        break;
+      case DriveMode::EngineOnly:
+        EXPECT_GT(te, 0.0);
+        EXPECT_EQ(x, 0.0);
+        break;
+      case DriveMode::Hybrid:
+        EXPECT_GT(te, 0.0);
+        EXPECT_GT(x, 0.0);
+        break;
+      case DriveMode::EngineCharging:
+        EXPECT_GT(te, 0.0);
+        EXPECT_LT(x, 0.0);
+        break;
+      case DriveMode::RegenerativeBraking:
+        EXPECT_LE(te, 0.0);
+        EXPECT_LT(x, 0.0);
+        EXPECT_LE(tw, 0.0);
+        break;
       // brakes take the demand; at the NEDC's end the HPM may even motor against them to bring
       // the HPA from the last braking down into the final window
-      case DriveMode::MechanicalBraking: EXPECT_LE(te, 0.0); EXPECT_LE(tw, 0.0); EXPECT_GT(b, 0.0); break;
+      case DriveMode::MechanicalBraking:
+        EXPECT_LE(te, 0.0);
+        EXPECT_LE(tw, 0.0);
+        EXPECT_GT(b, 0.0);
+        break;
     }
   }
   // over the cycle the trapezoidal flow work closes the HPA energy balance
@@ -284,7 +310,7 @@ TEST(VehicleProblem, UddsFuelConvergesInThePressureGrid) {
   const std::size_t np[2] = {116, 231};
   for (int i = 0; i < 2; ++i) {
     const Problem p_(vehicle("phhv"), udds, coarse(np[i], 41, true));
-  const VehicleProblem& p = p_.problem;
+    const VehicleProblem& p = p_.problem;
     DpSolver<VehicleProblem> s(p, phhv_options(30e6));
     const DpResult& r = s.solve(std::vector<double>{30e6});
     ASSERT_TRUE(r.ok()) << r.message;
@@ -312,7 +338,8 @@ TEST(VehicleProblem, GearStateWithShiftPenaltyTradesFuelForFewerShifts) {
     shifts = 0;
     for (std::size_t k = 0; k < r.trajectory.steps; ++k) {
       const bool shift = k > 0 && r.trajectory.u(k, 1) != r.trajectory.u(k - 1, 1);
-      fuel += r.trajectory.stage_cost[k] - (o.gear_state && r.trajectory.x(k + 1) != r.trajectory.x(k) ? o.shift_penalty : 0);
+      fuel += r.trajectory.stage_cost[k] -
+              (o.gear_state && r.trajectory.x(k + 1) != r.trajectory.x(k) ? o.shift_penalty : 0);
       shifts += shift;
       if (o.gear_state) {
         EXPECT_EQ(r.trajectory.x(k + 1), r.trajectory.u(k, 1)) << "the state is the gear used";

@@ -19,7 +19,7 @@ struct TableProblem {
   StateGrid grid;
   ControlGrid controls;
   std::size_t steps = 0;
-  std::vector<double> table;  // steps × nodes × combos
+  std::vector<double> table;            // steps × nodes × combos
   std::vector<std::vector<int>> moves;  // per control j, its integer steps (equal to its values)
 
   std::size_t num_steps() const { return steps; }
@@ -43,7 +43,8 @@ struct TableProblem {
         for (std::size_t d = 0; d < D; ++d) x[d] = v.x[d][s];
         const std::size_t node = v.on_grid ? v.first_node + s : node_of(x);
         for (std::size_t d = 0; d < D; ++d) v.next_row(d, c)[s] = x[d];
-        for (std::size_t j = 0; j < controls.num_controls(); ++j) v.next_row(j % D, c)[s] += controls.combo_values(j)[c];
+        for (std::size_t j = 0; j < controls.num_controls(); ++j)
+          v.next_row(j % D, c)[s] += controls.combo_values(j)[c];
         v.cost_row(c)[s] = stage(k, node, c);
       }
   }

@@ -1,15 +1,13 @@
 // The study registry (experiments/experiment.hpp): names are unique, every experiment's command
 // names an hhv command and files that exist, and the cheap ones run and report every expected key
 // (the report compares hhv's value with the source's; this checks that it can find it).
-#include "experiments/experiment.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 
-#include <nlohmann/json.hpp>
-
+#include "experiments/experiment.hpp"
 #include "tests/support/test_support.hpp"
 
 namespace hhv::experiments {
@@ -59,7 +57,8 @@ TEST(Registry, CheapExperimentsRunAndReportEveryExpectedKey) {
     ASSERT_NE(e, nullptr) << name;
     std::string args;
     for (const auto& a : e->command) args += a + " ";
-    if (e->command[0] == "dp-example") args += "--data-dir '" + (test::shared_data_dir() / "dpm_hev_example").string() + "' ";
+    if (e->command[0] == "dp-example")
+      args += "--data-dir '" + (test::shared_data_dir() / "dpm_hev_example").string() + "' ";
     const auto r = test::run_hhv(args + "--json");
     ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);

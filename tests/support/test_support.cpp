@@ -1,7 +1,6 @@
 #include "tests/support/test_support.hpp"
 
 #include <gmock/gmock.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,8 +25,8 @@ CommandResult run_hhv(const std::string& args) {
   TempDir dir;
   const auto out = dir.path() / "stdout";
   const auto err = dir.path() / "stderr";
-  const std::string command = std::string("'") + HHV_BINARY + "' " + args + " </dev/null >'" +
-                              out.string() + "' 2>'" + err.string() + "'";
+  const std::string command =
+      std::string("'") + HHV_BINARY + "' " + args + " </dev/null >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

@@ -2,10 +2,10 @@
 // beside the project, and scratch directories that clean up after themselves.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace hhv::test {
 
@@ -49,10 +49,10 @@ class TempDir {
 }  // namespace hhv::test
 
 /// Skips the current test when ../shared/data (or the given sub-path of it) is absent.
-#define HHV_REQUIRE_SHARED_DATA(subpath)                                                   \
-  do {                                                                                    \
-    if (::hhv::test::shared_data_dir().empty() ||                                         \
-        !std::filesystem::exists(::hhv::test::shared_data_dir() / (subpath))) {           \
-      GTEST_SKIP() << "reference data " << (subpath) << " not available";                 \
-    }                                                                                     \
+#define HHV_REQUIRE_SHARED_DATA(subpath)                                        \
+  do {                                                                          \
+    if (::hhv::test::shared_data_dir().empty() ||                               \
+        !std::filesystem::exists(::hhv::test::shared_data_dir() / (subpath))) { \
+      GTEST_SKIP() << "reference data " << (subpath) << " not available";       \
+    }                                                                           \
   } while (false)

@@ -2,10 +2,10 @@
 // indicated work, inertia-torque orders, and the idle excitation frequency.
 #include "vibration/engine_excitation.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "core/vehicle_config.hpp"

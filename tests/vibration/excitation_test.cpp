@@ -3,12 +3,12 @@
 // for, the HPM's is its ideal torque ± its losses, and the options reach the models.
 #include "vibration/excitation.hpp"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 
@@ -44,8 +44,8 @@ TEST(Excitation, EngineMeanTorqueIsBrakePlusFrictionAtTheLoad) {
   const ExcitationSignal full = compute_excitation(ExcitationSource::Engine, 1500.0, phhv());
   ExcitationOptions part;
   part.engine_load = 0.4;
-  EXPECT_NEAR(compute_excitation(ExcitationSource::Engine, 1500.0, phhv(), part).brake_torque,
-              0.4 * full.brake_torque, 1e-12 * full.brake_torque);
+  EXPECT_NEAR(compute_excitation(ExcitationSource::Engine, 1500.0, phhv(), part).brake_torque, 0.4 * full.brake_torque,
+              1e-12 * full.brake_torque);
 }
 
 // A four-cylinder engine fires twice per revolution: the orders below cancel between cylinders.

@@ -1,10 +1,10 @@
 // HPM excitation (eq 4.19–4.21): geometry, mean torque against Δp D / 2π, piston orders, timing.
 #include "vibration/hpm_excitation.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "vibration/spectrum.hpp"
@@ -97,8 +97,8 @@ TEST(HpmExcitation, CylinderPressureFollowsThePortItIsConnectedTo) {
   o.low_pressure = 1e6;
   const HpmTorque t = hpm_torque(coarse(), o);
   const std::size_t n = t.pressure.size();
-  EXPECT_NEAR(t.pressure[n / 4], 1e6, 0.05e6);       // φ = 90°: motor exhausts to low pressure
-  EXPECT_NEAR(t.pressure[3 * n / 4], 20e6, 0.2e6);   // φ = 270°: high-pressure inlet
+  EXPECT_NEAR(t.pressure[n / 4], 1e6, 0.05e6);      // φ = 90°: motor exhausts to low pressure
+  EXPECT_NEAR(t.pressure[3 * n / 4], 20e6, 0.2e6);  // φ = 270°: high-pressure inlet
 }
 
 TEST(HpmExcitation, RejectsBadOperatingPoints) {

@@ -1,12 +1,11 @@
 // The 6-DOF model against the thesis (Tables 4.5–4.6 text, §4.4) and FRF properties.
 #include "vibration/modal.hpp"
 
-#include <cmath>
-#include <numbers>
-
+#include <gtest/gtest.h>
 #include <omp.h>
 
-#include <gtest/gtest.h>
+#include <cmath>
+#include <numbers>
 
 #include "vibration/network.hpp"
 
@@ -53,7 +52,8 @@ std::string damped_mode_peak(const std::string& model, const std::string& mode, 
   const DampedMode* best = nullptr;
   for (const auto& m : modes) {
     if (m.rigid || m.overdamped) continue;
-    if (best == nullptr || std::abs(m.natural_frequency_Hz - f_Hz) < std::abs(best->natural_frequency_Hz - f_Hz)) best = &m;
+    if (best == nullptr || std::abs(m.natural_frequency_Hz - f_Hz) < std::abs(best->natural_frequency_Hz - f_Hz))
+      best = &m;
   }
   Eigen::Index at = 0;
   best->shape.cwiseAbs().maxCoeff(&at);
@@ -110,7 +110,8 @@ TEST(Phhv6, HpmModeMatchesThesis) {
 TEST(Phhv6, VehicleMassMovesOnlyFirstFrequency) {
   const ModalResult light = modes_of("phhv6", "hybrid", 1, 3300.0), heavy = modes_of("phhv6", "hybrid", 1, 10700.0);
   EXPECT_GT(light.frequencies_Hz(1), heavy.frequencies_Hz(1) * 1.1);
-  for (int k = 2; k < 6; ++k) EXPECT_NEAR(light.frequencies_Hz(k), heavy.frequencies_Hz(k), 0.005 * heavy.frequencies_Hz(k));
+  for (int k = 2; k < 6; ++k)
+    EXPECT_NEAR(light.frequencies_Hz(k), heavy.frequencies_Hz(k), 0.005 * heavy.frequencies_Hz(k));
 }
 
 // Fig. 4.17: a stiffer HPM clutch raises the frequency the HPM brings.

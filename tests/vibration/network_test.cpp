@@ -1,9 +1,9 @@
 #include "vibration/network.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "vibration/modal.hpp"
@@ -148,7 +148,8 @@ TEST(NetworkToml, BadValuesNameFileAndKey) {
   EXPECT_EQ(message(base + "inertia_kg_m2 = 1\n[[shaft]]\nname=\"s\"\nfrom=\"a\"\nto=\"c\"\nstiffness_Nm_per_rad=1\n"),
             "bad.toml: shaft[0] 's'.to: unknown node 'c'");
   EXPECT_NE(message(base + "inertia_kg_m2 = = 1\n").find("bad.toml:7: TOML parse error"), std::string::npos);
-  EXPECT_NE(message(base + "inertia_kg_m2 = 1\nstiffnes = 3\n").find("inertia[1].stiffnes: unknown key"), std::string::npos);
+  EXPECT_NE(message(base + "inertia_kg_m2 = 1\nstiffnes = 3\n").find("inertia[1].stiffnes: unknown key"),
+            std::string::npos);
   EXPECT_THROW(load_driveline("no_such_driveline"), InputError);
   Network n = load_driveline("phhv6");
   EXPECT_THROW(apply_mode(n, "warp"), InputError);

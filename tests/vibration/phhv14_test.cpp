@@ -1,7 +1,7 @@
 // The calibrated 14-DOF model (Table 4.3) and its reduction to the 6-DOF model.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "vibration/calibrate.hpp"
 #include "vibration/modal.hpp"

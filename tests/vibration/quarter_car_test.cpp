@@ -2,11 +2,11 @@
 // eigen solve, FRFs against a direct second-order solve and their low-frequency limits.
 #include "vibration/quarter_car.hpp"
 
-#include <cmath>
-#include <numbers>
+#include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
-#include <gtest/gtest.h>
+#include <cmath>
+#include <numbers>
 
 #include "core/error.hpp"
 #include "vibration/modal.hpp"
@@ -38,7 +38,8 @@ TEST(QuarterCar, UndampedFrequenciesMatchTheTwoDofEigenproblem) {
     const QuarterCarParams q = load_quarter_car(name);
     Eigen::Matrix2d M, K;
     M << q.sprung_mass, 0, 0, q.unsprung_mass;
-    K << q.suspension_stiffness, -q.suspension_stiffness, -q.suspension_stiffness, q.suspension_stiffness + q.tyre_stiffness;
+    K << q.suspension_stiffness, -q.suspension_stiffness, -q.suspension_stiffness,
+        q.suspension_stiffness + q.tyre_stiffness;
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> es(K, M);
     const auto f = undamped_frequencies_Hz(q);
     EXPECT_NEAR(f[0], std::sqrt(es.eigenvalues()(0)) / kTwoPi, 1e-9) << name;
@@ -78,7 +79,8 @@ TEST(QuarterCar, FrfMatchesTheDirectSecondOrderSolve) {
     Eigen::Matrix2cd D;
     const std::complex<double> cs = q.suspension_damping * iw, ct = q.tyre_damping * iw;
     D << q.suspension_stiffness + cs - q.sprung_mass * w[k] * w[k], -(q.suspension_stiffness + cs),
-        -(q.suspension_stiffness + cs), q.suspension_stiffness + cs + q.tyre_stiffness + ct - q.unsprung_mass * w[k] * w[k];
+        -(q.suspension_stiffness + cs),
+        q.suspension_stiffness + cs + q.tyre_stiffness + ct - q.unsprung_mass * w[k] * w[k];
     Eigen::Vector2cd rhs(0.0, q.tyre_stiffness + ct);
     const Eigen::Vector2cd x = D.lu().solve(rhs);
     const auto col = static_cast<Eigen::Index>(k);
@@ -96,9 +98,10 @@ TEST(QuarterCar, FrfMatchesTheDirectSecondOrderSolve) {
 
 TEST(QuarterCar, BadFilesNameTheKey) {
   try {
-    parse_quarter_car("sprung_mass_kg = -1\nunsprung_mass_kg = 40\nsuspension_stiffness_N_per_m = 1\n"
-                      "suspension_damping_Ns_per_m = 1\ntyre_stiffness_N_per_m = 1\n",
-                      "q.toml");
+    parse_quarter_car(
+        "sprung_mass_kg = -1\nunsprung_mass_kg = 40\nsuspension_stiffness_N_per_m = 1\n"
+        "suspension_damping_Ns_per_m = 1\ntyre_stiffness_N_per_m = 1\n",
+        "q.toml");
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("q.toml: sprung_mass_kg = -1 must be > 0"), std::string::npos) << e.what();

@@ -1,10 +1,10 @@
 // Periodic response (vibration/response.hpp) against single-harmonic closed forms.
 #include "vibration/response.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <complex>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "vibration/modal.hpp"

@@ -1,10 +1,10 @@
 // Order spectra (vibration/spectrum.hpp): known signals, Parseval, round trip.
 #include "vibration/spectrum.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 
@@ -36,7 +36,8 @@ TEST(OrderSpectrum, PureCosineGivesExactlyItsAmplitudeAndPhaseAtItsOrder) {
 TEST(OrderSpectrum, ParsevalHoldsForAnArbitrarySignalIncludingTheNyquistTerm) {
   for (std::size_t n : {256u, 255u}) {
     std::vector<double> x(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(0.37 * i * i) + 0.2 * ((i * 7919) % 13) - 1.0 + (i % 2 ? 0.5 : -0.5);
+    for (std::size_t i = 0; i < n; ++i)
+      x[i] = std::sin(0.37 * i * i) + 0.2 * ((i * 7919) % 13) - 1.0 + (i % 2 ? 0.5 : -0.5);
     double power = 0.0;
     for (double v : x) power += v * v;
     power /= static_cast<double>(n);

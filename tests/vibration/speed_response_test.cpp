@@ -2,15 +2,14 @@
 // of a two-inertia shaft against its closed form, and results independent of the thread count.
 #include "vibration/speed_response.hpp"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 
 #include "core/error.hpp"
 #include "vibration/modal.hpp"
@@ -43,13 +42,17 @@ System connected_part(const Network& n) {
 // The HPM rotor (J_h) on a shaft (k, c) to a vehicle body of J_v = m r².
 constexpr double kJh = 0.1, kMass = 10.0, kRadius = 0.1, kJv = kMass * kRadius * kRadius;
 Network hpm_on_a_shaft(double k, double c) {
-  return parse_network("name = \"hpm-shaft\"\nvehicle_node = \"vehicle\"\n"
-                       "[[inertia]]\nname = \"hpm\"\ninertia_kg_m2 = " + std::to_string(kJh) + "\n"
-                       "[[inertia]]\nname = \"vehicle\"\nmass_kg = " + std::to_string(kMass) +
-                           "\nradius_m = " + std::to_string(kRadius) + "\n"
-                       "[[shaft]]\nname = \"s\"\nfrom = \"hpm\"\nto = \"vehicle\"\nstiffness_Nm_per_rad = " +
-                           std::to_string(k) + "\ndamping_Nms_per_rad = " + std::to_string(c) + "\n",
-                       "hpm-shaft");
+  return parse_network(
+      "name = \"hpm-shaft\"\nvehicle_node = \"vehicle\"\n"
+      "[[inertia]]\nname = \"hpm\"\ninertia_kg_m2 = " +
+          std::to_string(kJh) +
+          "\n"
+          "[[inertia]]\nname = \"vehicle\"\nmass_kg = " +
+          std::to_string(kMass) + "\nradius_m = " + std::to_string(kRadius) +
+          "\n"
+          "[[shaft]]\nname = \"s\"\nfrom = \"hpm\"\nto = \"vehicle\"\nstiffness_Nm_per_rad = " +
+          std::to_string(k) + "\ndamping_Nms_per_rad = " + std::to_string(c) + "\n",
+      "hpm-shaft");
 }
 
 TEST(DefaultSpeedRange, EngineExcitationSpansIdleToMaxSpeed) {

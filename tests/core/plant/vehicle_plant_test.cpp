@@ -50,7 +50,8 @@ TEST(VehiclePlant, IdleHpmIsDeclutchedWithoutDragLeakOrInertia) {
 
 TEST(VehiclePlant, CapabilityCheckNamesTheFirstStepBeyondEnginePlusHpm) {
   // 0 → 50 km/h in 2 s (7 m/s²) is beyond engine + HPM
-  const DriveCycle hard("hard", {0, 1, 2, 3, 4}, {0, 0, units::kmh_to_mps(25), units::kmh_to_mps(50), units::kmh_to_mps(50)});
+  const DriveCycle hard("hard", {0, 1, 2, 3, 4},
+                        {0, 0, units::kmh_to_mps(25), units::kmh_to_mps(50), units::kmh_to_mps(50)});
   const auto why = VehiclePlant(vehicle("phhv"), hard).capability_check();
   ASSERT_TRUE(why.has_value());
   EXPECT_NE(why->find("step 1 "), std::string::npos) << *why;

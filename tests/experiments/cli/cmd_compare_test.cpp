@@ -8,19 +8,18 @@
 
 #include <cmath>
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "tests/support/test_support.hpp"
 
 namespace hhv {
 namespace {
 
-using ::testing::HasSubstr;
 using test::expect_failure;
 using test::quoted;
 using test::run_hhv;
+using ::testing::HasSubstr;
 
 const char* kCoarse = " --grid-pressure 61 --grid-displacement 21";
 
@@ -76,10 +75,10 @@ TEST(CmdSimulate, RuleBasedJsonKeysAndResultFile) {
   EXPECT_EQ(j["schedule"], "economic");
   const double scale = j["energy_balance_kWh"]["engine"].get<double>();
   EXPECT_LT(std::abs(j["energy_balance_kWh"]["residual"].get<double>()), 1e-3 * scale);
-  for (const char* p : {"/series/speed_kmh", "/series/hpm_displacement", "/series/regen_force_N", "/series/pedal",
-                        "/trajectory/pressure_MPa", "/schedule/up_1_2_kmh", "/schedule/down_6_5_kmh",
-                        "/braking_rule/regen_N", "/braking_rule/i_curve_rear_N", "/engine_points/torque_Nm",
-                        "/summary"})
+  for (const char* p :
+       {"/series/speed_kmh", "/series/hpm_displacement", "/series/regen_force_N", "/series/pedal",
+        "/trajectory/pressure_MPa", "/schedule/up_1_2_kmh", "/schedule/down_6_5_kmh", "/braking_rule/regen_N",
+        "/braking_rule/i_curve_rear_N", "/engine_points/torque_Nm", "/summary"})
     EXPECT_TRUE(has_object(out, p)) << p;
 }
 

@@ -3,19 +3,18 @@
 
 #include <filesystem>
 #include <fstream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "tests/support/test_support.hpp"
 
 namespace hhv {
 namespace {
 
-using ::testing::HasSubstr;
 using test::line_count;
 using test::quoted;
 using test::run_hhv;
+using ::testing::HasSubstr;
 
 // Bad input: exit code 2, nothing on stdout, one line on stderr naming what `expect` names.
 void expect_rejected(const std::string& args, const std::string& expect) {
@@ -63,8 +62,8 @@ TEST(CycleInfo, UddsFromReferenceDataIs11_99Km) {
 TEST(CycleInfo, ReadsAFileOrANameFromDataDirAndResamples) {
   test::TempDir dir;
   const auto file = dir.write("ramp.csv", "time_s,speed_mps\n0,0\n10,10\n20,0\n");
-  for (const std::string& args : {"cycle info " + quoted(file) + " --json",
-                                  "cycle info ramp --data-dir " + quoted(dir.path()) + " --json"}) {
+  for (const std::string& args :
+       {"cycle info " + quoted(file) + " --json", "cycle info ramp --data-dir " + quoted(dir.path()) + " --json"}) {
     const auto r = run_hhv(args);
     ASSERT_EQ(r.exit_code, 0) << args << "\n" << r.err;
     const auto j = nlohmann::json::parse(r.out);
@@ -133,9 +132,7 @@ TEST_F(BadCycleFile, DuplicatedTimeIsRejectedNamingTheLine) {
 
 TEST_F(BadCycleFile, EmptyFileIsRejected) { expect_bad("", ": empty file"); }
 
-TEST_F(BadCycleFile, MissingHeaderIsRejectedNamingLineOne) {
-  expect_bad("0,0\n1,1\n", ":1: missing header line");
-}
+TEST_F(BadCycleFile, MissingHeaderIsRejectedNamingLineOne) { expect_bad("0,0\n1,1\n", ":1: missing header line"); }
 
 TEST_F(BadCycleFile, WrongColumnsAreRejectedNamingTheHeader) {
   expect_bad("time,speed\n0,0\n1,1\n", ":1: a cycle needs columns time_s and speed_kmh or speed_mps");

@@ -8,20 +8,19 @@
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "tests/support/test_support.hpp"
 
 namespace hhv {
 namespace {
 
-using ::testing::HasSubstr;
 using test::expect_failure;
 using test::quoted;
 using test::run_hhv;
+using ::testing::HasSubstr;
 
 // One /series/<name> dataset of a result file.
 std::vector<double> read_series(const std::filesystem::path& file, const std::string& name) {
@@ -119,16 +118,16 @@ TEST(CmdDp, UddsAt7000kgWithCappedDemandKeepsTheReferenceFuelBitwise) {
 TEST(CmdDp, Ece15RunAddsUpConservesOilAndEndsInTheWindow) {
   test::TempDir dir;
   const auto out = dir.path() / "dp.h5";
-  const auto r =
-      run_hhv("dp --vehicle phhv --cycle ece15 --mass 7000 --grid-pressure 47 --grid-displacement 11 --json -o " +
-              quoted(out));
+  const auto r = run_hhv(
+      "dp --vehicle phhv --cycle ece15 --mass 7000 --grid-pressure 47 --grid-displacement 11 --json -o " + quoted(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   expect_phhv_dp_run_invariants(j, out);
   const double km = j["distance_km"].get<double>();
   EXPECT_NEAR(km, 0.994, 0.003);
   // controllers/run_evaluation.hpp: the eq (3.17)-corrected fuel as diesel volume per distance
-  EXPECT_NEAR(j["fuel_L_per_100km"].get<double>(), j["fuel_corrected_g"].get<double>() / 1e3 / 0.835 / km * 100.0, 1e-9);
+  EXPECT_NEAR(j["fuel_L_per_100km"].get<double>(), j["fuel_corrected_g"].get<double>() / 1e3 / 0.835 / km * 100.0,
+              1e-9);
   EXPECT_DOUBLE_EQ(j["p_initial_MPa"].get<double>(), 30.0);
   EXPECT_DOUBLE_EQ(j["final_window_MPa"]["lo"].get<double>(), 30.0);
   EXPECT_DOUBLE_EQ(j["final_window_MPa"]["hi"].get<double>(), 30.2);

@@ -9,9 +9,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "design/point_table.hpp"
 #include "tests/support/test_support.hpp"
@@ -19,10 +18,10 @@
 namespace hhv {
 namespace {
 
-using ::testing::HasSubstr;
-using ::testing::Not;
 using test::quoted;
 using test::run_hhv;
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kHead = R"(
 [study]
@@ -79,7 +78,8 @@ double best_sweep_point_around(const design::PointTable& t, double p, double v) 
   const auto& ok = t.values[t.column("meets_constraints")];
   double best = INFINITY;
   for (std::size_t i = 0; i < t.rows(); ++i)
-    if (ok[i] == 1.0 && std::abs(P[i] - p) <= 2.0 + 1e-9 && std::abs(V[i] - v) <= 20.0 + 1e-9) best = std::min(best, f[i]);
+    if (ok[i] == 1.0 && std::abs(P[i] - p) <= 2.0 + 1e-9 && std::abs(V[i] - v) <= 20.0 + 1e-9)
+      best = std::min(best, f[i]);
   return best;
 }
 
@@ -100,8 +100,10 @@ TEST(CmdOptimize, NloptAndIpoptReachTheBestSweepPointAndRecordTheirHistory) {
   test::TempDir dir;
   const design::PointTable sweep = sweep_table(dir);
   for (const std::string method : {"nlopt", "ipopt"}) {
-    const std::string opt = method == "nlopt" ? "[optimize]\nmethod = 'nlopt'\nalgorithm = 'LN_COBYLA'\nmax_evaluations = 30\n"
-                                               : "[optimize]\nmethod = 'ipopt'\nsurrogate_rounds = 5\ntrust_radius = 0.15\nxtol_rel = 0.01\n";
+    const std::string opt =
+        method == "nlopt"
+            ? "[optimize]\nmethod = 'nlopt'\nalgorithm = 'LN_COBYLA'\nmax_evaluations = 30\n"
+            : "[optimize]\nmethod = 'ipopt'\nsurrogate_rounds = 5\ntrust_radius = 0.15\nxtol_rel = 0.01\n";
     // Started near the braking limit: on this short cycle the DP fuel's grid noise is large
     // against the slopes, and the optimizers' job here is the constrained corner.
     std::string vars = kVariables;
@@ -113,10 +115,12 @@ TEST(CmdOptimize, NloptAndIpoptReachTheBestSweepPointAndRecordTheirHistory) {
     ASSERT_EQ(r.exit_code, 0) << method << r.err;
     const auto j = nlohmann::json::parse(r.out);
     expect_meets_constraints(j);
-    const double p = j["best_design"]["hpa.pressure_min_MPa"].get<double>(), v = j["best_design"]["hpa.gas_volume_L"].get<double>();
+    const double p = j["best_design"]["hpa.pressure_min_MPa"].get<double>(),
+                 v = j["best_design"]["hpa.gas_volume_L"].get<double>();
     const double around = best_sweep_point_around(sweep, p, v);
     ASSERT_TRUE(std::isfinite(around)) << method << " at " << p << " MPa, " << v << " L";
-    EXPECT_LE(j["best_objective_L_per_100km"].get<double>(), around + 1e-9) << method << " at " << p << " MPa, " << v << " L";
+    EXPECT_LE(j["best_objective_L_per_100km"].get<double>(), around + 1e-9)
+        << method << " at " << p << " MPa, " << v << " L";
     const auto h = design::read_point_table(out, "/history");
     EXPECT_EQ(h.rows(), j["history_entries"].get<std::size_t>());
     EXPECT_GE(h.rows(), j["dp_evaluations"].get<std::size_t>());

@@ -4,16 +4,14 @@
 // exit 2 naming file and key; the 2-rank MPI run equals the threaded run.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "design/point_table.hpp"
 #include "tests/support/test_support.hpp"
@@ -21,9 +19,9 @@
 namespace hhv {
 namespace {
 
-using ::testing::HasSubstr;
 using test::quoted;
 using test::run_hhv;
+using ::testing::HasSubstr;
 
 std::filesystem::path smoke() { return std::filesystem::path(HHV_SOURCE_DIR) / "data/studies/smoke.toml"; }
 
@@ -82,8 +80,7 @@ TEST(CmdSweep, SmokeTableHasEveryPointAxisAndMetric) {
   EXPECT_NEAR(req[0], 0.1 * 7000 * 9.81 * 0.439, 1e-9);
   EXPECT_LT(avail[0], avail[2]);
   EXPECT_LT(avail[2], avail[4]);
-  for (std::size_t i = 0; i < 6; ++i)
-    EXPECT_EQ(t.values[t.column("meets_braking")][i], avail[i] >= req[i] ? 1.0 : 0.0);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(t.values[t.column("meets_braking")][i], avail[i] >= req[i] ? 1.0 : 0.0);
   // Mass proxy: 2·ρ·P_max·V/σ = 2·7850·40e6·V/300e6.
   EXPECT_NEAR(t.values[t.column("accumulator_mass_kg")][1], 2 * 7850 * 40e6 * 0.09 / 300e6, 1e-9);
 }
@@ -152,16 +149,18 @@ TEST(CmdSweep, RuleObjectiveGivesWhatHhvSimulateGivesForEachPoint) {
   EXPECT_EQ(std::count(t.columns.begin(), t.columns.end(), "nedc_7000kg.fuel_g"), 0);
   for (std::size_t i = 0; i < 2; ++i) {
     const double p0 = t.values[t.column("hpa.pressure_min_MPa")][i];
-    const auto s = run_hhv("simulate --cycle nedc --mass 7000 --cap-demand --schedule economic --grid-pressure 41 "
-                           "--grid-displacement 11 --set hpa.gas_volume_L=70 --set hpa.pressure_min_MPa=" +
-                           std::to_string(static_cast<int>(p0)) + " --json");
+    const auto s = run_hhv(
+        "simulate --cycle nedc --mass 7000 --cap-demand --schedule economic --grid-pressure 41 "
+        "--grid-displacement 11 --set hpa.gas_volume_L=70 --set hpa.pressure_min_MPa=" +
+        std::to_string(static_cast<int>(p0)) + " --json");
     ASSERT_EQ(s.exit_code, 0) << s.err;
     const auto j = nlohmann::json::parse(s.out);
     EXPECT_EQ(t.values[t.column("feasible")][i], 1.0);
     EXPECT_NEAR(t.values[t.column("nedc_7000kg.rule_fuel_corrected_g")][i], j["fuel_corrected_g"].get<double>(), 1e-9);
     EXPECT_NEAR(t.values[t.column("nedc_7000kg.rule_fuel_g")][i], j["fuel_g"].get<double>(), 1e-9);
     EXPECT_NEAR(t.values[t.column("nedc_7000kg.rule_p_final_MPa")][i], j["p_final_MPa"].get<double>(), 1e-12);
-    EXPECT_EQ(t.values[t.column("objective_L_per_100km")][i], t.values[t.column("nedc_7000kg.rule_fuel_L_per_100km")][i]);
+    EXPECT_EQ(t.values[t.column("objective_L_per_100km")][i],
+              t.values[t.column("nedc_7000kg.rule_fuel_L_per_100km")][i]);
   }
 }
 
@@ -174,12 +173,15 @@ TEST(CmdSweep, BadStudyFilesExit2NamingFileAndKey) {
       {head + "[[axis]]\nkey = 'hpa.pressure_min_MPa'\nvalues = [10, -3]\n", "bad.toml:7: hpa.pressure_min_MPa = -3"},
       {head + "[[axis]]\nkey = 'hpa.no_such_key'\nvalues = [1]\n", "unknown key 'hpa.no_such_key'"},
       {head + "[[axis]]\nkey = 'hpa.gas_volume_L'\nfrom = 30\n", "needs values = [...] or from, to and points"},
-      {head + "[dp]\ngrid_presure = 41\n[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n", "bad.toml:7: unknown key 'dp.grid_presure'"},
-      {head + "[rule]\nschedule = 'weekly'\n", "bad.toml:7: rule.schedule = 'weekly': not dp, economic, dynamic or an existing CSV file"},
+      {head + "[dp]\ngrid_presure = 41\n[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n",
+       "bad.toml:7: unknown key 'dp.grid_presure'"},
+      {head + "[rule]\nschedule = 'weekly'\n",
+       "bad.toml:7: rule.schedule = 'weekly': not dp, economic, dynamic or an existing CSV file"},
       {head + "[dp]\ngrid_displacement = 10\n", "bad.toml:7: dp.grid_displacement = 10 must be odd"},
       {head + "[rule]\npressure_reserve_MPa = -1\n", "rule.pressure_reserve_MPa"},
       {"[study]\nobjective = 'fuel'\n", "bad.toml:2: study.objective = 'fuel' must be one of dp, rule, both"},
-      {head + "[[case]]\ncycle = 'no_such_cycle'\n[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n", "case.cycle = 'no_such_cycle'"},
+      {head + "[[case]]\ncycle = 'no_such_cycle'\n[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n",
+       "case.cycle = 'no_such_cycle'"},
       {head, "a sweep needs at least one [[axis]]"},
   };
   for (const auto& c : cases) {
@@ -198,9 +200,10 @@ TEST(CmdSweep, BadStudyFilesExit2NamingFileAndKey) {
 test::CommandResult run_mpi(const std::string& args) {
   test::TempDir dir;
   const auto out = dir.path() / "stdout", err = dir.path() / "stderr";
-  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
-                          "timeout 300 mpirun -np 2 --oversubscribe '" + std::string(HHV_BINARY) + "' " + args +
-                          " </dev/null >" + quoted(out) + " 2>" + quoted(err);
+  const std::string cmd =
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+      "timeout 300 mpirun -np 2 --oversubscribe '" +
+      std::string(HHV_BINARY) + "' " + args + " </dev/null >" + quoted(out) + " 2>" + quoted(err);
   const int status = std::system(cmd.c_str());
   test::CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

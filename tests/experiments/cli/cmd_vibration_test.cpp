@@ -83,8 +83,9 @@ TEST(QuarterCarCommand, JsonGivesTwoFrequenciesPerVehicle) {
   EXPECT_LT(ihv["frequencies_Hz"][1].get<double>(), cev["frequencies_Hz"][1].get<double>());
   EXPECT_EQ(ihv["frf_amplitude"]["tyre_deflection"].size(), 20u);
   test::TempDir dir;
-  const auto file = dir.write("q.toml", "sprung_mass_kg = 400\nunsprung_mass_kg = 40\nsuspension_stiffness_N_per_m = 20000\n"
-                                        "suspension_damping_Ns_per_m = 1500\ntyre_stiffness_N_per_m = 180000\n");
+  const auto file = dir.write("q.toml",
+                              "sprung_mass_kg = 400\nunsprung_mass_kg = 40\nsuspension_stiffness_N_per_m = 20000\n"
+                              "suspension_damping_Ns_per_m = 1500\ntyre_stiffness_N_per_m = 180000\n");
   const auto own = json_of("quarter-car --vehicle " + test::quoted(file) + " -o " + test::quoted(dir.path() / "q.h5"));
   EXPECT_EQ(own["frequencies_Hz"].size(), 2u);
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "q.h5"));
@@ -93,8 +94,10 @@ TEST(QuarterCarCommand, JsonGivesTwoFrequenciesPerVehicle) {
 TEST(ResponseCommand, HpmDrivingResonatesNearTheFirstNaturalFrequency) {
   test::TempDir dir;
   const auto out = dir.path() / "r.h5";
-  const auto j = json_of("response --model phhv6 --mode hpm --gear 1 --excitation hpm --speed-min-rpm 20 "
-                         "--speed-max-rpm 80 --points 31 -o " + test::quoted(out));
+  const auto j = json_of(
+      "response --model phhv6 --mode hpm --gear 1 --excitation hpm --speed-min-rpm 20 "
+      "--speed-max-rpm 80 --points 31 -o " +
+      test::quoted(out));
   EXPECT_EQ(j["speeds_rpm"].size(), 31u);
   // 18 pulses per revolution excite the 12.9 Hz mode at about 12.9 × 60 / 18 = 43 rpm.
   const double at = j["peak_at_speed_rpm"]["input"].get<double>();
@@ -104,8 +107,9 @@ TEST(ResponseCommand, HpmDrivingResonatesNearTheFirstNaturalFrequency) {
 }
 
 TEST(SensitivityCommand, StifferHpmClutchRaisesTheHpmMode) {
-  const auto j = json_of("sensitivity --model phhv6 --mode hybrid --parameter hpm-clutch-stiffness --values 500,1000,2000 "
-                         "--points 20");
+  const auto j = json_of(
+      "sensitivity --model phhv6 --mode hybrid --parameter hpm-clutch-stiffness --values 500,1000,2000 "
+      "--points 20");
   const auto f = j["frequencies_Hz"].get<std::vector<std::vector<double>>>();
   ASSERT_EQ(f.size(), 3u);
   EXPECT_LT(f[0][2], f[1][2]);
