@@ -186,7 +186,7 @@ class VehiclePlant {
   /// One line on step k: index, time, speeds, acceleration.
   std::string describe_step(std::size_t k) const;
 
-  // ---- batched form ----
+  // ---- batched form (defined inline in core/plant/batch.hpp: include it to call these) ----
 
   /// HPA oil volume [m³] and pressure difference Δp [Pa] of S pressures.
   void accumulator_state(std::size_t S, const double* pressure, double* oil_volume, double* pressure_difference) const;

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/plant/batch.hpp"
 #include "core/plant/signals.hpp"
 
 namespace hhv::dp {

@@ -1,22 +1,26 @@
-// VehiclePlant's batched form: the step physics of the header over a slab of S HPA pressures, in
-// loops over contiguous arrays the compiler vectorizes (the DP's hot loop). Bitwise the same
-// arithmetic for any S, so results do not depend on how the DP engine blocks its states.
+// VehiclePlant's batched form: the step physics of core/plant/vehicle_plant.hpp over a slab of S HPA
+// pressures, in loops over contiguous arrays the compiler vectorizes (the DP's hot loop). Inline,
+// so that a DP adapter including this header gets the loops inlined into its evaluate(); every
+// translation unit that calls these functions includes it. Bitwise the same arithmetic for any S,
+// so results do not depend on how the DP engine blocks its states.
+#pragma once
+
 #include <algorithm>
 
 #include "core/plant/vehicle_plant.hpp"
 
 namespace hhv::plant {
 
-void VehiclePlant::accumulator_state(std::size_t S, const double* pressure, double* oil_volume,
-                                     double* pressure_diff) const {
+inline void VehiclePlant::accumulator_state(std::size_t S, const double* pressure, double* oil_volume,
+                                            double* pressure_diff) const {
   for (std::size_t s = 0; s < S; ++s) {
     oil_volume[s] = hydraulics_ ? hpa_.oil_volume(pressure[s]) : 0.0;
     pressure_diff[s] = hydraulics_ ? pressure_difference(hpa_, lpa_, pressure[s]) : 0.0;
   }
 }
 
-void VehiclePlant::hpm_linear_coefficients(const StepPhysics& c, std::size_t S, const double* dp,
-                                           const HpmLinear& k) const {
+inline void VehiclePlant::hpm_linear_coefficients(const StepPhysics& c, std::size_t S, const double* dp,
+                                                  const HpmLinear& k) const {
   for (std::size_t s = 0; s < S; ++s) {
     const HpmPoint p1 = hpm_.evaluate(1.0, dp[s], c.hpm_speed), ph = hpm_.evaluate(0.5, dp[s], c.hpm_speed);
     const HpmPoint n1 = hpm_.evaluate(-1.0, dp[s], c.hpm_speed), nh = hpm_.evaluate(-0.5, dp[s], c.hpm_speed);
@@ -31,8 +35,9 @@ void VehiclePlant::hpm_linear_coefficients(const StepPhysics& c, std::size_t S, 
   }
 }
 
-std::size_t VehiclePlant::hpm_row(const StepPhysics& c, double x, std::size_t S, const HpmLinear& k,
-                                  const double* oil_volume, double* hpm_wheel, double* pressure_next) const {
+inline std::size_t VehiclePlant::hpm_row(const StepPhysics& c, double x, std::size_t S, const HpmLinear& k,
+                                         const double* __restrict oil_volume, double* __restrict hpm_wheel,
+                                         double* __restrict pressure_next) const {
   const bool pos = x > 0.0;
   const double* ta = pos ? k.torque_a_pos : k.torque_a_neg;
   const double* tb = pos ? k.torque_b_pos : k.torque_b_neg;
@@ -66,8 +71,8 @@ std::size_t VehiclePlant::hpm_row(const StepPhysics& c, double x, std::size_t S,
   return outside;
 }
 
-void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool hpm_engaged, std::size_t S,
-                               const double* hpm_wheel, double* fuel) const {
+inline void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool hpm_engaged, std::size_t S,
+                                      const double* __restrict hpm_wheel, double* __restrict fuel) const {
   if (!c.gear_allowed[g]) {
     std::fill_n(fuel, S, kInf);
     return;
@@ -102,7 +107,7 @@ void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool hpm_eng
   }
 }
 
-double VehiclePlant::table_pressure_after(double p, double dv) const {
+inline double VehiclePlant::table_pressure_after(double p, double dv) const {
   const double t = (hpa_.oil_volume(p) + dv - table_volume_lo_) * table_inverse_step_;
   const double last = static_cast<double>(pressure_table_.size() - 1);
   if (!(t >= 0.0 && t <= last)) return t < 0.0 ? pressure_min_ - 1e6 : pressure_max_ + 1e6;
