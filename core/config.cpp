@@ -61,10 +61,10 @@ TomlReader::TomlReader(toml::table root, std::string source, const std::vector<s
     : root_(std::move(root)), source_(std::move(source)) {
   for (const auto& item : overrides) {
     const auto eq = item.find('=');
-    HHV_THROW_UNLESS(eq != std::string::npos && eq > 0, "--set " + item + ": expected section.key=value");
+    HHV_THROW_UNLESS(eq != std::string::npos && eq > 0, "override " + item + ": expected section.key=value");
     const std::string key = item.substr(0, eq);
     const std::string value = item.substr(eq + 1);
-    HHV_THROW_UNLESS(key.find('.') != std::string::npos, "--set " + item + ": key must be section.key");
+    HHV_THROW_UNLESS(key.find('.') != std::string::npos, "override " + item + ": key must be section.key");
     toml::table parsed;
     try {
       parsed = toml::parse("v = " + value);
@@ -81,11 +81,11 @@ TomlReader::TomlReader(toml::table root, std::string source, const std::vector<s
         table->insert(part, toml::table{});
         node = table->get(part);
       }
-      HHV_THROW_UNLESS(node->is_table(), "--set " + item + ": '" + part + "' is not a section");
+      HHV_THROW_UNLESS(node->is_table(), "override " + item + ": '" + part + "' is not a section");
       table = node->as_table();
     }
     table->insert_or_assign(key.substr(start), *parsed.get("v"));
-    override_origin_[key] = "--set " + item;
+    override_origin_[key] = "override " + item;
   }
 }
 

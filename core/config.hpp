@@ -6,7 +6,7 @@
 // external unit to SI (`to_si`: the factor from the key's unit to SI) and checking the rule;
 // TomlWriter writes the resolved values back in the external units, so `hhv vehicle show` and
 // the config stored in every result file are the same text. Unknown keys, wrong types and values
-// that break a rule are InputErrors naming file:line (or the --set override) and the key.
+// that break a rule are InputErrors naming file:line (or "override key=value") and the key.
 // A key bound without a rule only has to be a finite number (an int for integer()): for the fields
 // of a struct whose validate() holds their ranges, which the loader reports at where(key).
 #pragma once
@@ -36,7 +36,7 @@ inline Rule any_finite() { return {}; }
 /// Reads a TOML document into parameter structs.
 class TomlReader {
  public:
-  /// @param source file name for messages; @param overrides `--set key=value` strings applied first.
+  /// @param source file name for messages; @param overrides `key=value` strings applied first.
   /// @throws InputError for a malformed override.
   TomlReader(toml::table root, std::string source, const std::vector<std::string>& overrides = {});
 
@@ -52,7 +52,7 @@ class TomlReader {
   /// @throws InputError naming the first key that no bind() read.
   void finish() const;
 
-  /// "file:line" (or "--set key=value") of a key, for messages of later consistency checks.
+  /// "file:line" (or "override key=value") of a key, for messages of later consistency checks.
   std::string where(std::string_view key) const;
 
  private:

@@ -43,7 +43,7 @@ struct VehicleConfig {
 
 /// Loads a preset name (data/vehicles/NAME.toml along the data path) or a TOML file, applies the
 /// overrides, checks every value and the consistency between them.
-/// @throws InputError naming file:line (or the --set override) and the key.
+/// @throws InputError naming file:line (or "override key=value") and the key.
 VehicleConfig load_vehicle(const std::string& name_or_file, const std::vector<std::string>& overrides = {},
                            const std::filesystem::path& data_dir = {});
 

@@ -36,6 +36,7 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"hysteresis_kmh", "--hysteresis-kmh"},
     {"pressure_reserve", "--pressure-reserve-MPa"},
     {"schedule", "--schedule"},
+    {"override", "--set"},  // core/config: a key=value override of a vehicle
     // vibration/excitation.hpp, speed_response.hpp
     {"source", "--excitation"},
     {"speed_rpm", "--speed-rpm"},

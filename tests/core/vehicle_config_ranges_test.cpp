@@ -186,7 +186,7 @@ TEST(VehicleConfigRanges, AnOverrideIsNamedInsteadOfALine) {
     FAIL();
   } catch (const ParameterError& e) {
     EXPECT_EQ(e.key(), "engine.compression_ratio");
-    EXPECT_STREQ(e.what(), "--set engine.compression_ratio=26: engine.compression_ratio = 26 must be in [8, 25]");
+    EXPECT_STREQ(e.what(), "override engine.compression_ratio=26: engine.compression_ratio = 26 must be in [8, 25]");
   }
 }
 

@@ -57,7 +57,7 @@ TEST(VehicleConfig, UnknownKeysNameFileLineAndTheKnownKeys) {
   EXPECT_THAT(error_of("[vehicle]\nmass_kg = 7000\nmas_kg = 1\n"),
               HasSubstr("v.toml:3: unknown key 'vehicle.mas_kg' (known keys there:"));
   EXPECT_THAT(error_of("[vehicel]\nmass_kg = 7000\n"), HasSubstr("unknown key 'vehicel.mass_kg' (no such section)"));
-  EXPECT_THAT(error_of("", {"vehicle.nope=3"}), HasSubstr("--set vehicle.nope=3: unknown key"));
+  EXPECT_THAT(error_of("", {"vehicle.nope=3"}), HasSubstr("override vehicle.nope=3: unknown key"));
 }
 
 TEST(VehicleConfig, WrongTypesAndImpossibleValuesAreRefusedWithTheRule) {
