@@ -22,8 +22,7 @@ void VehiclePlant::cap_accelerations() {
     for (std::size_t g = 0; g < gear_count_; ++g) {
       if (!c.gear_allowed[g]) continue;
       // engine alone (the PHHV and the original get the same trace): HPM clutch open, its inertia not in δ
-      const double cap = machine_to_wheel_torque(c.engine_torque_max[g], dl.gear_ratios[g] * dl.final_drive_ratio,
-                                                 dl.gear_efficiencies[g] * dl.final_drive_efficiency);
+      const double cap = engine_to_wheel(g, c.engine_torque_max[g]);
       if (c.wheel_demand(g, true, false) <= cap) ok = true;
       const double delta = rotational_inertia_factor(vp, dl, vp.mass, g, true, 0.0);
       a_best = std::max(a_best, (cap / vp.wheel_radius - road_load) / (delta * vp.mass));
@@ -44,16 +43,13 @@ std::string VehiclePlant::describe_step(std::size_t k) const {
 
 std::optional<std::string> VehiclePlant::capability_check() const {
   StepPhysics c;
-  const DrivelineParams& dl = config_.driveline;
   for (std::size_t k = 0; k < steps_.size(); ++k) {
     step(k, c);
     if (c.standstill) continue;
     double hpm_best = 0.0;  // best HPM wheel torque: full displacement at the highest pressure
     if (c.hpm_can_engage) {
       const double dp = pressure_difference(hpa_, lpa_, pressure_max_);
-      hpm_best = machine_to_wheel_torque(hpm_.evaluate(1.0, dp, c.hpm_speed).torque_shaft,
-                                         config_.hpm.gear_ratio * dl.final_drive_ratio,
-                                         config_.hpm.gear_efficiency * dl.final_drive_efficiency);
+      hpm_best = hpm_to_wheel(hpm_.evaluate(1.0, dp, c.hpm_speed).torque_shaft);
     }
     bool ok = false, any_gear = false;
     double best = -kInf, demand = 0.0;
@@ -62,8 +58,7 @@ std::optional<std::string> VehiclePlant::capability_check() const {
       any_gear = true;
       if (c.wheel_demand(g, false, true) - hpm_best <= 0.0 || c.wheel_demand(g, false, false) <= 0.0)
         ok = true;  // engine declutched
-      const double engine = machine_to_wheel_torque(c.engine_torque_max[g], dl.gear_ratios[g] * dl.final_drive_ratio,
-                                                    dl.gear_efficiencies[g] * dl.final_drive_efficiency);
+      const double engine = engine_to_wheel(g, c.engine_torque_max[g]);
       const double cap = engine + hpm_best;
       if (c.wheel_demand(g, true, true) <= cap || c.wheel_demand(g, true, false) <= engine)
         ok = true;  // with the HPM, or alone

@@ -1,6 +1,7 @@
 // VehiclePlant's scalar model at one point (the header's step physics, from the core models
 // directly) and the Fig. 3.2 (b) classification of the point.
 #include <algorithm>
+#include <string>
 
 #include "core/plant/vehicle_plant.hpp"
 #include "core/vehicle.hpp"
@@ -21,8 +22,17 @@ const char* to_string(DriveMode m) {
 }
 
 const char* drive_mode_codes() {
-  return "0=standstill,1=hpm_only,2=engine_only,3=hybrid,4=engine_charging,5=regenerative_braking,"
-         "6=mechanical_braking";
+  static const std::string codes = [] {
+    std::string s;
+    for (int m = 0; m < kDriveModeCount; ++m) {
+      if (m > 0) s += ',';
+      s += std::to_string(m);
+      s += '=';
+      s += to_string(static_cast<DriveMode>(m));
+    }
+    return s;
+  }();
+  return codes.c_str();
 }
 
 namespace {
@@ -71,8 +81,7 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
       o.hpm_efficiency = hp.eta;
       o.pressure_next = hpa_.pressure_after_oil_flow(pressure, -hp.flow_from_hpa * c.dt);
     }
-    o.hpm_wheel_torque = machine_to_wheel_torque(o.hpm_torque, config_.hpm.gear_ratio * dl.final_drive_ratio,
-                                                 config_.hpm.gear_efficiency * dl.final_drive_efficiency);
+    o.hpm_wheel_torque = hpm_to_wheel(o.hpm_torque);
   }
   const double hpm_ratio = o.hpm_engaged ? config_.hpm.gear_ratio : 0.0;
   const double delta_coupled = rotational_inertia_factor(vp, dl, vp.mass, g, true, hpm_ratio);

@@ -40,13 +40,22 @@ double VehiclePlant::max_pump_displacement(const StepPhysics& d, double p) const
   return hi;
 }
 
+double VehiclePlant::engine_to_wheel(std::size_t g, double engine_torque) const {
+  const DrivelineParams& dl = config_.driveline;
+  return machine_to_wheel_torque(engine_torque, dl.gear_ratios[g] * dl.final_drive_ratio,
+                                 dl.gear_efficiencies[g] * dl.final_drive_efficiency);
+}
+
+double VehiclePlant::hpm_to_wheel(double hpm_torque) const {
+  const DrivelineParams& dl = config_.driveline;
+  return machine_to_wheel_torque(hpm_torque, config_.hpm.gear_ratio * dl.final_drive_ratio,
+                                 config_.hpm.gear_efficiency * dl.final_drive_efficiency);
+}
+
 double VehiclePlant::hpm_wheel_torque(const StepPhysics& d, double p, double x) const {
   if (!d.hpm_can_engage || x == 0.0) return 0.0;  // declutched
-  const DrivelineParams& dl = config_.driveline;
   const double dp = pressure_difference(hpa_, lpa_, p);
-  const double t = hpm_.evaluate(x, dp, d.hpm_speed).torque_shaft;
-  return machine_to_wheel_torque(t, config_.hpm.gear_ratio * dl.final_drive_ratio,
-                                 config_.hpm.gear_efficiency * dl.final_drive_efficiency);
+  return hpm_to_wheel(hpm_.evaluate(x, dp, d.hpm_speed).torque_shaft);
 }
 
 double VehiclePlant::displacement_for_wheel_torque(const StepPhysics& d, double p, double wheel_torque,
@@ -68,9 +77,7 @@ double VehiclePlant::gear_force_max(int gear, double v) const {
   const double we = dl.final_drive_ratio * v / config_.vehicle.wheel_radius * dl.gear_ratios[g];
   if (we > engine_.max_speed()) return 0.0;
   const double t = engine_.max_torque(std::max(we, engine_.idle_speed()));
-  return machine_to_wheel_torque(t, dl.gear_ratios[g] * dl.final_drive_ratio,
-                                 dl.gear_efficiencies[g] * dl.final_drive_efficiency) /
-         config_.vehicle.wheel_radius;
+  return engine_to_wheel(g, t) / config_.vehicle.wheel_radius;
 }
 
 double VehiclePlant::envelope_force(double v) const {

@@ -207,6 +207,10 @@ class VehiclePlant {
 
  private:
   void compute_step(std::size_t k, StepPhysics& out) const;
+  // N·m at the wheels of an engine torque in gear (index) and of an HPM shaft torque, with the mesh
+  // efficiencies of core/vehicle.hpp's convention.
+  double engine_to_wheel(std::size_t gear_index, double engine_torque) const;
+  double hpm_to_wheel(double hpm_torque) const;
   void cap_accelerations();
   void build_pressure_table(std::size_t points);
   void build_fuel_torque_axis();
