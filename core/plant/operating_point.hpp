@@ -56,6 +56,11 @@ struct OperatingPoint {
   double pressure = 0, pressure_next = 0, pressure_difference = 0;  ///< Pa
   int gear = 1;                                                     ///< 1-based
   DriveMode mode = DriveMode::Standstill;
+  /// Rotating energy at the step's start, where a clutch closing or opening, an engine start or a
+  /// gear change makes an inertia's speed jump: J the engine supplies to synchronize (downshift,
+  /// clutch closing, cranking, HPM spin-up), J of rotating energy dissipated (upshift, declutching,
+  /// engine stop, clutch slip). transition_fuel (kg) is part of cost.
+  double transition_work = 0, transition_loss = 0, transition_fuel = 0;
 };
 
 }  // namespace hhv::plant
