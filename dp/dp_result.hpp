@@ -17,7 +17,9 @@ struct DpTrajectory {
   std::vector<double> state;              ///< (steps+1) × dims, x_k at [k*dims + d]
   std::vector<std::uint32_t> control;     ///< steps: control combination index
   std::vector<double> control_value;      ///< steps × num_controls
-  std::vector<double> stage_cost;         ///< steps
+  std::vector<double> stage_cost;         ///< steps (with the mode transition's cost)
+  std::vector<std::uint32_t> mode;        ///< steps+1: mode[0] the initial mode, mode[k+1] that of step k
+  std::vector<double> transition_cost;    ///< steps: the part of stage_cost the mode transition costs
   std::vector<std::string> signal_names;  ///< from the problem's signals() hook, if any
   std::vector<double> signals;            ///< steps × signal_names.size()
   double x(std::size_t k, std::size_t d = 0) const { return state[k * dims + d]; }

@@ -18,6 +18,11 @@
 //     //           j control variables only (e.g. pressure on displacement, not on gear): the
 //     //           engine then reads next rows c < M = count(0)···count(j-1) only, uses row c % M
 //     //           for combination c, and interpolates J once per M rows instead of per row.
+//     // optional: a discrete mode besides the state (dp/solver.hpp: "Modes"):
+//     //           std::size_t num_modes() const;                   M >= 1
+//     //           std::size_t mode_of_control(std::size_t c) const; the mode combination c enters
+//     //           void transition_costs(std::size_t k, const StepCache&, std::span<double> t) const;
+//     //             t[a*M + b]: finite cost of entering mode b at step k from mode a
 //     // optional: std::vector<std::string> signal_names() const;
 //     //           void signals(std::size_t k, const StepCache&, std::span<const double> x,
 //     //                        std::size_t control, std::span<double> out) const;
@@ -76,6 +81,13 @@ concept HasScratch = requires(const P& p, std::size_t n) {
 template <class P>
 concept HasNextStateControls = requires(const P& p) {
   { p.next_state_controls() } -> std::convertible_to<std::size_t>;
+};
+
+template <class P>
+concept HasModes = requires(const P& p, std::size_t k, const typename P::StepCache& cache, std::span<double> t) {
+  { p.num_modes() } -> std::convertible_to<std::size_t>;
+  { p.mode_of_control(k) } -> std::convertible_to<std::size_t>;
+  p.transition_costs(k, cache, t);
 };
 
 template <class P>

@@ -175,6 +175,35 @@ inline void minimize_slab(const SlabView& v, const Interp& interp, double* best,
   }
 }
 
+/// Modes (dp/solver.hpp): folds the combinations `combos` (ascending) of one mode into best/arg
+/// of every point of a slab, with J_{k+1} of that mode (interp); best/arg/reach are not reset, so
+/// that the reach of a point accumulates over every mode. `shared` as in minimize_slab: the next
+/// state of combination c is row c % shared (c itself when 0).
+template <bool Reach, class Interp>
+inline void fold_combos(const SlabView& v, const Interp& interp, const std::uint32_t* combos, std::size_t n,
+                        double* best, std::int32_t* arg, double* rmax, double* rmin, double lo1, double hi1, double tol,
+                        std::size_t shared) {
+  const std::size_t S = v.num_states;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t c = combos[j];
+    const std::size_t row = (shared > 0 ? c % shared : c) * v.stride;
+    const double* cost = v.cost + c * v.stride;
+    for (std::size_t s = 0; s < S; ++s) {
+      if (!(cost[s] < kInf)) continue;  // skips +inf, NaN
+      if constexpr (Reach) {
+        const double nx = v.next[0][row + s];
+        if (nx <= hi1 + tol) rmax[s] = std::max(rmax[s], nx);
+        if (nx >= lo1 - tol) rmin[s] = std::min(rmin[s], nx);
+      }
+      const double val = cost[s] + interp(v.next, row + s);
+      if (val < best[s]) {
+        best[s] = val;
+        arg[s] = static_cast<std::int32_t>(c);
+      }
+    }
+  }
+}
+
 std::size_t auto_slab_states(std::size_t num_controls, std::size_t dims, std::size_t num_nodes);
 void check_initial_state(const StateGrid& grid, std::span<const double> x0);
 double terminal_cost(const FinalStateOptions& fs, std::span<const double> x, std::span<const double> x0);

@@ -13,6 +13,16 @@
 // less than interior ones); every node's minimum is computed by one thread over the controls in a
 // fixed order with strict '<' (lowest control index wins a tie) and no value depends on which
 // thread took a block, so results are bitwise identical for any number of threads.
+//
+// Modes (a problem with HasModes, dp/problem.hpp): besides the state x the system is in one of M
+// discrete modes (a vehicle's engine clutch and gear, say); control combination c enters mode
+// μ(c) = mode_of_control(c), and step k costs g_k(x, c) + T_k(m, μ(c)) from mode m, with finite
+// transition costs T_k. Neither g nor the next state depends on m, so the recursion is
+//   A_k(x, μ) = min_{c: μ(c)=μ} g_k(x, c) + J_{k+1}(f(x, c), μ),   J_k(x, m) = min_μ A_k(x, μ) + T_k(m, μ):
+// the stage is evaluated once per state point whatever the mode, J is kept per mode (M arrays per
+// step) and the second minimum costs M² per point. Every mode can follow every feasible path (the
+// transitions are finite), so one boundary line per step serves all modes, with its end costs per
+// mode. The forward pass carries the mode (trajectory.mode).
 #pragma once
 
 #include <omp.h>
@@ -53,15 +63,30 @@ class DpSolver {
     HHV_THROW_UNLESS(N_ >= 1, "dp: the problem has no step");
     ns_ = sg.size();
     nc_ = cg.size();
+    if constexpr (HasModes<P>) {
+      M_ = p_.num_modes();
+      HHV_THROW_UNLESS(M_ >= 1 && M_ <= 64, "dp: num_modes() must be in [1, 64]");
+      combos_of_mode_.assign(M_, {});
+      for (std::size_t c = 0; c < nc_; ++c) {
+        const std::size_t m = p_.mode_of_control(c);
+        HHV_THROW_UNLESS(m < M_, "dp: mode_of_control(" + std::to_string(c) + ") is not below num_modes()");
+        combos_of_mode_[m].push_back(static_cast<std::uint32_t>(c));
+      }
+      for (auto& t : transition_) t.assign(M_ * M_, 0.0);
+    }
     S_ = opt_.slab_states > 0 ? std::min(opt_.slab_states, ns_) : detail::auto_slab_states(nc_, D_, ns_);
     nblocks_ = (ns_ + S_ - 1) / S_;
     if (opt_.storage == CostToGoStorage::kFloat)
-      Jf_.assign((N_ + 1) * ns_, 0.0f);
+      Jf_.assign((N_ + 1) * M_ * ns_, 0.0f);
     else
-      Jd_.assign((N_ + 1) * ns_, 0.0);
-    if (opt_.store_policy) policy_.assign(N_ * ns_, -1);
+      Jd_.assign((N_ + 1) * M_ * ns_, 0.0);
+    if (opt_.store_policy) policy_.assign(N_ * M_ * ns_, -1);
     if (opt_.boundary == BoundaryMethod::kLine) {
       lines_.assign(N_ + 1, detail::Line{});
+      if (kModes) {
+        line_jlo_.assign((N_ + 1) * M_, kInf);
+        line_jhi_.assign((N_ + 1) * M_, kInf);
+      }
       reach_max_.assign(2 * ns_, 0.0);  // by step parity: see backward()
       reach_min_.assign(2 * ns_, 0.0);
     }
@@ -87,6 +112,8 @@ class DpSolver {
     tr.control.assign(N_, 0);
     tr.control_value.assign(N_ * cg.num_controls(), 0.0);
     tr.stage_cost.assign(N_, 0.0);
+    tr.mode.assign(N_ + 1, 0);
+    tr.transition_cost.assign(N_, 0.0);
     if constexpr (HasSignals<P>) {
       tr.signal_names = p_.signal_names();
       tr.signals.assign(N_ * tr.signal_names.size(), 0.0);
@@ -101,10 +128,13 @@ class DpSolver {
   }
 
   /// Backward pass for this initial state (the terminal penalty refers to x_0) and forward pass
-  /// from it. Returns the solver's result object, reused by the next solve.
-  /// @throws InputError when x0 has the wrong size or lies outside the state grid.
-  const DpResult& solve(std::span<const double> x0) {
+  /// from it and the initial mode (modes only). Returns the solver's result object, reused by the
+  /// next solve.
+  /// @throws InputError when x0 has the wrong size or lies outside the state grid, or mode0 >= M.
+  const DpResult& solve(std::span<const double> x0, std::size_t mode0 = 0) {
     detail::check_initial_state(p_.state_grid(), x0);
+    HHV_THROW_UNLESS(mode0 < M_, "dp: initial mode " + std::to_string(mode0) + " is not below num_modes()");
+    mode0_ = mode0;
     const int nt = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
     ensure_threads(nt);
     for (std::size_t d = 0; d < D_; ++d) x0_[d] = x0[d];
@@ -135,28 +165,35 @@ class DpSolver {
   const P& problem() const { return p_; }
   const DpOptions& options() const { return opt_; }
 
-  /// Cost-to-go J_k at node i (after solve()).
-  double cost_to_go(std::size_t k, std::size_t i) const {
-    return opt_.storage == CostToGoStorage::kFloat ? static_cast<double>(Jf_[k * ns_ + i]) : Jd_[k * ns_ + i];
+  /// Number of modes (1 for a problem without them).
+  std::size_t num_modes() const { return M_; }
+  /// Cost-to-go J_k at node i in mode m (after solve()).
+  double cost_to_go(std::size_t k, std::size_t i, std::size_t m = 0) const {
+    const std::size_t j = (k * M_ + m) * ns_ + i;
+    return opt_.storage == CostToGoStorage::kFloat ? static_cast<double>(Jf_[j]) : Jd_[j];
   }
-  /// J_k interpolated at x the way the engine does (boundary lines included).
-  double value(std::size_t k, std::span<const double> x) const {
+  /// J_k interpolated at x in mode m the way the engine does (boundary lines included).
+  double value(std::size_t k, std::span<const double> x, std::size_t m = 0) const {
     std::array<double, kMaxStateDims> buf{};
     std::array<double*, kMaxStateDims> rows{};
     for (std::size_t d = 0; d < D_; ++d) {
       buf[d] = x[d];
       rows[d] = &buf[d];
     }
-    if (opt_.storage == CostToGoStorage::kFloat) return interp_value(Jf_.data(), k, rows);
-    return interp_value(Jd_.data(), k, rows);
+    if (opt_.storage == CostToGoStorage::kFloat) return interp_value(Jf_.data(), k, rows, m);
+    return interp_value(Jd_.data(), k, rows, m);
   }
-  /// Argmin control of node i at step k (needs store_policy); -1 when infeasible.
-  std::int32_t policy(std::size_t k, std::size_t i) const { return policy_[k * ns_ + i]; }
+  /// Argmin control of node i in mode m at step k (needs store_policy); -1 when infeasible.
+  std::int32_t policy(std::size_t k, std::size_t i, std::size_t m = 0) const { return policy_[(k * M_ + m) * ns_ + i]; }
 
  private:
   struct Buffer {
     std::vector<double> next, cost, best, rmax, rmin, scratch, jn;
     std::vector<std::int32_t> arg;
+    // modes: A per mode and point with its argmin; a boundary line's end costs per mode (of the
+    // line in use and of the one being computed)
+    std::vector<double> mode_best, line_jlo, line_jhi, new_jlo, new_jhi;
+    std::vector<std::int32_t> mode_arg;
   };
 
   static double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -173,6 +210,11 @@ class DpSolver {
     b.scratch.assign(scratch, 0.0);
     b.arg.assign(S, 0);
     b.jn.assign(shared_ > 0 ? 2 * S : 0, 0.0);
+    if (kModes) {
+      b.mode_best.assign(M_ * S, 0.0);
+      b.mode_arg.assign(M_ * S, 0);
+      for (auto* v : {&b.line_jlo, &b.line_jhi, &b.new_jlo, &b.new_jhi}) v->assign(M_, kInf);
+    }
     return b;
   }
 
@@ -196,12 +238,13 @@ class DpSolver {
 
   std::size_t memory_bytes() const {
     std::size_t m = Jd_.capacity() * sizeof(double) + Jf_.capacity() * sizeof(float) +
+                    (line_jlo_.capacity() + line_jhi_.capacity()) * sizeof(double) +
                     policy_.capacity() * sizeof(std::int32_t) + (reach_max_.capacity() + reach_min_.capacity()) * 8;
     auto buf = [](const Buffer& b) {
       return (b.next.capacity() + b.cost.capacity() + b.best.capacity() + b.rmax.capacity() + b.rmin.capacity() +
-              b.scratch.capacity() + b.jn.capacity()) *
+              b.scratch.capacity() + b.jn.capacity() + b.mode_best.capacity() + 4 * b.line_jlo.capacity()) *
                  sizeof(double) +
-             b.arg.capacity() * sizeof(std::int32_t);
+             (b.arg.capacity() + b.mode_arg.capacity()) * sizeof(std::int32_t);
     };
     for (const Buffer& b : bufs_) m += buf(b);
     for (const Buffer& b : line_bufs_) m += buf(b);
@@ -215,9 +258,28 @@ class DpSolver {
 
   bool use_lines() const { return opt_.boundary == BoundaryMethod::kLine; }
 
-  void prepare(std::size_t k, typename P::StepCache& cache) {
-    p_.prepare_step(k, cache);
+  // Step k's invariants into cache slot `slot` (and its transition costs, modes).
+  void prepare(std::size_t k, std::size_t slot) {
+    p_.prepare_step(k, caches_[slot]);
+    if constexpr (HasModes<P>)
+      p_.transition_costs(k, static_cast<const typename P::StepCache&>(caches_[slot]),
+                          std::span<double>(transition_[slot]));
     if (opt_.progress) opt_.progress(++prepared_, 2 * N_);
+  }
+
+  // Step k's line end costs per mode in v (line_jlo_ or line_jhi_); nullptr without modes or lines.
+  const double* line_costs(const std::vector<double>& v, std::size_t k) const {
+    return v.empty() ? nullptr : v.data() + k * M_;
+  }
+
+  // Line L with the end costs of mode m (per-mode arrays jlo/jhi; L itself without modes).
+  detail::Line mode_line(const detail::Line& L, const double* jlo, const double* jhi, std::size_t m) const {
+    detail::Line Lm = L;
+    if (kModes && use_lines()) {
+      Lm.jlo = jlo[m];
+      Lm.jhi = jhi[m];
+    }
+    return Lm;
   }
 
   // Calls fn(interp) with the fastest interpolator of J_k (its boundary line L with kLine).
@@ -241,9 +303,11 @@ class DpSolver {
   }
 
   template <class T>
-  double interp_value(const T* J, std::size_t k, const std::array<double*, kMaxStateDims>& rows) const {
-    return with_interp(J + k * ns_, use_lines() ? lines_[k] : detail::Line{},
-                       [&](const auto& in) { return in(rows, 0); });
+  double interp_value(const T* J, std::size_t k, const std::array<double*, kMaxStateDims>& rows,
+                      std::size_t m = 0) const {
+    const detail::Line L =
+        use_lines() ? mode_line(lines_[k], line_costs(line_jlo_, k), line_costs(line_jhi_, k), m) : detail::Line{};
+    return with_interp(J + (k * M_ + m) * ns_, L, [&](const auto& in) { return in(rows, 0); });
   }
 
   template <class T>
@@ -258,7 +322,7 @@ class DpSolver {
       const double v = detail::in_window(opt_.final_state, xs)
                            ? detail::terminal_cost(opt_.final_state, xs, std::span<const double>(x0_.data(), D_))
                            : kInf;
-      JN[i] = static_cast<T>(v);
+      for (std::size_t m = 0; m < M_; ++m) JN[m * ns_ + i] = static_cast<T>(v);
       inf_nodes += !(v < kInf);
     }
     result_.infeasible_nodes_per_step[N_] = inf_nodes;
@@ -273,6 +337,10 @@ class DpSolver {
       L.jlo = L.lo <= L.hi ? detail::terminal_cost(fs, std::span<const double>(&L.lo, 1), r) : kInf;
       L.jhi = L.lo <= L.hi ? detail::terminal_cost(fs, std::span<const double>(&L.hi, 1), r) : kInf;
       set_line_nodes(L);
+      if (kModes) {
+        std::fill_n(line_jlo_.begin() + N_ * M_, M_, L.jlo);
+        std::fill_n(line_jhi_.begin() + N_ * M_, M_, L.jhi);
+      }
     }
   }
 
@@ -303,27 +371,35 @@ class DpSolver {
   // same line from the same data, so the result stays independent of the thread count.
   template <class T>
   void backward(T* J, int nt) {
-    terminal(J + N_ * ns_);
+    terminal(J + N_ * M_ * ns_);
     const StateGrid& sg = p_.state_grid();
-    prepare(N_ - 1, caches_[(N_ - 1) % 3]);
+    prepare(N_ - 1, (N_ - 1) % 3);
     std::uint64_t line_evaluations = 0;
 #pragma omp parallel num_threads(nt)
     {
       const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
       Buffer& b = bufs_[tid];
       detail::Line L1 = use_lines() ? lines_[N_] : detail::Line{};  // line of step k+1
+      Buffer* lb = use_lines() ? &line_bufs_[tid] : nullptr;        // its end costs per mode (modes)
+      if (lb != nullptr && kModes) {
+        std::copy_n(line_jlo_.begin() + N_ * M_, M_, lb->line_jlo.begin());
+        std::copy_n(line_jhi_.begin() + N_ * M_, M_, lb->line_jhi.begin());
+      }
       std::uint64_t evals = 0;
       for (std::size_t kk = N_; kk-- > 0;) {
         const std::size_t k = kk;
         const typename P::StepCache& cache = caches_[k % 3];
 #pragma omp master
-        if (k > 0) prepare(k - 1, caches_[(k - 1) % 3]);
-        T* Jk = J + k * ns_;
-        const T* Jn = J + (k + 1) * ns_;
+        if (k > 0) prepare(k - 1, (k - 1) % 3);
+        T* Jk = J + k * M_ * ns_;
+        const T* Jn = J + (k + 1) * M_ * ns_;
         double* rmax = use_lines() ? reach_max_.data() + (k & 1) * ns_ : nullptr;
         double* rmin = use_lines() ? reach_min_.data() + (k & 1) * ns_ : nullptr;
         const double tol = kSnap * sg.axis(0).step();
-        with_interp(Jn, L1, [&](const auto& interp) {
+        if constexpr (HasModes<P>) {
+          const double* trans = transition_[k % 3].data();
+          const double* jlo1 = lb != nullptr ? lb->line_jlo.data() : nullptr;
+          const double* jhi1 = lb != nullptr ? lb->line_jhi.data() : nullptr;
 #pragma omp for schedule(dynamic, 1) nowait
           for (std::size_t blk = 0; blk < nblocks_; ++blk) {
             const std::size_t s0 = blk * S_;
@@ -333,24 +409,57 @@ class DpSolver {
             v.on_grid = true;
             for (std::size_t d = 0; d < D_; ++d) v.x[d] = sg.node_coordinates(d) + s0;
             p_.evaluate(k, cache, v);
+            mode_minimize(v, Jn, L1, jlo1, jhi1, b, use_lines() ? b.rmax.data() : nullptr, b.rmin.data());
             if (use_lines()) {
-              // reach into the thread's own buffer, copied once per block: written per control, the
-              // shared arrays' cache lines at block edges would bounce between the cores
-              detail::minimize_slab<true>(v, interp, b.best.data(), b.arg.data(), b.rmax.data(), b.rmin.data(), L1.lo,
-                                          L1.hi, tol, shared_, b.jn.data());
               std::copy_n(b.rmax.data(), S, rmax + s0);
               std::copy_n(b.rmin.data(), S, rmin + s0);
-            } else
-              detail::minimize_slab<false>(v, interp, b.best.data(), b.arg.data(), nullptr, nullptr, 0, 0, 0, shared_,
-                                           b.jn.data());
-            for (std::size_t s = 0; s < S; ++s) Jk[s0 + s] = static_cast<T>(b.best[s]);
-            if (opt_.store_policy) std::copy(b.arg.begin(), b.arg.begin() + S, policy_.begin() + k * ns_ + s0);
+            }
+            for (std::size_t m = 0; m < M_; ++m)
+              for (std::size_t s = 0; s < S; ++s) {
+                std::int32_t a;
+                Jk[m * ns_ + s0 + s] = static_cast<T>(combine_modes(b, S, s, trans, m, a));
+                if (opt_.store_policy) policy_[(k * M_ + m) * ns_ + s0 + s] = a;
+              }
           }
-        });
+        } else
+          with_interp(Jn, L1, [&](const auto& interp) {
+#pragma omp for schedule(dynamic, 1) nowait
+            for (std::size_t blk = 0; blk < nblocks_; ++blk) {
+              const std::size_t s0 = blk * S_;
+              const std::size_t S = std::min(S_, ns_ - s0);
+              SlabView v = slab(b, S, S_);
+              v.first_node = s0;
+              v.on_grid = true;
+              for (std::size_t d = 0; d < D_; ++d) v.x[d] = sg.node_coordinates(d) + s0;
+              p_.evaluate(k, cache, v);
+              if (use_lines()) {
+                // reach into the thread's own buffer, copied once per block: written per control, the
+                // shared arrays' cache lines at block edges would bounce between the cores
+                detail::minimize_slab<true>(v, interp, b.best.data(), b.arg.data(), b.rmax.data(), b.rmin.data(), L1.lo,
+                                            L1.hi, tol, shared_, b.jn.data());
+                std::copy_n(b.rmax.data(), S, rmax + s0);
+                std::copy_n(b.rmin.data(), S, rmin + s0);
+              } else
+                detail::minimize_slab<false>(v, interp, b.best.data(), b.arg.data(), nullptr, nullptr, 0, 0, 0, shared_,
+                                             b.jn.data());
+              for (std::size_t s = 0; s < S; ++s) Jk[s0 + s] = static_cast<T>(b.best[s]);
+              if (opt_.store_policy) std::copy(b.arg.begin(), b.arg.begin() + S, policy_.begin() + k * ns_ + s0);
+            }
+          });
 #pragma omp barrier
         if (use_lines()) {
-          L1 = compute_line(J, k, cache, L1, rmax, rmin, line_bufs_[tid], evals);
-          if (tid == 0) lines_[k] = L1;
+          L1 = compute_line(J, k, cache, transition_[k % 3].data(), L1, rmax, rmin, *lb, evals);
+          if (kModes) {
+            std::swap(lb->line_jlo, lb->new_jlo);
+            std::swap(lb->line_jhi, lb->new_jhi);
+          }
+          if (tid == 0) {
+            lines_[k] = L1;
+            if (kModes) {
+              std::copy_n(lb->line_jlo.begin(), M_, line_jlo_.begin() + k * M_);
+              std::copy_n(lb->line_jhi.begin(), M_, line_jhi_.begin() + k * M_);
+            }
+          }
         }
       }
       if (tid == 0) line_evaluations = evals;
@@ -362,8 +471,12 @@ class DpSolver {
     if (result_.infeasible_nodes_per_step[N_] == ns_) first_all_inf = N_;
     for (std::size_t k = N_; k-- > 0;) {
       std::uint32_t n = 0;
-      const T* Jk = J + k * ns_;
-      for (std::size_t i = 0; i < ns_; ++i) n += !(static_cast<double>(Jk[i]) < kInf);
+      const T* Jk = J + k * M_ * ns_;
+      for (std::size_t i = 0; i < ns_; ++i) {
+        bool inf = true;  // in every mode
+        for (std::size_t m = 0; m < M_; ++m) inf = inf && !(static_cast<double>(Jk[m * ns_ + i]) < kInf);
+        n += inf;
+      }
       result_.infeasible_nodes_per_step[k] = n;
       result_.infeasible_nodes += n;
       if (n == ns_ && first_all_inf == N_ + 1) first_all_inf = k;
@@ -402,11 +515,73 @@ class DpSolver {
     });
   }
 
-  // Boundary line of step k from L1, that of step k+1, and the reach of every node (1-D; reach
-  // arrays of step k). Const: every thread of the backward pass calls it (see backward()).
+  // Modes: A(x, μ) = min over the combinations of mode μ of g + J_{k+1}(x', μ) of every point of
+  // slab v into b.mode_best/mode_arg at [μ·S + s], J_{k+1} from Jn (M arrays of ns) with line L1
+  // and its end costs per mode jlo1/jhi1 (kLine); with rmax the reach of every point.
   template <class T>
-  detail::Line compute_line(const T* J, std::size_t k, const typename P::StepCache& cache, const detail::Line& L1,
-                            const double* reach_max, const double* reach_min, Buffer& pb, std::uint64_t& evals) const {
+  void mode_minimize(const SlabView& v, const T* Jn, const detail::Line& L1, const double* jlo1, const double* jhi1,
+                     Buffer& b, double* rmax, double* rmin) const {
+    const std::size_t S = v.num_states;
+    std::fill_n(b.mode_best.data(), M_ * S, kInf);
+    std::fill_n(b.mode_arg.data(), M_ * S, -1);
+    if (rmax != nullptr) {
+      std::fill_n(rmax, S, -kInf);
+      std::fill_n(rmin, S, kInf);
+    }
+    const double tol = kSnap * p_.state_grid().axis(0).step();
+    for (std::size_t m = 0; m < M_; ++m) {
+      const std::vector<std::uint32_t>& cs = combos_of_mode_[m];
+      with_interp(Jn + m * ns_, mode_line(L1, jlo1, jhi1, m), [&](const auto& in) {
+        if (rmax != nullptr)
+          detail::fold_combos<true>(v, in, cs.data(), cs.size(), b.mode_best.data() + m * S, b.mode_arg.data() + m * S,
+                                    rmax, rmin, L1.lo, L1.hi, tol, shared_);
+        else
+          detail::fold_combos<false>(v, in, cs.data(), cs.size(), b.mode_best.data() + m * S, b.mode_arg.data() + m * S,
+                                     nullptr, nullptr, 0, 0, 0, shared_);
+      });
+    }
+  }
+
+  // J_k(x, m) = min_μ A(x, μ) + T_k(m, μ) of point s of a slab of S after mode_minimize, with its
+  // combination and (mode != nullptr) μ. Ties go to the lowest μ.
+  double combine_modes(const Buffer& b, std::size_t S, std::size_t s, const double* trans, std::size_t m,
+                       std::int32_t& arg, std::size_t* mode = nullptr) const {
+    double best = kInf;
+    arg = -1;
+    for (std::size_t mu = 0; mu < M_; ++mu) {
+      const double v = b.mode_best[mu * S + s] + trans[m * M_ + mu];
+      if (v < best) {
+        best = v;
+        arg = b.mode_arg[mu * S + s];
+        if (mode != nullptr) *mode = mu;
+      }
+    }
+    return best;
+  }
+
+  // Modes: mode_minimize at one off-grid point x of step k, in buffer pb.
+  template <class T>
+  void point_modes(const T* J, std::size_t k, const typename P::StepCache& cache, const double* x,
+                   const detail::Line& L1, const double* jlo1, const double* jhi1, Buffer& pb, std::uint64_t& evals,
+                   double* rmax = nullptr, double* rmin = nullptr) const {
+    SlabView v = slab(pb, 1, 1);
+    for (std::size_t d = 0; d < D_; ++d) v.x[d] = x + d;
+    p_.evaluate(k, cache, v);
+    evals += nc_;
+    mode_minimize(v, J + (k + 1) * M_ * ns_, L1, jlo1, jhi1, pb, rmax, rmin);
+  }
+
+  // Boundary line of step k from L1, that of step k+1, and the reach of every node (1-D; reach
+  // arrays of step k). Const: every thread of the backward pass calls it (see backward()). Modes:
+  // L1's end costs per mode are pb.line_jlo/line_jhi, the new line's go to pb.new_jlo/new_jhi.
+  template <class T>
+  detail::Line compute_line(const T* J, std::size_t k, const typename P::StepCache& cache, const double* trans,
+                            const detail::Line& L1, const double* reach_max, const double* reach_min, Buffer& pb,
+                            std::uint64_t& evals) const {
+    if (kModes) {
+      std::fill(pb.new_jlo.begin(), pb.new_jlo.end(), kInf);
+      std::fill(pb.new_jhi.begin(), pb.new_jhi.end(), kInf);
+    }
     const Axis& a = p_.state_grid().axis(0);
     const double tol = kSnap * a.step();
     const std::size_t n = a.size();
@@ -421,7 +596,10 @@ class DpSolver {
     auto reach = [&](double x, bool upper) {
       double rmax, rmin;
       std::int32_t arg;
-      point_min(J, k, cache, &x, L1, pb, evals, arg, &rmax, &rmin);
+      if constexpr (HasModes<P>)
+        point_modes(J, k, cache, &x, L1, pb.line_jlo.data(), pb.line_jhi.data(), pb, evals, &rmax, &rmin);
+      else
+        point_min(J, k, cache, &x, L1, pb, evals, arg, &rmax, &rmin);
       return upper ? L1.hi - rmin : rmax - L1.lo;  // >= -tol means "can reach"
     };
     std::size_t i = 0;
@@ -442,8 +620,17 @@ class DpSolver {
     L.hi = hi;
     std::int32_t arg;
     double xl = lo, xh = hi;
-    L.jlo = point_min(J, k, cache, &xl, L1, pb, evals, arg);
-    L.jhi = point_min(J, k, cache, &xh, L1, pb, evals, arg);
+    if constexpr (HasModes<P>) {
+      point_modes(J, k, cache, &xl, L1, pb.line_jlo.data(), pb.line_jhi.data(), pb, evals);
+      for (std::size_t m = 0; m < M_; ++m) pb.new_jlo[m] = combine_modes(pb, 1, 0, trans, m, arg);
+      point_modes(J, k, cache, &xh, L1, pb.line_jlo.data(), pb.line_jhi.data(), pb, evals);
+      for (std::size_t m = 0; m < M_; ++m) pb.new_jhi[m] = combine_modes(pb, 1, 0, trans, m, arg);
+      L.jlo = pb.new_jlo[0];
+      L.jhi = pb.new_jhi[0];
+    } else {
+      L.jlo = point_min(J, k, cache, &xl, L1, pb, evals, arg);
+      L.jhi = point_min(J, k, cache, &xh, L1, pb, evals, arg);
+    }
     set_line_nodes(L);
     return L;
   }
@@ -490,21 +677,37 @@ class DpSolver {
     {
       std::array<double*, kMaxStateDims> rows{};
       for (std::size_t d = 0; d < D_; ++d) rows[d] = &x[d];
-      result_.cost_to_go_initial = interp_value(J, 0, rows);
+      result_.cost_to_go_initial = interp_value(J, 0, rows, mode0_);
     }
     double total = 0.0;
     for (std::size_t d = 0; d < D_; ++d) tr.state[d] = x[d];
+    std::size_t mode = mode0_;
+    tr.mode[0] = static_cast<std::uint32_t>(mode);
     for (std::size_t k = 0; k < N_; ++k) {
-      prepare(k, caches_[0]);
+      prepare(k, 0);
       std::int32_t arg = -1;
-      point_min(J, k, caches_[0], x.data(), use_lines() ? lines_[k + 1] : detail::Line{}, point_, result_.evaluations,
-                arg);
+      const detail::Line L1 = use_lines() ? lines_[k + 1] : detail::Line{};
+      double transition = 0.0;
+      if constexpr (HasModes<P>) {
+        point_modes(J, k, caches_[0], x.data(), L1, line_costs(line_jlo_, k + 1), line_costs(line_jhi_, k + 1), point_,
+                    result_.evaluations);
+        std::size_t next_mode = 0;
+        combine_modes(point_, 1, 0, transition_[0].data(), mode, arg, &next_mode);
+        if (arg >= 0) {
+          transition = transition_[0][mode * M_ + next_mode];
+          mode = next_mode;
+        }
+      } else {
+        point_min(J, k, caches_[0], x.data(), L1, point_, result_.evaluations, arg);
+      }
       if (arg < 0) {
         set_infeasible(k);
         return;
       }
       const std::size_t c = static_cast<std::size_t>(arg);
-      const double g = point_.cost[c];
+      const double g = point_.cost[c] + transition;
+      tr.mode[k + 1] = static_cast<std::uint32_t>(mode);
+      tr.transition_cost[k] = transition;
       tr.control[k] = static_cast<std::uint32_t>(c);
       for (std::size_t j = 0; j < cg.num_controls(); ++j)
         tr.control_value[k * cg.num_controls() + j] = cg.combo_values(j)[c];
@@ -543,13 +746,18 @@ class DpSolver {
     }
   }
 
+  static constexpr bool kModes = HasModes<P>;
   const P& p_;
   DpOptions opt_;
   std::size_t prepared_ = 0;  // prepare_step() calls of this solve (progress)
   std::size_t D_ = 0, N_ = 0, ns_ = 0, nc_ = 0, S_ = 0, nblocks_ = 0;
   std::size_t scratch_slab_ = 0, scratch_point_ = 0;
   std::size_t first_all_inf_ = 0;
-  std::size_t shared_ = 0;  // rows sharing a next state (HasNextStateControls), 0 = none
+  std::size_t shared_ = 0;         // rows sharing a next state (HasNextStateControls), 0 = none
+  std::size_t M_ = 1, mode0_ = 0;  // modes (HasModes), initial mode
+  std::vector<std::vector<std::uint32_t>> combos_of_mode_;  // combinations entering each mode, ascending
+  std::vector<double> transition_[3];                       // T_k (M × M) per cache slot
+  std::vector<double> line_jlo_, line_jhi_;                 // boundary lines' end costs per step and mode
   std::vector<double> Jd_;
   std::vector<float> Jf_;
   std::vector<std::int32_t> policy_;
