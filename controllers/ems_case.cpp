@@ -54,7 +54,7 @@ EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> win
   }
   dp::DpSolver<dp::VehicleProblem> solver(pb, opt);
   const std::vector<double> x0{pb.initial_state(c.p0)};
-  const dp::DpResult& r = solver.solve(x0);
+  const dp::DpResult& r = solver.solve(x0, pb.initial_mode());
   if (o.dp_progress) o.dp_progress(2 * pb.num_steps(), 2 * pb.num_steps());
   if (!r.ok()) {
     const std::size_t k = std::min(r.infeasible_step, pb.num_steps() - 1);
@@ -63,7 +63,8 @@ EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> win
   }
   const dp::DpTrajectory& tr = r.trajectory;
   std::vector<double> stage_fuel(tr.steps);
-  for (std::size_t k = 0; k < tr.steps; ++k) stage_fuel[k] = pb.fuel_of_stage(tr.stage_cost[k], tr.x(k), tr.x(k + 1));
+  for (std::size_t k = 0; k < tr.steps; ++k)
+    stage_fuel[k] = pb.fuel_of_stage(tr.stage_cost[k], tr.mode[k], tr.mode[k + 1]);
   e.run = run_from_dp(c.plant, tr, stage_fuel);
   e.metrics = evaluate_run(c.plant, e.run);
   e.solve_seconds = r.backward_seconds + r.forward_seconds;
@@ -74,7 +75,11 @@ EvaluatedRun solve_dp(EmsCase& c, const EmsOptions& o, std::optional<double> win
     const std::size_t nodes = pb.state_grid().size(), n = pb.num_steps();
     e.dp.cost_to_go.resize((n + 1) * nodes);
     for (std::size_t k = 0; k <= n; ++k)
-      for (std::size_t i = 0; i < nodes; ++i) e.dp.cost_to_go[k * nodes + i] = solver.cost_to_go(k, i);
+      for (std::size_t i = 0; i < nodes; ++i) {  // the best over the modes one could be in
+        double j = kInf;
+        for (std::size_t m = 0; m < solver.num_modes(); ++m) j = std::min(j, solver.cost_to_go(k, i, m));
+        e.dp.cost_to_go[k * nodes + i] = j;
+      }
   }
   return e;
 }
@@ -87,8 +92,9 @@ std::vector<GearSample> gear_samples(const VehiclePlant& plant, const Run& run) 
     if (!o.engine_coupled || o.engine_torque <= 0.0 || o.mode == DriveMode::Standstill) continue;
     plant.step(k, d);
     GearSample q{o.speed, plant.pedal(d, o.gear), d.dt, o.gear, {}};
+    const std::optional<Mode> previous = k > 0 ? std::optional(VehiclePlant::mode_of(run.points[k - 1])) : Mode{};
     for (int g = 1; g <= static_cast<int>(plant.gears()); ++g) {
-      const OperatingPoint a = plant.operating_point(d, run.pressure[k], o.hpm_displacement, g);
+      const OperatingPoint a = plant.operating_point(d, run.pressure[k], o.hpm_displacement, g, previous);
       q.fuel_by_gear.push_back(a.feasible ? a.cost : kInf);
     }
     s.push_back(std::move(q));

@@ -11,6 +11,7 @@ using plant::DriveMode;
 using plant::kDriveModeCount;
 using plant::kInf;
 using plant::kMaxGears;
+using plant::Mode;
 using plant::OperatingPoint;
 using plant::StepPhysics;
 using plant::VehiclePlant;

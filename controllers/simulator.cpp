@@ -43,12 +43,13 @@ Run simulate(const VehiclePlant& plant, Strategy& strategy, const SimOptions& op
     return r;
   };
   StepPhysics d;
+  Mode mode;  // the engine declutched, the HPM clutch open
   for (std::size_t k = 0; k < n; ++k) {
     plant.step(k, d);
     const Control c = strategy.decide(plant, d, p);
     if (!(c.displacement >= -1.0 && c.displacement <= 1.0) || c.gear < 1 || c.gear > static_cast<int>(plant.gears()))
       return stop(k, fmt(" chose displacement %g, gear %g (out of range)", c.displacement, c.gear));
-    const OperatingPoint o = plant.operating_point(d, p, c.displacement, c.gear);
+    const OperatingPoint o = plant.operating_point(d, p, c.displacement, c.gear, mode);
     if (!o.feasible) {
       char at[64] = "";
       if (hyd) std::snprintf(at, sizeof at, " at %.2f MPa", p / 1e6);
@@ -67,6 +68,7 @@ Run simulate(const VehiclePlant& plant, Strategy& strategy, const SimOptions& op
     r.points.push_back(o);
     r.pressure.push_back(pn);
     p = pn;
+    mode = VehiclePlant::mode_of(o);
     if (opt.progress) opt.progress(k + 1, n);
   }
   return r;
@@ -77,10 +79,14 @@ Run run_from_dp(const VehiclePlant& plant, const dp::DpTrajectory& tr, std::span
   r.source = "dp";
   const bool hyd = plant.has_hydraulics();
   StepPhysics d;
+  int gear = 1;  // reported while declutched: the last coupled gear (the AMT preselects it)
   for (std::size_t k = 0; k < tr.steps; ++k) {
     plant.step(k, d);
     const double p = hyd ? tr.x(k) : 0.0;
-    r.points.push_back(plant.operating_point(d, p, tr.u(k, 0), static_cast<int>(std::lround(tr.u(k, 1)))));
+    const Mode before = plant.mode_at(tr.mode[k]), during = plant.mode_at(tr.mode[k + 1]);
+    if (during.gear > 0) gear = during.gear;
+    r.points.push_back(plant.operating_point_in(d, p, tr.u(k, 0), during, before));
+    r.points.back().gear = gear;
     r.points.back().cost = stage_fuel[k];
     r.pressure.push_back(p);
   }

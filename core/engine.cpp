@@ -172,6 +172,7 @@ void EngineParams::validate() const {
   const double idle_rpm = rad_per_s_to_rpm(idle_speed), max_rpm = rad_per_s_to_rpm(max_speed);
   // A diesel idles at 500–1000 rpm.
   require_in_range("engine.idle_speed_rpm", idle_speed, Range::closed(300.0, 2000.0), kRpmToRadPerS);
+  require_in_range("engine.start_fuel_g", start_fuel, Range::closed(0.0, 50.0), 1e-3);
   if (map_source == EngineMapSource::Csv) {
     if (fuel_map_csv.empty()) throw InputError("engine.fuel_map_csv must be set when engine.map = \"csv\"");
     if (max_torque_csv.empty()) throw InputError("engine.max_torque_csv must be set when engine.map = \"csv\"");

@@ -45,6 +45,10 @@ enum class EngineMapSource { Physics, Csv };
 struct EngineParams {
   // ---- operating range (both map sources) ------------------------------------------------------
   double idle_speed = units::rpm_to_rad_per_s(800.0);  // engine.idle_speed_rpm — thesis §4.5.3: 800 rpm
+  // Fuel of one engine start besides the cranking energy (which the plant charges through the
+  // starter): our choice, 0.5 g ≈ 2 s of the default engine's idling (0.24 g/s); warm-restart
+  // measurements of start-stop systems put a restart at the fuel of a few seconds of idling.
+  double start_fuel = 0.5e-3;  // engine.start_fuel_g
   // High-idle (governor cut-off) speed of the physics map: full-load torque falls linearly from the
   // rated speed to zero here. A CSV map takes its maximum speed from its max-torque file instead.
   double max_speed = units::rpm_to_rad_per_s(2600.0);  // engine.max_speed_rpm — our choice, typical

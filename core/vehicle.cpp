@@ -20,8 +20,6 @@ double rotational_inertia_factor(const VehicleParams& v, const DrivelineParams& 
   if (engine_engaged) {
     const double i_g = d.gear_ratios.at(gear);
     j += (d.engine_inertia + d.clutch_inertia + d.gearbox_input_inertia) * i_g * i_g * i_f2;
-  } else {
-    j += d.gearbox_input_inertia * d.gear_ratios.at(gear) * d.gear_ratios.at(gear) * i_f2;
   }
   return 1.0 + j / (mass * v.wheel_radius * v.wheel_radius);
 }

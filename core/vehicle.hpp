@@ -8,10 +8,10 @@
 // inertias instead of a textbook fit (δ = 1 + δ1 + δ2 i_g²), so that it follows gear, clutch states
 // and the added HPM:
 //   δ = 1 + [J_wheels + (J_o + J_f + J_h i_h²) i_f² + (J_e + J_c + J_i) i_g² i_f²] / (M R_w²),
-// with J_e + J_c counted only while the engine clutch is engaged, J_h only while the HPM clutch is
-// engaged, and J_i always (the AMT input shaft turns with the engaged gear). The inertias are those of Table 4.4 (J_o,
-// J_f at driveshaft speed, J_h at HPM speed, J_e, J_c, J_i at engine speed); at 7000 kg this gives δ ≈ 1.63 in 1st
-// and 1.06 in 5th gear, in the range textbooks quote for trucks.
+// with J_e + J_c + J_i counted only while the engine clutch is engaged (the AMT sits in neutral while
+// it is open, so its input shaft stands) and J_h only while the HPM clutch is engaged. The inertias are those of
+// Table 4.4 (J_o, J_f at driveshaft speed, J_h at HPM speed, J_e, J_c, J_i at engine speed); at 7000 kg this gives δ
+// ≈ 1.63 in 1st and 1.06 in 5th gear, in the range textbooks quote for trucks.
 //
 // Efficiency convention: power flowing from a machine to the wheels loses (1 − η); power flowing
 // back (engine braking, HPM pumping) is divided by η, so the machine sees more torque than the

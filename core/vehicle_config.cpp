@@ -67,6 +67,7 @@ void bind(V& v, EngineParams& p) {
   v.text("engine.map", source, {"physics", "csv"});
   p.map_source = source == "physics" ? EngineMapSource::Physics : EngineMapSource::Csv;
   v.number("engine.idle_speed_rpm", p.idle_speed, kRpmToRadPerS);
+  v.number("engine.start_fuel_g", p.start_fuel, 1e-3);
   if (p.map_source == EngineMapSource::Csv) {
     v.text("engine.fuel_map_csv", p.fuel_map_csv);
     v.text("engine.max_torque_csv", p.max_torque_csv);

@@ -175,6 +175,60 @@ inline void minimize_slab(const SlabView& v, const Interp& interp, double* best,
   }
 }
 
+/// Modes, 1-D state (dp/solver.hpp): J_{k+1}(x) of every mode as lerp_inf(E[a], E[b], f) over the
+/// mode's extended array E = [J at the line's lower end, J_0 … J_{n−1}, J at its upper end], with
+/// (a, b, f) computed once per next state for all modes; a < 0 means +inf. The same values as
+/// LineInterp (lines) and Uniform1 / Axis::locate (without), bitwise.
+[[gnu::always_inline]] inline void stencil_1d(double x, const Axis& axis, const Line* line, double tol, int& a, int& b,
+                                              double& f) {
+  std::size_t i = 0;
+  if (line == nullptr) {
+    if (!axis.locate(x, i, f)) {
+      a = -1;
+      return;
+    }
+    a = static_cast<int>(i) + 1;
+    b = a + 1;
+    return;
+  }
+  const Line& L = *line;
+  const int lo = 0, hi = static_cast<int>(axis.size()) + 1;
+  if (!(x >= L.lo - tol && x <= L.hi + tol)) {
+    a = -1;
+    return;
+  }
+  f = 0.0;
+  if (L.first > L.last) {
+    const double w = L.hi - L.lo;
+    a = lo;
+    b = w <= tol ? lo : hi;
+    if (w > tol) f = std::clamp((x - L.lo) / w, 0.0, 1.0);
+    return;
+  }
+  const int first = static_cast<int>(L.first) + 1, last = static_cast<int>(L.last) + 1;
+  const double xf = axis[L.first], xl = axis[L.last];
+  if (x <= xf) {
+    const double w = xf - L.lo;
+    a = w <= tol ? first : lo;
+    b = first;
+    if (w > tol) f = std::clamp((x - L.lo) / w, 0.0, 1.0);
+    return;
+  }
+  if (x >= xl) {
+    const double w = L.hi - xl;
+    a = last;
+    b = w <= tol ? last : hi;
+    if (w > tol) f = std::clamp((x - xl) / w, 0.0, 1.0);
+    return;
+  }
+  if (axis.is_uniform())
+    Axis::locate_uniform(x, axis.lo(), axis.inv_step(), axis.size(), i, f);
+  else
+    axis.locate(x, i, f);
+  a = static_cast<int>(i) + 1;
+  b = a + 1;
+}
+
 /// Modes (dp/solver.hpp): folds the combinations `combos` (ascending) of one mode into best/arg
 /// of every point of a slab, with J_{k+1} of that mode (interp); best/arg/reach are not reset, so
 /// that the reach of a point accumulates over every mode. `shared` as in minimize_slab: the next

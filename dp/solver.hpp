@@ -67,10 +67,12 @@ class DpSolver {
       M_ = p_.num_modes();
       HHV_THROW_UNLESS(M_ >= 1 && M_ <= 64, "dp: num_modes() must be in [1, 64]");
       combos_of_mode_.assign(M_, {});
+      mode_of_.resize(nc_);
       for (std::size_t c = 0; c < nc_; ++c) {
         const std::size_t m = p_.mode_of_control(c);
         HHV_THROW_UNLESS(m < M_, "dp: mode_of_control(" + std::to_string(c) + ") is not below num_modes()");
         combos_of_mode_[m].push_back(static_cast<std::uint32_t>(c));
+        mode_of_[c] = static_cast<std::uint32_t>(m);
       }
       for (auto& t : transition_) t.assign(M_ * M_, 0.0);
     }
@@ -194,6 +196,11 @@ class DpSolver {
     // line in use and of the one being computed)
     std::vector<double> mode_best, line_jlo, line_jhi, new_jlo, new_jhi;
     std::vector<std::int32_t> mode_arg;
+    // modes, 1-D state: J_{k+1} per mode extended by the line's end costs (M × (n+2)), and one
+    // stencil (a, b, f) per point of the row being folded
+    std::vector<double> extended, weight;
+    std::vector<int> lo_index, hi_index;
+    std::vector<char> any_feasible;
   };
 
   static double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -214,6 +221,13 @@ class DpSolver {
       b.mode_best.assign(M_ * S, 0.0);
       b.mode_arg.assign(M_ * S, 0);
       for (auto* v : {&b.line_jlo, &b.line_jhi, &b.new_jlo, &b.new_jhi}) v->assign(M_, kInf);
+      if (D_ == 1) {
+        b.extended.assign(M_ * (ns_ + 2), kInf);
+        b.weight.assign(S, 0.0);
+        b.lo_index.assign(S, 0);
+        b.hi_index.assign(S, 0);
+        b.any_feasible.assign(S, 0);
+      }
     }
     return b;
   }
@@ -400,6 +414,7 @@ class DpSolver {
           const double* trans = transition_[k % 3].data();
           const double* jlo1 = lb != nullptr ? lb->line_jlo.data() : nullptr;
           const double* jhi1 = lb != nullptr ? lb->line_jhi.data() : nullptr;
+          prepare_extended(b, Jn, jlo1, jhi1);
 #pragma omp for schedule(dynamic, 1) nowait
           for (std::size_t blk = 0; blk < nblocks_; ++blk) {
             const std::size_t s0 = blk * S_;
@@ -529,6 +544,10 @@ class DpSolver {
       std::fill_n(rmin, S, kInf);
     }
     const double tol = kSnap * p_.state_grid().axis(0).step();
+    if (D_ == 1) {
+      mode_minimize_1d(v, Jn, L1, jlo1, jhi1, b, rmax, rmin, tol);
+      return;
+    }
     for (std::size_t m = 0; m < M_; ++m) {
       const std::vector<std::uint32_t>& cs = combos_of_mode_[m];
       with_interp(Jn + m * ns_, mode_line(L1, jlo1, jhi1, m), [&](const auto& in) {
@@ -539,6 +558,67 @@ class DpSolver {
           detail::fold_combos<false>(v, in, cs.data(), cs.size(), b.mode_best.data() + m * S, b.mode_arg.data() + m * S,
                                      nullptr, nullptr, 0, 0, 0, shared_);
       });
+    }
+  }
+
+  // mode_minimize for a 1-D state: per next-state row one stencil on the extended arrays of every
+  // mode (slab_kernels.hpp stencil_1d), then each combination of the row folds into its mode.
+  // Modes, 1-D state: b.extended from J_{k+1} (Jn, M arrays of ns) and the line's end costs per
+  // mode; once per step and buffer, before mode_minimize.
+  template <class T>
+  void prepare_extended(Buffer& b, const T* Jn, const double* jlo1, const double* jhi1) const {
+    if (D_ != 1) return;
+    const std::size_t n = ns_, E = n + 2;
+    for (std::size_t m = 0; m < M_; ++m) {
+      double* e = b.extended.data() + m * E;
+      e[0] = use_lines() ? jlo1[m] : kInf;
+      for (std::size_t i = 0; i < n; ++i) e[i + 1] = static_cast<double>(Jn[m * n + i]);
+      e[n + 1] = use_lines() ? jhi1[m] : kInf;
+    }
+  }
+
+  // b.extended must hold J_{k+1} (prepare_extended).
+  template <class T>
+  void mode_minimize_1d(const SlabView& v, const T* /*Jn*/, const detail::Line& L1, const double* /*jlo1*/,
+                        const double* /*jhi1*/, Buffer& b, double* rmax, double* rmin, double tol) const {
+    const std::size_t S = v.num_states, E = ns_ + 2;
+    const Axis& axis = p_.state_grid().axis(0);
+    const double* ext = b.extended.data();
+    const detail::Line* line = use_lines() ? &L1 : nullptr;
+    const std::size_t rows = shared_ > 0 ? shared_ : nc_, per_row = nc_ / rows;
+    int* ia = b.lo_index.data();
+    int* ib = b.hi_index.data();
+    double* fw = b.weight.data();
+    char* any = b.any_feasible.data();
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double* nx = v.next[0] + r * v.stride;
+      for (std::size_t s = 0; s < S; ++s) {
+        detail::stencil_1d(nx[s], axis, line, tol, ia[s], ib[s], fw[s]);
+        any[s] = 0;
+      }
+      for (std::size_t j = 0; j < per_row; ++j) {
+        const std::size_t c = r + rows * j;
+        const std::size_t m = mode_of_[c];
+        const double* cost = v.cost + c * v.stride;
+        const double* e = ext + m * E;
+        double* best = b.mode_best.data() + m * S;
+        std::int32_t* arg = b.mode_arg.data() + m * S;
+        for (std::size_t s = 0; s < S; ++s) {
+          if (!(cost[s] < kInf)) continue;  // skips +inf, NaN
+          any[s] = 1;
+          const double val = cost[s] + (ia[s] < 0 ? kInf : lerp_inf(e[ia[s]], e[ib[s]], fw[s]));
+          if (val < best[s]) {
+            best[s] = val;
+            arg[s] = static_cast<std::int32_t>(c);
+          }
+        }
+      }
+      if (rmax != nullptr)
+        for (std::size_t s = 0; s < S; ++s) {
+          if (!any[s]) continue;
+          if (nx[s] <= L1.hi + tol) rmax[s] = std::max(rmax[s], nx[s]);
+          if (nx[s] >= L1.lo - tol) rmin[s] = std::min(rmin[s], nx[s]);
+        }
     }
   }
 
@@ -581,6 +661,7 @@ class DpSolver {
     if (kModes) {
       std::fill(pb.new_jlo.begin(), pb.new_jlo.end(), kInf);
       std::fill(pb.new_jhi.begin(), pb.new_jhi.end(), kInf);
+      prepare_extended(pb, J + (k + 1) * M_ * ns_, pb.line_jlo.data(), pb.line_jhi.data());
     }
     const Axis& a = p_.state_grid().axis(0);
     const double tol = kSnap * a.step();
@@ -689,6 +770,7 @@ class DpSolver {
       const detail::Line L1 = use_lines() ? lines_[k + 1] : detail::Line{};
       double transition = 0.0;
       if constexpr (HasModes<P>) {
+        prepare_extended(point_, J + (k + 1) * M_ * ns_, line_costs(line_jlo_, k + 1), line_costs(line_jhi_, k + 1));
         point_modes(J, k, caches_[0], x.data(), L1, line_costs(line_jlo_, k + 1), line_costs(line_jhi_, k + 1), point_,
                     result_.evaluations);
         std::size_t next_mode = 0;
@@ -756,6 +838,7 @@ class DpSolver {
   std::size_t shared_ = 0;         // rows sharing a next state (HasNextStateControls), 0 = none
   std::size_t M_ = 1, mode0_ = 0;  // modes (HasModes), initial mode
   std::vector<std::vector<std::uint32_t>> combos_of_mode_;  // combinations entering each mode, ascending
+  std::vector<std::uint32_t> mode_of_;                      // mode entered by each combination
   std::vector<double> transition_[3];                       // T_k (M × M) per cache slot
   std::vector<double> line_jlo_, line_jhi_;                 // boundary lines' end costs per step and mode
   std::vector<double> Jd_;

@@ -71,24 +71,22 @@ inline std::size_t VehiclePlant::hpm_row(const StepPhysics& c, double x, std::si
   return outside;
 }
 
-inline void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool hpm_engaged, std::size_t S,
-                                      const double* __restrict hpm_wheel, double* __restrict fuel) const {
+inline void VehiclePlant::coupled_fuel(const StepPhysics& c, std::size_t g, bool hpm_engaged, std::size_t S,
+                                       const double* __restrict hpm_wheel, double* __restrict fuel) const {
   if (!c.gear_allowed[g]) {
     std::fill_n(fuel, S, kInf);
     return;
   }
-  const double demand_coupled = c.wheel_demand(g, true, hpm_engaged);
-  const double demand_declutched = c.wheel_demand(g, false, hpm_engaged);
+  const double demand = c.wheel_demand(g, true, hpm_engaged);
   const double drive = c.wheel_to_engine_drive[g], overrun = c.wheel_to_engine_overrun[g];
   const double torque_max = c.engine_torque_max[g];
   // fuel at T_e ≤ 0: fuel cut, except idling (launch on the slipping clutch, or at idle speed)
   const double motoring_fuel = (c.clutch_slips[g] || c.engine_speed[g] <= engine_.idle_speed()) ? c.idle_fuel : 0.0;
-  const double declutched = c.declutched_fuel;
   const double inv = c.fuel_row_inverse_step;
   const double* row = c.fuel_row[g];
   const std::size_t nt = fuel_torques_.size();
   for (std::size_t s = 0; s < S; ++s) {
-    const double rest = demand_coupled - hpm_wheel[s];
+    const double rest = demand - hpm_wheel[s];
     const double te = rest * (rest >= 0.0 ? drive : overrun);
     double coupled;
     if (te > torque_max) {
@@ -102,9 +100,15 @@ inline void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool 
       const double f = t - static_cast<double>(j);
       coupled = row[j] + f * (row[j + 1] - row[j]);
     }
-    const double off = demand_declutched - hpm_wheel[s] <= 0.0 ? declutched : kInf;
-    fuel[s] = off <= coupled ? off : coupled;
+    fuel[s] = coupled;
   }
+}
+
+inline void VehiclePlant::declutched_fuel(const StepPhysics& c, bool hpm_engaged, std::size_t S,
+                                          const double* __restrict hpm_wheel, double* __restrict fuel) const {
+  const double demand = c.wheel_demand(0, false, hpm_engaged);  // the same in every gear: the AMT in neutral
+  const double declutched = c.declutched_fuel;
+  for (std::size_t s = 0; s < S; ++s) fuel[s] = demand - hpm_wheel[s] <= 0.0 ? declutched : kInf;
 }
 
 inline double VehiclePlant::table_pressure_after(double p, double dv) const {

@@ -51,13 +51,13 @@ std::optional<std::string> VehiclePlant::capability_check() const {
       const double dp = pressure_difference(hpa_, lpa_, pressure_max_);
       hpm_best = hpm_to_wheel(hpm_.evaluate(1.0, dp, c.hpm_speed).torque_shaft);
     }
-    bool ok = false, any_gear = false;
+    // engine declutched (the AMT in neutral: any speed)
+    bool ok = c.wheel_demand(0, false, true) - hpm_best <= 0.0 || c.wheel_demand(0, false, false) <= 0.0;
+    bool any_gear = false;
     double best = -kInf, demand = 0.0;
     for (std::size_t g = 0; g < gear_count_ && !ok; ++g) {
-      if (!c.gear_allowed[g]) continue;  // the AMT input would overspeed, engine clutch open or not
+      if (!c.gear_allowed[g]) continue;  // the engine would overspeed coupled in this gear
       any_gear = true;
-      if (c.wheel_demand(g, false, true) - hpm_best <= 0.0 || c.wheel_demand(g, false, false) <= 0.0)
-        ok = true;  // engine declutched
       const double engine = engine_to_wheel(g, c.engine_torque_max[g]);
       const double cap = engine + hpm_best;
       if (c.wheel_demand(g, true, true) <= cap || c.wheel_demand(g, true, false) <= engine)

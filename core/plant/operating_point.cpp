@@ -53,7 +53,19 @@ DriveMode classify(const OperatingPoint& o, bool standstill) {
 
 }  // namespace
 
-OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressure, double x, int gear) const {
+OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressure, double x, int gear,
+                                             std::optional<Mode> previous) const {
+  return point(c, pressure, x, gear, EngineChoice::kCheaper, x != 0.0, previous);
+}
+
+OperatingPoint VehiclePlant::operating_point_in(const StepPhysics& c, double pressure, double x, Mode mode,
+                                                std::optional<Mode> previous) const {
+  return point(c, pressure, x, std::max(mode.gear, 1),
+               mode.gear > 0 ? EngineChoice::kCoupled : EngineChoice::kDeclutched, mode.hpm_engaged, previous);
+}
+
+OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double x, int gear, EngineChoice choice,
+                                   bool hpm_clutch, std::optional<Mode> previous) const {
   OperatingPoint o;
   const VehicleParams& vp = config_.vehicle;
   const DrivelineParams& dl = config_.driveline;
@@ -64,18 +76,23 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
   o.gear = gear;
   o.hpm_displacement = x;
   o.hpm_speed = c.hpm_speed;
-  o.hpm_engaged = c.hpm_can_engage && x != 0.0;  // declutched at x = 0 (Table 4.1, engine driving mode)
-  if (x != 0.0 && !c.hpm_can_engage) {
+  o.hpm_engaged = hpm_clutch;
+  if (hpm_clutch && !c.hpm_can_engage) {
     o.reason = !hydraulics_
                    ? "no HPM"
                    : (c.standstill ? "standstill: HPM valve closed" : "HPM clutch open above its maximum speed");
+    return o;
+  }
+  if (x != 0.0 && !hpm_clutch) {
+    o.reason = "HPM clutch open";
     return o;
   }
   const std::size_t g = static_cast<std::size_t>(gear - 1);
   if (hydraulics_) {
     o.pressure_difference = pressure_difference(hpa_, lpa_, pressure);
     if (o.hpm_engaged) {
-      const HpmPoint hp = hpm_.evaluate(x, o.pressure_difference, c.hpm_speed);
+      // at x = 0 the held unit is isolated from the accumulators (valve closed): its drag alone
+      const HpmPoint hp = hpm_.evaluate(x, x == 0.0 ? 0.0 : o.pressure_difference, c.hpm_speed);
       o.hpm_torque = hp.torque_shaft;
       o.hpm_flow = hp.flow_from_hpa;
       o.hpm_efficiency = hp.eta;
@@ -84,23 +101,21 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
     o.hpm_wheel_torque = hpm_to_wheel(o.hpm_torque);
   }
   const double hpm_ratio = o.hpm_engaged ? config_.hpm.gear_ratio : 0.0;
+  // δ of the inertias at a fixed mode (the engine group's term comes from its energy: header)
   const double delta_coupled = rotational_inertia_factor(vp, dl, vp.mass, g, true, hpm_ratio);
   const double delta_declutched = rotational_inertia_factor(vp, dl, vp.mass, g, false, hpm_ratio);
   const double demand_coupled = c.wheel_demand(g, true, o.hpm_engaged);
   const double demand_declutched = c.wheel_demand(g, false, o.hpm_engaged);
   const double r = dl.gear_ratios[g] * dl.final_drive_ratio;
   const double eta = dl.gear_efficiencies[g] * dl.final_drive_efficiency;
-  if (!c.gear_allowed[g]) {  // the AMT input would overspeed, clutch open or not
-    o.reason = "engine above its maximum speed in this gear";
-    o.wheel_torque = demand_coupled;
-    return o;
-  }
   // (a) engine coupled
   const double we = c.engine_speed[g];
   double coupled_fuel = kInf, engine_torque = 0.0;
   const char* why_not_coupled = "";
   const double te = wheel_to_machine_torque(demand_coupled - o.hpm_wheel_torque, r, eta);
-  if (te > c.engine_torque_max[g]) {
+  if (!c.gear_allowed[g]) {  // declutched, the AMT sits in neutral: no overspeed
+    why_not_coupled = "engine above its maximum speed in this gear";
+  } else if (te > c.engine_torque_max[g]) {
     why_not_coupled = hydraulics_ ? "demand above engine + HPM capability at this speed"
                                   : "demand above the engine's capability at this speed";
   } else {
@@ -110,8 +125,19 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
   // (b) engine declutched
   const bool declutched_ok = demand_declutched - o.hpm_wheel_torque <= 0.0;
   const double idle_rate = engine_.idle_fuel_rate();
-  const double declutched_fuel =
-      declutched_ok ? (engine_stop_ == EngineStopPolicy::Idle ? idle_rate * c.dt : 0.0) : kInf;
+  double declutched_fuel = declutched_ok ? (engine_stop_ == EngineStopPolicy::Idle ? idle_rate * c.dt : 0.0) : kInf;
+  const char* why_not_declutched = "the HPM cannot cover the demand with the engine declutched";
+  if (choice == EngineChoice::kDeclutched) {
+    coupled_fuel = kInf;
+    why_not_coupled = why_not_declutched;
+  }
+  if (choice == EngineChoice::kCoupled) declutched_fuel = kInf;
+  // the transition from the step before into each option
+  Transition to_coupled, to_declutched;
+  if (previous) {
+    to_coupled = transition(c, *previous, Mode{gear, o.hpm_engaged});
+    to_declutched = transition(c, *previous, Mode{0, o.hpm_engaged});
+  }
   if (!(declutched_fuel < kInf) && !(coupled_fuel < kInf)) {
     o.reason = why_not_coupled;
     o.wheel_torque = demand_coupled;
@@ -119,8 +145,13 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
     return o;
   }
   o.feasible = true;
-  if (declutched_fuel <= coupled_fuel) {
-    o.cost = declutched_fuel;
+  const Transition& t =
+      declutched_fuel + to_declutched.fuel <= coupled_fuel + to_coupled.fuel ? to_declutched : to_coupled;
+  o.transition_work = t.work;
+  o.transition_loss = t.loss;
+  o.transition_fuel = t.fuel;
+  if (&t == &to_declutched) {
+    o.cost = declutched_fuel + t.fuel;
     o.delta = delta_declutched;
     o.wheel_torque = demand_declutched;
     o.engine_running = engine_stop_ == EngineStopPolicy::Idle;
@@ -128,13 +159,13 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
     o.fuel_rate = o.engine_running ? idle_rate : 0.0;
     o.brake_torque = o.hpm_wheel_torque - demand_declutched;
   } else {
-    o.cost = coupled_fuel;
+    o.cost = coupled_fuel + t.fuel;
     o.delta = delta_coupled;
     o.wheel_torque = demand_coupled;
     o.engine_running = o.engine_coupled = true;
     o.engine_speed = we;
     o.engine_torque = engine_torque;
-    o.fuel_rate = coupled_fuel / c.dt;
+    o.fuel_rate = coupled_fuel / c.dt;  // the engine's own: transition fuel apart
     o.engine_wheel_torque = machine_to_wheel_torque(engine_torque, r, eta);
     o.brake_torque = std::max(0.0, o.engine_wheel_torque + o.hpm_wheel_torque - demand_coupled);
   }

@@ -31,6 +31,19 @@ VehicleConfig without_accumulators(const VehicleConfig& v) {
   return c;
 }
 
+// kg/J, the lowest BSFC over the map's nodes inside the operating range (T > 0).
+double best_bsfc(const EngineModel& e) {
+  const Table2& fuel = e.fuel_table();
+  double best = kInf;
+  for (double w : fuel.axis(0).points) {
+    if (w < e.idle_speed() || w > e.max_speed()) continue;
+    for (double T : fuel.axis(1).points)
+      if (T > 0.0 && T <= e.max_torque(w)) best = std::min(best, e.bsfc(w, T));
+  }
+  HHV_THROW_UNLESS(best < kInf, "engine " + e.name() + ": no fuel map node with torque > 0 in its speed range");
+  return best;
+}
+
 }  // namespace
 
 void PlantOptions::validate() const {
@@ -78,6 +91,7 @@ VehiclePlant::VehiclePlant(const VehicleConfig& vehicle, const DriveCycle& cycle
     build_pressure_table(options.pressure_table_points);
   }
   build_fuel_torque_axis();
+  sync_fuel_per_joule_ = best_bsfc(engine_);
   if (table) {
     if (!(table->vehicle == without_accumulators(vehicle)) || table->cap_demand != cap_demand_ ||
         table->engine_stop != engine_stop_ || table->steps != steps_)
@@ -160,6 +174,8 @@ void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
   c.dt = st.dt_s;
   c.speed = st.mean_speed_mps;
   c.accel = accel_.empty() ? st.accel_mps2 : accel_[k];
+  c.speed_start = c.speed - 0.5 * c.accel * c.dt;
+  const double speed_end = c.speed + 0.5 * c.accel * c.dt;
   c.standstill = st.v0_mps < kStandstillSpeedMps && st.v1_mps < kStandstillSpeedMps;
   c.wheel_speed = c.speed / vp.wheel_radius;
   c.driveshaft_speed = dl.final_drive_ratio * c.speed / vp.wheel_radius;
@@ -174,12 +190,19 @@ void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
   c.fuel_row_inverse_step = 1.0 / fuel_torque_step_;
   const Table2& fuel = engine_.fuel_table();
   for (std::size_t g = 0; g < gear_count_; ++g) {
-    for (int engine = 0; engine < 2; ++engine)
-      for (int hpm_closed = 0; hpm_closed < 2; ++hpm_closed)
-        c.demand[engine][hpm_closed][g] =
-            c.standstill
-                ? 0.0
-                : wheel_torque_demand(vp, dl, M, g, engine == 1, hpm_closed ? hpm_ratio : 0.0, c.accel, road_load);
+    // the engine group's energy change over the step, at the wheels (header)
+    const int gear = static_cast<int>(g) + 1;
+    const double engine_group_torque =
+        c.standstill ? 0.0
+                     : (engine_group_energy(gear, speed_end) - engine_group_energy(gear, c.speed_start)) /
+                           (c.wheel_speed * c.dt);
+    for (int hpm_closed = 0; hpm_closed < 2; ++hpm_closed) {
+      const double declutched =
+          c.standstill ? 0.0
+                       : wheel_torque_demand(vp, dl, M, g, false, hpm_closed ? hpm_ratio : 0.0, c.accel, road_load);
+      c.demand[0][hpm_closed][g] = declutched;
+      c.demand[1][hpm_closed][g] = declutched + engine_group_torque;
+    }
     const double r = dl.gear_ratios[g] * dl.final_drive_ratio;
     const double eta = dl.gear_efficiencies[g] * dl.final_drive_efficiency;
     c.wheel_to_engine_drive[g] = 1.0 / (r * eta);
@@ -197,6 +220,9 @@ void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
   const double eh = config_.hpm.gear_efficiency * dl.final_drive_efficiency;
   c.hpm_to_wheel_drive = rh * eh;
   c.hpm_to_wheel_overrun = rh / eh;
+  // the isolated unit's drag (valve closed, clutch held: core Hpm at x = 0 with no flow)
+  c.hpm_isolated_wheel_torque =
+      c.hpm_can_engage ? hpm_to_wheel(hpm_.evaluate(0.0, 0.0, c.hpm_speed).torque_shaft) : 0.0;
 }
 
 }  // namespace hhv::plant

@@ -5,16 +5,24 @@
 // scalar form at the actual pressure. Both forms consume the same StepPhysics.
 //
 // Per step k (cycle step: mean speed v, acceleration a, length Δt):
-//   wheel demand   T_w = (δ M a + F_L(v)) R_w, eq (2.1)–(2.2). δ = rotational_inertia_factor() of
-//                  core/vehicle.hpp for the gear, with the HPM inertia while its clutch is closed
-//                  and the engine inertia only while the engine clutch is closed: four demands per
-//                  gear, one per (engine clutch, HPM clutch) state.
+//   wheel demand   T_w = (δ M a + F_L(v)) R_w + ΔE_E / (ω_w Δt), eq (2.1)–(2.2). δ =
+//                  rotational_inertia_factor() of core/vehicle.hpp without the engine group, with
+//                  the HPM inertia while its clutch is closed; ΔE_E = ½ J_E (ω_E(v₁)² − ω_E(v₀)²) the
+//                  engine group's energy change over the step while the engine clutch is closed:
+//                  J_E = J_e + J_c + J_i (the clutch's driven side and the AMT input shaft lumped
+//                  with the engine; the AMT sits in neutral while the engine is declutched) at
+//                  ω_E = max(i_g i_f v / R_w, idle), so that a launch on the slipping clutch holds
+//                  the group at idle. Equal to the δ term of J_E above idle; exact across the clutch's
+//                  lock-up. Four demands per gear, one per (engine clutch, HPM clutch) state.
+//   modes          the step's clutch and gear state, Mode{gear (0: engine declutched), HPM clutch}.
+//                  Where it changes between steps an inertia's speed jumps, at the step's start
+//                  speed: transition() charges it (core/plant/transitions.cpp).
 //   speeds         ω_d = i_f v / R_w (driveshaft), ω_h = i_h ω_d (HPM; its clutch cannot close
 //                  above hpm.speed_max: T_h = 0, no flow, only x = 0 allowed), ω_e = i_g ω_d.
-//   HPM clutch     closed only while the HPM works (x ≠ 0): at x = 0 (valve closed) it is open, as
-//                  in the engine driving mode of Table 4.1, so an idle HPM costs neither its drag
-//                  nor its inertia and leaks no oil. Closing it costs nothing in this quasi-static
-//                  model (no synchronization loss).
+//   HPM clutch     closed while the HPM works (x ≠ 0); at x = 0 (valve closed) open, as in the
+//                  engine driving mode of Table 4.1, so that an idle HPM costs neither its drag nor
+//                  its inertia and leaks no oil, or held closed (the DP's choice; operating_point_in)
+//                  at the isolated unit's drag, sparing the next engagement's spin-up.
 //   HPM            T_h, q_hpa from core Hpm at Δp = P − P_LPA(P) (eq 2.14–2.15 with the loss model,
 //                  volumetric efficiency in q_hpa); at the wheel through i_h i_f with the HPM-gear
 //                  and final-drive efficiencies (convention of core/vehicle.hpp).
@@ -75,10 +83,26 @@ struct PlantOptions {
   void validate() const;
 };
 
+/// The powertrain's clutch and gear state during a step: the engine coupled in gear 1…n or
+/// declutched (gear 0), the HPM clutch closed or open.
+struct Mode {
+  int gear = 0;
+  bool hpm_engaged = false;
+  bool operator==(const Mode&) const = default;
+};
+
+/// What a change of Mode at a step's start costs (VehiclePlant::transition()).
+struct Transition {
+  double work = 0;  ///< J the engine supplies to the inertias (synchronizing, cranking, HPM spin-up)
+  double loss = 0;  ///< J of rotating energy dissipated (spin-down, clutch slip while engaging)
+  double fuel = 0;  ///< kg: work at the engine's best BSFC (cranking through the starter), start fuel
+};
+
 /// Everything about step k that does not depend on the state or the control.
 struct StepPhysics {
   std::size_t k = 0;
   double dt = 1, speed = 0, accel = 0;                          ///< s, m/s (mean over the step), m/s² (capped if so)
+  double speed_start = 0;                                       ///< m/s, v₀ as followed: speed − accel·dt/2
   double wheel_speed = 0, driveshaft_speed = 0, hpm_speed = 0;  ///< rad/s
   bool standstill = true;
   bool hpm_can_engage = false;  ///< moving and within the HPM's speed limit (it closes for x ≠ 0 only)
@@ -97,6 +121,7 @@ struct StepPhysics {
   double fuel_row_inverse_step = 0;                         ///< 1 / torque step of fuel_row
   double fuel_row[kMaxGears][kMaxFuelPoints] = {};          ///< kg per step at torque j·step, per gear
   double hpm_to_wheel_drive = 0, hpm_to_wheel_overrun = 0;  ///< wheel torque per HPM torque
+  double hpm_isolated_wheel_torque = 0;                     ///< N·m at the wheels: the clutched HPM at x = 0
 
   double wheel_demand(std::size_t gear_index, bool engine_coupled, bool hpm_engaged) const {
     return demand[engine_coupled][hpm_engaged][gear_index];
@@ -158,8 +183,33 @@ class VehiclePlant {
   // ---- scalar form ----
 
   /// The plant at one point (gear 1-based; pressure ignored without hydraulics), from the core
-  /// models directly: the reference the batched form is tested against.
-  OperatingPoint operating_point(const StepPhysics& step, double pressure, double displacement, int gear) const;
+  /// models directly: the reference the batched form is tested against. The engine coupled in
+  /// `gear` or declutched, whichever costs less; with `previous` (the mode of the step before) the
+  /// transition from it is charged (cost, transition_*) and counts in that choice.
+  OperatingPoint operating_point(const StepPhysics& step, double pressure, double displacement, int gear,
+                                 std::optional<Mode> previous = std::nullopt) const;
+  /// The same in a given mode: the engine coupled in mode.gear or declutched (gear 0: the AMT in
+  /// neutral, gear 1 reported), the HPM clutch as mode.hpm_engaged (closed at x = 0: the unit
+  /// spins isolated, paying its drag, and keeps its speed for the next step).
+  OperatingPoint operating_point_in(const StepPhysics& step, double pressure, double displacement, Mode mode,
+                                    std::optional<Mode> previous = std::nullopt) const;
+
+  // ---- modes (core/plant/transitions.cpp) ----
+
+  /// (gears + 1) · 2 with hydraulics, gears + 1 without; index = gear + (gears + 1) · hpm_engaged.
+  std::size_t num_modes() const { return (gear_count_ + 1) * (hydraulics_ ? 2 : 1); }
+  std::size_t mode_index(Mode m) const {
+    return static_cast<std::size_t>(m.gear) + (gear_count_ + 1) * (m.hpm_engaged ? 1 : 0);
+  }
+  Mode mode_at(std::size_t index) const { return {static_cast<int>(index % (gear_count_ + 1)), index > gear_count_}; }
+  /// The mode of an operating point.
+  static Mode mode_of(const OperatingPoint& o) { return {o.engine_coupled ? o.gear : 0, o.hpm_engaged}; }
+  /// The cost of changing from mode `from` to `to` at step's start speed.
+  Transition transition(const StepPhysics& step, Mode from, Mode to) const;
+  /// J, rotating energy of the switched inertias (engine group, HPM) in mode m at speed v.
+  double switched_rotating_energy(Mode m, double v) const;
+  /// kg per J of synchronizing work: the engine's best BSFC over its map.
+  double sync_fuel_per_joule() const { return sync_fuel_per_joule_; }
 
   /// Pa, HPA pressure after the step at displacement x (exact accumulator, as operating_point).
   double pressure_after(const StepPhysics& step, double pressure, double x) const;
@@ -198,14 +248,21 @@ class VehiclePlant {
   /// it where the table ends. Returns how many next pressures lie outside the range.
   std::size_t hpm_row(const StepPhysics& step, double x, std::size_t S, const HpmLinear& coef, const double* oil_volume,
                       double* hpm_wheel_torque, double* pressure_next) const;
-  /// Fuel [kg] of the cheaper engine option (coupled in gear, or declutched) for S HPM wheel
-  /// torques; +inf where neither can follow. `hpm_engaged`: the HPM clutch state (x ≠ 0).
-  void engine_fuel(const StepPhysics& step, std::size_t gear_index, bool hpm_engaged, std::size_t S,
-                   const double* hpm_wheel_torque, double* fuel) const;
+  /// Fuel [kg] for S HPM wheel torques with the engine coupled in gear (index); +inf where it
+  /// cannot follow. `hpm_engaged`: the HPM clutch state (x ≠ 0).
+  void coupled_fuel(const StepPhysics& step, std::size_t gear_index, bool hpm_engaged, std::size_t S,
+                    const double* hpm_wheel_torque, double* fuel) const;
+  /// The same with the engine declutched: the stop policy's fuel where the HPM (or nothing) covers
+  /// the demand, the brakes taking any excess; +inf elsewhere.
+  void declutched_fuel(const StepPhysics& step, bool hpm_engaged, std::size_t S, const double* hpm_wheel_torque,
+                       double* fuel) const;
   /// HPA pressure after oil volume dv flows in from p, through the batched form's table.
   double table_pressure_after(double p, double dv) const;
 
  private:
+  enum class EngineChoice { kCheaper, kCoupled, kDeclutched };
+  OperatingPoint point(const StepPhysics& step, double pressure, double x, int gear, EngineChoice choice,
+                       bool hpm_clutch, std::optional<Mode> previous) const;
   void compute_step(std::size_t k, StepPhysics& out) const;
   // N·m at the wheels of an engine torque in gear (index) and of an HPM shaft torque, with the mesh
   // efficiencies of core/vehicle.hpp's convention.
@@ -214,6 +271,9 @@ class VehiclePlant {
   void cap_accelerations();
   void build_pressure_table(std::size_t points);
   void build_fuel_torque_axis();
+  // J in the engine group (gear 0: declutched) and in the HPM at speed v (transitions.cpp).
+  double engine_group_energy(int gear, double v) const;
+  double hpm_energy(bool engaged, double v) const;
 
   VehicleConfig config_;
   bool hydraulics_ = true;
@@ -233,6 +293,7 @@ class VehiclePlant {
   double table_volume_lo_ = 0, table_inverse_step_ = 0;
   std::vector<double> fuel_torques_;  // uniform torque axis of the fuel rows
   double fuel_torque_step_ = 0;
+  double sync_fuel_per_joule_ = 0;
   bool cap_demand_ = false;
   std::shared_ptr<const StepTable> table_;
 };

@@ -24,28 +24,23 @@ VehicleProblem::VehicleProblem(const plant::VehiclePlant& plant, VehicleProblemO
     : plant_(plant), options_(options), hydraulics_(plant.has_hydraulics()) {
   options_.validate();
   gear_count_ = plant.gears();
-  std::vector<double> gears(gear_count_);
-  for (std::size_t g = 0; g < gear_count_; ++g) gears[g] = static_cast<double>(g + 1);
-  HHV_THROW_UNLESS(!(options_.gear_state && hydraulics_),
-                   "gear_state is for a vehicle without hydraulics (the original); the PHHV's gear is a control");
+  std::vector<double> engine(gear_count_ + 1);  // 0: declutched, g: coupled in gear g
+  for (std::size_t g = 0; g <= gear_count_; ++g) engine[g] = static_cast<double>(g);
   if (hydraulics_) {
     grid_ = StateGrid({Axis::uniform(plant.pressure_min(), plant.pressure_max(), options_.pressure_points)});
     displacement_count_ = options_.displacement_points;
     // Standstill and an open HPM clutch allow x = 0 only: the grid must hold it.
     HHV_THROW_UNLESS(displacement_count_ % 2 == 1, "displacement_points = " + std::to_string(displacement_count_) +
                                                        " must be odd, so that the grid holds x = 0 (HPM valve closed)");
-    controls_ =
-        ControlGrid({Axis::uniform(-1.0, 1.0, displacement_count_).points(), gears}, {"hpm_displacement", "gear"});
-  } else if (options_.gear_state) {
-    HHV_THROW_UNLESS(gear_count_ >= 2, "gear_state needs at least 2 gears");
-    grid_ = StateGrid({Axis::uniform(1.0, static_cast<double>(gear_count_), gear_count_)});  // node g-1 = gear g
-    displacement_count_ = 1;
-    controls_ = ControlGrid({{0.0}, gears}, {"hpm_displacement", "gear"});
+    controls_ = ControlGrid({Axis::uniform(-1.0, 1.0, displacement_count_).points(), {0.0, 1.0}, engine},
+                            {"hpm_displacement", "hpm_clutch", "engine_gear"});
   } else {
     grid_ = StateGrid({Axis::uniform(0.0, 1.0, 2)});  // dummy: the original vehicle has no state
     displacement_count_ = 1;
-    controls_ = ControlGrid({{0.0}, gears}, {"hpm_displacement", "gear"});
+    controls_ = ControlGrid({{0.0}, {0.0}, engine}, {"hpm_displacement", "hpm_clutch", "engine_gear"});
   }
+  mode_of_control_.resize(controls_.size());
+  for (std::size_t c = 0; c < controls_.size(); ++c) mode_of_control_[c] = plant_.mode_index(mode_of_combination(c));
   const std::size_t ns = grid_.size();
   node_oil_volume_.resize(ns);
   node_pressure_difference_.resize(ns);
@@ -70,39 +65,47 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
     if (c.hpm_can_engage) plant_.hpm_linear_coefficients(c, S, dp, coef);
   }
   const double* xs = controls_.values(0).data();
-  const std::size_t nd = displacement_count_;
-  for (std::size_t i = 0; i < nd; ++i) {
-    const double x = xs[i];
-    double* next = v.next[0] + i * v.stride;
-    const bool row_possible = x == 0.0 || c.hpm_can_engage;
+  // (x, HPM clutch) rows share a next state; the original vehicle has no HPM clutch to hold
+  const std::size_t nd = displacement_count_, rows = nd * controls_.count(1);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const double x = xs[r % nd];
+    const bool clutch = r >= nd;
+    double* next = v.next[0] + r * v.stride;
+    // x ≠ 0 needs the clutch closed; the clutch closes while moving below the HPM's speed limit
+    const bool row_possible = clutch ? c.hpm_can_engage : x == 0.0;
     std::size_t outside = 0;
-    if (options_.gear_state) {  // next state = the gear of the combination (rows not shared)
-      for (std::size_t g = 0; g < gear_count_; ++g)
-        std::fill_n(v.next[0] + (i + nd * g) * v.stride, S, static_cast<double>(g + 1));
-      std::fill_n(hpm_wheel, S, 0.0);
-    } else if (!hydraulics_ || !c.hpm_can_engage || x == 0.0) {  // HPM declutched, valve closed
-      std::fill_n(hpm_wheel, S, 0.0);
+    if (!row_possible) {
+    } else if (x == 0.0) {  // valve closed: declutched, or the isolated unit's drag (no flow)
+      std::fill_n(hpm_wheel, S, clutch ? c.hpm_isolated_wheel_torque : 0.0);
       std::copy_n(P, S, next);
     } else {
       outside = plant_.hpm_row(c, x, S, coef, oil_volume, hpm_wheel, next);
     }
-    if (outside == S) {  // every next state leaves the grid: the whole row is infeasible
-      for (std::size_t g = 0; g < gear_count_; ++g) std::fill_n(v.cost + (i + nd * g) * v.stride, S, kInf);
+    if (outside == S || !row_possible) {  // the whole row is infeasible
+      for (std::size_t e = 0; e <= gear_count_; ++e) std::fill_n(v.cost + (r + rows * e) * v.stride, S, kInf);
       continue;
     }
-    for (std::size_t g = 0; g < gear_count_; ++g) {
-      double* cost = v.cost + (i + nd * g) * v.stride;
-      if (!row_possible) {
-        std::fill_n(cost, S, kInf);
-        continue;
-      }
-      plant_.engine_fuel(c, g, x != 0.0, S, hpm_wheel, cost);
-      if (options_.gear_state) {  // P[s] is the gear engaged before the step
-        const double penalty = options_.shift_penalty;
-        for (std::size_t s = 0; s < S; ++s) cost[s] += P[s] == static_cast<double>(g + 1) ? 0.0 : penalty;
-      }
-    }
+    plant_.declutched_fuel(c, clutch, S, hpm_wheel, v.cost + r * v.stride);
+    for (std::size_t g = 0; g < gear_count_; ++g)
+      plant_.coupled_fuel(c, g, clutch, S, hpm_wheel, v.cost + (r + rows * (g + 1)) * v.stride);
   }
+}
+
+plant::Mode VehicleProblem::mode_of_combination(std::size_t c) const {
+  return {static_cast<int>(controls_.index(2, c)), controls_.index(1, c) == 1};
+}
+
+void VehicleProblem::transition_costs(std::size_t /*k*/, const StepCache& c, std::span<double> t) const {
+  const std::size_t M = num_modes();
+  for (std::size_t a = 0; a < M; ++a)
+    for (std::size_t b = 0; b < M; ++b) {
+      const plant::Mode from = plant_.mode_at(a), to = plant_.mode_at(b);
+      t[a * M + b] = plant_.transition(c, from, to).fuel + shift_penalty(from, to);
+    }
+}
+
+double VehicleProblem::shift_penalty(plant::Mode from, plant::Mode to) const {
+  return from.gear > 0 && to.gear > 0 && from.gear != to.gear ? options_.shift_penalty : 0.0;
 }
 
 std::vector<std::string> VehicleProblem::signal_names() const { return plant::signal_names(); }
@@ -110,14 +113,13 @@ std::vector<std::string> VehicleProblem::signal_names() const { return plant::si
 void VehicleProblem::signals(std::size_t /*k*/, const StepCache& cache, std::span<const double> x, std::size_t control,
                              std::span<double> out) const {
   const double displacement = controls_.values(0)[controls_.index(0, control)];
-  const int gear = static_cast<int>(controls_.index(1, control)) + 1;
-  plant::signal_values(plant_.operating_point(cache, hydraulics_ ? x[0] : 0.0, displacement, gear), out);
+  plant::signal_values(
+      plant_.operating_point_in(cache, hydraulics_ ? x[0] : 0.0, displacement, mode_of_combination(control)), out);
 }
 
-double VehicleProblem::initial_state(double p0) const {
-  if (hydraulics_) return p0;
-  return options_.gear_state ? 1.0 : 0.0;  // a launch in 1st; the dummy state at 0
-}
+double VehicleProblem::initial_state(double p0) const { return hydraulics_ ? p0 : 0.0; }
+
+std::size_t VehicleProblem::initial_mode() const { return plant_.mode_index(plant::Mode{}); }
 
 VehicleProblem::Window VehicleProblem::final_window(double p0) const {
   const Axis& ax = grid_.axis(0);
@@ -129,8 +131,8 @@ VehicleProblem::Window VehicleProblem::final_window(double p0) const {
   return {std::min(p0, hi), hi};
 }
 
-double VehicleProblem::fuel_of_stage(double stage_cost, double before, double after) const {
-  return stage_cost - (options_.gear_state && after != before ? options_.shift_penalty : 0.0);
+double VehicleProblem::fuel_of_stage(double stage_cost, std::size_t mode_before, std::size_t mode_after) const {
+  return stage_cost - shift_penalty(plant_.mode_at(mode_before), plant_.mode_at(mode_after));
 }
 
 }  // namespace hhv::dp

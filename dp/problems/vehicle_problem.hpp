@@ -4,11 +4,14 @@
 //
 // PHHV: state HPA pressure P on a uniform grid over the plant's [pressure_min, pressure_max]
 // (eq 3.5); controls HPM displacement fraction x on a uniform grid over [−1, 1] (odd, so that x = 0,
-// the closed valve, is a node) and the AMT gear 1…n; stage cost the plant's fuel (eq 3.1), +inf
-// where it cannot follow; next state the plant's pressure after the step.
-// Original vehicle: control gear only (x ≡ 0) and a dummy 2-node state that never moves, so both
-// vehicles run through the same plant and code. Optionally (gear_state) the state is the engaged
-// gear and a gear change costs shift_penalty.
+// the closed valve, is a node), the HPM clutch h (closed for x ≠ 0; open or held closed at x = 0)
+// and the engine's clutch and gear e ∈ {0 (declutched), 1…n}; stage cost the plant's fuel (eq
+// 3.1), +inf where it cannot follow; next state the plant's pressure after the step (it depends on
+// x and h). The plant's Mode (gear e, HPM clutch h) is the engine's discrete mode (dp/solver.hpp),
+// so that every clutch and gear transition pays its rotating energy (VehiclePlant::transition()),
+// and a gear change between coupled gears shift_penalty besides.
+// Original vehicle: control e only (x ≡ 0) and a dummy 2-node state that never moves, so both
+// vehicles run through the same plant and code.
 #pragma once
 
 #include <cstddef>
@@ -25,11 +28,10 @@ namespace hhv::dp {
 struct VehicleProblemOptions {
   std::size_t pressure_points = 231;      ///< state grid (PHHV); >= 2
   std::size_t displacement_points = 101;  ///< displacement grid on [−1, 1] (PHHV); odd, >= 3
-  /// Original vehicle only: the engaged gear becomes the state (nodes 1…n) and the control the gear
-  /// for the step, so that a change can cost shift_penalty (kg of fuel per gear change; it stands
-  /// for the shift's torque interruption and wear, which the quasi-static model does not see).
-  bool gear_state = false;
-  double shift_penalty = 0.5e-3;  ///< kg per shift; default 0.5 g ≈ 2 s of idling at 0.25 g/s
+  /// kg of fuel-equivalent per change between two coupled gears, on top of the plant's transition
+  /// (it stands for the shift's torque interruption and wear, which the quasi-static model does
+  /// not see); default 0: the physics alone.
+  double shift_penalty = 0.0;
   /// Pa: the final pressure window is [p0, p0 + final_tolerance] (final_window()).
   double final_tolerance = 0.2e6;
   /// @throws InputError naming the option and the rule.
@@ -54,24 +56,29 @@ class VehicleProblem {
   std::size_t scratch_size(std::size_t slab_states) const {
     return (plant::HpmLinear::kDoublesPerState + 3) * slab_states;
   }
-  /// The pressure moves with the displacement only; a gear state moves with the gear.
-  std::size_t next_state_controls() const { return options_.gear_state ? 2 : 1; }
-  bool gear_state() const { return options_.gear_state; }
+  /// The pressure moves with the displacement and the HPM clutch only.
+  std::size_t next_state_controls() const { return 2; }
+  /// Modes: the plant's.
+  std::size_t num_modes() const { return plant_.num_modes(); }
+  std::size_t mode_of_control(std::size_t c) const { return mode_of_control_[c]; }
+  void transition_costs(std::size_t k, const StepCache& cache, std::span<double> t) const;
   /// plant::signal_names(): the signals of the plant's operating point at each step.
   std::vector<std::string> signal_names() const;
   void signals(std::size_t k, const StepCache& cache, std::span<const double> x, std::size_t control,
                std::span<double> out) const;
 
-  /// The initial state for an initial pressure (PHHV), 1st gear (gear state) or the dummy 0.
+  /// The initial state for an initial pressure (PHHV) or the dummy 0.
   double initial_state(double p0) const;
+  /// The initial mode: the engine declutched, the HPM clutch open.
+  std::size_t initial_mode() const;
   /// The final window of the PHHV: [p0, p0 + final_tolerance] inside the grid, its top raised to
   /// the first node at or above p0 when it holds none (a grid coarser than the tolerance).
   struct Window {
     double lo = 0, hi = 0;
   };
   Window final_window(double p0) const;
-  /// The stage cost less the shift penalty it includes (gear state: the state is the gear).
-  double fuel_of_stage(double stage_cost, double state_before, double state_after) const;
+  /// The stage cost less the shift penalty it includes (modes of the trajectory before and after).
+  double fuel_of_stage(double stage_cost, std::size_t mode_before, std::size_t mode_after) const;
 
  private:
   const plant::VehiclePlant& plant_;
@@ -81,6 +88,9 @@ class VehicleProblem {
   ControlGrid controls_;
   std::size_t gear_count_ = 0, displacement_count_ = 0;
   std::vector<double> node_oil_volume_, node_pressure_difference_;  // per state node
+  std::vector<std::size_t> mode_of_control_;
+  double shift_penalty(plant::Mode from, plant::Mode to) const;
+  plant::Mode mode_of_combination(std::size_t c) const;
 };
 
 }  // namespace hhv::dp

@@ -28,7 +28,6 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"displacement_points", "--grid-displacement"},
     {"final_tolerance", "--final-tolerance-MPa"},
     {"shift_penalty", "--shift-penalty-g"},
-    {"gear_state", "--gear-state"},
     {"pressure_min", "--p-min-MPa"},
     {"pressure_max", "--p-max-MPa"},
     {"p0", "--p0-MPa"},

@@ -34,7 +34,7 @@ struct DpCommand {
   CycleOptions cycle;
   OutputOptions output;
   std::optional<double> p0_MPa, pmin_MPa, pmax_MPa;
-  ctl::EmsOptions ems;  // grids, threads, cap_demand, gear_state, shift penalty and tolerance (SI)
+  ctl::EmsOptions ems;  // grids, threads, cap_demand, shift penalty and tolerance (SI)
   double final_tolerance_MPa = units::Pa_to_MPa(dp::VehicleProblemOptions{}.final_tolerance);
   double shift_penalty_g = dp::VehicleProblemOptions{}.shift_penalty * 1e3;
   bool save_cost_to_go = false;
@@ -89,7 +89,7 @@ Solved solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycl
     sm.add("final_window_MPa", NamedValues{{"lo", w.lo / 1e6}, {"hi", w.hi / 1e6}}, "MPa");
     sm.add("final_state_method", "boundary line, hard window");
   }
-  if (c.problem.gear_state()) sm.add("shift_penalty_g", cmd.shift_penalty_g, "g");
+  if (cmd.shift_penalty_g > 0) sm.add("shift_penalty_g", cmd.shift_penalty_g, "g");
   sm.add("solve_seconds", s.run.solve_seconds, "s");
   sm.add("evaluations", static_cast<long long>(s.run.dp.evaluations));
   sm.add("threads", s.run.dp.threads);
@@ -148,10 +148,8 @@ void add_dp_command(CLI::App& app) {
                  "engine while declutched and at standstill: start-stop (off) or idle; default start-stop for "
                  "the PHHV, idle for the original vehicle")
       ->check(CLI::IsMember({"start-stop", "idle"}));
-  dp->add_flag("--gear-state", cmd->ems.problem.gear_state,
-               "original vehicle: the engaged gear is a DP state and each gear change costs --shift-penalty-g");
   dp->add_option("--shift-penalty-g", cmd->shift_penalty_g,
-                 "fuel-equivalent cost of one gear change [g] (--gear-state)")
+                 "fuel-equivalent cost of one change between coupled gears [g], on top of its rotating energy")
       ->capture_default_str();
   dp->add_flag("--save-cost-to-go", cmd->save_cost_to_go, "store the cost-to-go J_k(P) in the result file");
   dp->add_option("--compare-with", cmd->compare_with,

@@ -88,13 +88,26 @@ TEST(Simulator, EveryStepsWheelTorqueIsEq21WithTheReportedClutchStates) {
         EXPECT_EQ(o.wheel_torque, 0.0) << k;
         continue;
       }
-      const double a = c.plant.accel(k);
+      const double a = c.plant.accel(k), dt = steps[k].dt_s, R = v.vehicle.wheel_radius;
+      const std::size_t g = static_cast<std::size_t>(o.gear - 1);
+      const double hpm_ratio = o.hpm_engaged ? v.hpm.gear_ratio : 0.0;
       const double delta =
-          rotational_inertia_factor(v.vehicle, v.driveline, v.vehicle.mass, static_cast<std::size_t>(o.gear - 1),
-                                    o.engine_coupled, o.hpm_engaged ? v.hpm.gear_ratio : 0.0);
+          rotational_inertia_factor(v.vehicle, v.driveline, v.vehicle.mass, g, o.engine_coupled, hpm_ratio);
+      const double delta_rest = rotational_inertia_factor(v.vehicle, v.driveline, v.vehicle.mass, g, false, hpm_ratio);
       const double v_mean = 0.5 * (steps[k].v0_mps + steps[k].v1_mps);
+      // the engine group J_e + J_c + J_i at max(ω, idle) while coupled: its energy change over the step
+      double engine_group = 0.0;
+      if (o.engine_coupled) {
+        const auto& d = v.driveline;
+        const double J = d.engine_inertia + d.clutch_inertia + d.gearbox_input_inertia;
+        const auto w = [&](double speed) {
+          return std::max(d.gear_ratios[g] * d.final_drive_ratio * speed / R, c.plant.engine().idle_speed());
+        };
+        const double v0 = v_mean - 0.5 * a * dt, v1 = v_mean + 0.5 * a * dt;
+        engine_group = 0.5 * J * (w(v1) * w(v1) - w(v0) * w(v0)) / (v_mean / R * dt);
+      }
       const double expect =
-          (delta * v.vehicle.mass * a + road_load_force(v.vehicle, v.vehicle.mass, v_mean)) * v.vehicle.wheel_radius;
+          (delta_rest * v.vehicle.mass * a + road_load_force(v.vehicle, v.vehicle.mass, v_mean)) * R + engine_group;
       EXPECT_NEAR(o.wheel_torque, expect, 1e-9 * std::abs(expect) + 1e-9) << name << " step " << k;
       EXPECT_EQ(o.delta, delta) << name << " step " << k;
       ++checked;

@@ -49,9 +49,13 @@ struct Problem {
       : plant(v, c, s.plant), problem(plant, s.problem) {}
 };
 
-// The plant's scalar model at (step, pressure, displacement, gear).
-plant::OperatingPoint operating_point(const VehicleProblem& p, std::size_t k, double pressure, double x, int gear) {
-  return p.plant().operating_point(p.plant().step(k), pressure, x, gear);
+// The plant's scalar model at (step, pressure) under control combination c (displacement, engine
+// declutched or coupled in a gear), from `previous` if given.
+plant::OperatingPoint point_of(const VehicleProblem& p, std::size_t k, double pressure, std::size_t c,
+                               std::optional<plant::Mode> previous = std::nullopt) {
+  const ControlGrid& g = p.control_grid();
+  const plant::Mode mode{static_cast<int>(g.index(2, c)), g.index(1, c) == 1};
+  return p.plant().operating_point_in(p.plant().step(k), pressure, g.values(0)[g.index(0, c)], mode, previous);
 }
 
 DpOptions phhv_options(double p0, double tol = 0.2e6) {
@@ -98,10 +102,10 @@ TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
     p.evaluate(k, c, v);
     for (std::size_t ci = 0; ci < C; ++ci) {
       const double x = p.control_grid().values(0)[p.control_grid().index(0, ci)];
-      const int gear = static_cast<int>(p.control_grid().index(1, ci)) + 1;
-      const std::size_t row = ci % p.control_grid().count(0);  // next state shared across gears
+      const int gear = static_cast<int>(p.control_grid().index(2, ci));  // 0: declutched
+      const std::size_t row = ci % (2 * p.control_grid().count(0));      // next state shared across gears
       for (std::size_t s = 0; s < S; ++s) {
-        const OperatingPoint o = operating_point(p, k, v.x[0][s], x, gear);
+        const OperatingPoint o = point_of(p, k, v.x[0][s], ci);
         if (!o.feasible) {
           EXPECT_EQ(cost[ci * S + s], kInf) << "k=" << k << " x=" << x << " gear=" << gear << " " << o.reason;
           ++infeasible;
@@ -130,11 +134,12 @@ TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
   const double p0 = 30e6, lo = 29.5e6, hi = 30.5e6;
   // the window is absolute: [29.5, 30.5] MPa around p0 = 30 MPa
   DpSolver<VehicleProblem> solver(p, phhv_options(lo, hi - lo));
-  const DpResult& r = solver.solve(std::vector<double>{p0});
+  const DpResult& r = solver.solve(std::vector<double>{p0}, p.initial_mode());
   ASSERT_TRUE(r.ok()) << r.message;
   const std::size_t N = p.num_steps(), C = p.control_grid().size();
   double best = kInf;
   std::vector<std::size_t> seq(N, 0), best_seq;
+  std::vector<plant::Mode> mode(N + 1);  // mode[k]: the mode before step k
   std::function<void(std::size_t, double, double)> rec = [&](std::size_t k, double P, double acc) {
     if (acc >= best) return;
     if (k == N) {
@@ -145,11 +150,10 @@ TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
       return;
     }
     for (std::size_t c = 0; c < C; ++c) {
-      const double x = p.control_grid().values(0)[p.control_grid().index(0, c)];
-      const int g = static_cast<int>(p.control_grid().index(1, c)) + 1;
-      const OperatingPoint op = operating_point(p, k, P, x, g);
+      const OperatingPoint op = point_of(p, k, P, c, mode[k]);
       if (!op.feasible || op.pressure_next < 17e6 || op.pressure_next > 40e6) continue;
       seq[k] = c;
+      mode[k + 1] = plant::VehiclePlant::mode_of(op);
       rec(k + 1, op.pressure_next, acc + op.cost);
     }
   };
@@ -164,13 +168,14 @@ TEST(VehicleProblem, DpMatchesBruteForceOnTinyCycle) {
   EXPECT_LE(r.trajectory.x(N), hi + 1.0);
   // and the DP's own controls replayed through the scalar model give its cost
   double P = p0, replay = 0;
+  plant::Mode m;
   for (std::size_t k = 0; k < N; ++k) {
-    const std::size_t c = r.trajectory.control[k];
-    const OperatingPoint op = operating_point(p, k, P, p.control_grid().values(0)[p.control_grid().index(0, c)],
-                                              static_cast<int>(p.control_grid().index(1, c)) + 1);
+    const OperatingPoint op = point_of(p, k, P, r.trajectory.control[k], m);
     ASSERT_TRUE(op.feasible);
+    EXPECT_EQ(p.plant().mode_index(plant::VehiclePlant::mode_of(op)), r.trajectory.mode[k + 1]);
     replay += op.cost;
     P = op.pressure_next;
+    m = plant::VehiclePlant::mode_of(op);
   }
   EXPECT_NEAR(replay, dp_fuel, 1e-6 * dp_fuel);
 }
@@ -183,7 +188,7 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
   EXPECT_GT(p.plant().capped_steps().size(), 10u);
   const double p0 = 30e6;
   DpSolver<VehicleProblem> s(p, phhv_options(p0));
-  const DpResult& r = s.solve(std::vector<double>{p0});
+  const DpResult& r = s.solve(std::vector<double>{p0}, p.initial_mode());
   ASSERT_TRUE(r.ok()) << r.message;
   const DpTrajectory& tr = r.trajectory;
   const std::size_t N = tr.steps;
@@ -208,7 +213,7 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
                     i_mode = signal(p, "mode"), i_v = signal(p, "speed_kmh"), i_q = signal(p, "hpm_flow_L_per_s"),
                     i_fuel = signal(p, "fuel_g");
   const auto& hpa = p.plant().hpa();
-  double e_hpa = 0, e_flow = 0, fuel_sig = 0;
+  double e_hpa = 0, e_flow = 0, flow_bracket = 0, fuel_sig = 0;
   int modes[kDriveModeCount] = {};
   for (std::size_t k = 0; k < N; ++k) {
     const double tw = tr.signal(k, i_tw), ew = tr.signal(k, i_ew), hw = tr.signal(k, i_hw), b = tr.signal(k, i_b);
@@ -223,7 +228,8 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
     EXPECT_LE(de, std::max(w0, w1) + 1.0) << "step " << k;
     e_hpa += de;
     e_flow += 0.5 * (P0 + P1) * dv;
-    fuel_sig += tr.signal(k, i_fuel);
+    flow_bracket += 0.5 * std::abs(w1 - w0);
+    fuel_sig += tr.signal(k, i_fuel) + tr.transition_cost[k] * 1e3;  // the signal is the step's own
     const auto m = static_cast<DriveMode>(static_cast<int>(tr.signal(k, i_mode)));
     ++modes[static_cast<int>(m)];
     const double te = tr.signal(k, i_te), x = tr.signal(k, i_x);
@@ -263,8 +269,9 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
         break;
     }
   }
-  // over the cycle the trapezoidal flow work closes the HPA energy balance
-  EXPECT_NEAR(e_hpa, e_flow, 1e-3 * std::abs(hpa.energy(35e6) - hpa.energy(30e6)) + 10.0);
+  // over the cycle the trapezoidal flow work closes the HPA energy balance within the sum of the
+  // steps' brackets (each step's energy lies between its flow work at the start and end pressures)
+  EXPECT_NEAR(e_hpa, e_flow, flow_bracket);
   EXPECT_NEAR(fuel_sig * 1e-3, f_phhv, 1e-6 * f_phhv);
   EXPECT_GT(modes[static_cast<int>(DriveMode::RegenerativeBraking)], 20);
   EXPECT_GT(modes[static_cast<int>(DriveMode::HpmOnly)], 20);
@@ -277,9 +284,9 @@ TEST(VehicleProblem, OriginalVehicleIdlesAtStandstillAndNeverUsesHydraulics) {
   const VehicleProblem& q = q_.problem;
   EXPECT_FALSE(q.plant().has_hydraulics());
   EXPECT_EQ(q.plant().engine_stop(), EngineStopPolicy::Idle);
-  EXPECT_EQ(q.control_grid().size(), 6u);
+  EXPECT_EQ(q.control_grid().size(), 7u);  // declutched (idling) or coupled in one of 6 gears
   DpSolver<VehicleProblem> so(q, DpOptions{});
-  const DpResult& r = so.solve(std::vector<double>{0.0});
+  const DpResult& r = so.solve(std::vector<double>{0.0}, q.initial_mode());
   ASSERT_TRUE(r.ok());
   const std::size_t i_mode = signal(q, "mode"), i_rate = signal(q, "fuel_rate_g_per_s");
   for (std::size_t k = 0; k < r.trajectory.steps; ++k) {
@@ -319,49 +326,39 @@ TEST(VehicleProblem, UddsFuelConvergesInThePressureGrid) {
   EXPECT_LT(std::abs(fuel[1] - fuel[0]) / fuel[1], 0.005) << fuel[0] * 1e3 << " g vs " << fuel[1] * 1e3 << " g";
 }
 
-// The original vehicle's gear as a state: with no shift penalty the optimum is exactly the one of
-// the gear-as-control problem; with a penalty the DP trades fuel for fewer shifts, and its
+// A shift penalty on top of the transitions' physics: the DP trades fuel for fewer shifts, and its
 // penalized optimum beats the penalized cost of the zero-penalty run (DP optimality).
-TEST(VehicleProblem, GearStateWithShiftPenaltyTradesFuelForFewerShifts) {
+TEST(VehicleProblem, ShiftPenaltyTradesFuelForFewerShifts) {
   const DriveCycle ece = ece15_cycle();
-  auto run = [&](std::optional<double> penalty, double& fuel, int& shifts) {
+  auto run = [&](double penalty, double& fuel, int& shifts) {
     GridSetup grid = coarse(2, 3);
-    VehicleProblemOptions& o = grid.problem;
-    o.gear_state = penalty.has_value();
-    o.shift_penalty = penalty.value_or(0.0);
+    grid.problem.shift_penalty = penalty;
     const Problem q_(vehicle("original"), ece, grid);
     const VehicleProblem& q = q_.problem;
     DpSolver<VehicleProblem> s(q, DpOptions{});
-    const DpResult& r = s.solve(std::vector<double>{o.gear_state ? 1.0 : 0.0});
+    const DpResult& r = s.solve(std::vector<double>{0.0}, q.initial_mode());
     ASSERT_TRUE(r.ok()) << r.message;
+    const DpTrajectory& tr = r.trajectory;
     fuel = 0;
     shifts = 0;
-    for (std::size_t k = 0; k < r.trajectory.steps; ++k) {
-      const bool shift = k > 0 && r.trajectory.u(k, 1) != r.trajectory.u(k - 1, 1);
-      fuel += r.trajectory.stage_cost[k] -
-              (o.gear_state && r.trajectory.x(k + 1) != r.trajectory.x(k) ? o.shift_penalty : 0);
+    for (std::size_t k = 0; k < tr.steps; ++k) {
+      const plant::Mode a = q.plant().mode_at(tr.mode[k]), b = q.plant().mode_at(tr.mode[k + 1]);
+      const bool shift = a.gear > 0 && b.gear > 0 && a.gear != b.gear;
+      fuel += q.fuel_of_stage(tr.stage_cost[k], tr.mode[k], tr.mode[k + 1]);
+      EXPECT_EQ(tr.stage_cost[k] - q.fuel_of_stage(tr.stage_cost[k], tr.mode[k], tr.mode[k + 1]),
+                shift ? penalty : 0.0);
       shifts += shift;
-      if (o.gear_state) {
-        EXPECT_EQ(r.trajectory.x(k + 1), r.trajectory.u(k, 1)) << "the state is the gear used";
-      }
     }
   };
-  double f_ctl, f0, f1;
-  int n_ctl, n0, n1;
-  run(std::nullopt, f_ctl, n_ctl);
+  double f0, f1;
+  int n0, n1;
   run(0.0, f0, n0);
-  EXPECT_NEAR(f0, f_ctl, 1e-12);
   const double pen = 0.5e-3;
   run(pen, f1, n1);
+  EXPECT_GT(n0, 0);
   EXPECT_LT(n1, n0);
   EXPECT_GE(f1, f0 - 1e-12);
   EXPECT_LE(f1 + pen * n1, f0 + pen * n0 + 1e-12);
-  EXPECT_THROW(([&] {
-                 GridSetup s = coarse(11, 5);
-                 s.problem.gear_state = true;
-                 Problem(vehicle("phhv"), ece, s);
-               }()),
-               InputError);
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ using test::quoted;
 using test::run_hhv;
 using ::testing::HasSubstr;
 
-const char* kCoarse = " --grid-pressure 61 --grid-displacement 21";
+// 41 displacement points: a light truck brakes with x ≈ 0.05, which a coarser grid cannot hold
+const char* kCoarse = " --grid-pressure 61 --grid-displacement 41";
 
 bool has_object(const std::filesystem::path& file, const std::string& path) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);

@@ -54,6 +54,7 @@ void expect_phhv_dp_run_invariants(const nlohmann::json& j, const std::filesyste
     return v;
   };
   const auto t = series("time_s"), fuel = series("fuel_g"), rate = series("fuel_rate_g_per_s");
+  const auto start_fuel = series("transition_fuel_g");
   const auto p = series("pressure_MPa"), p_next = series("pressure_next_MPa"), q = series("hpm_flow_L_per_s");
   const auto tw = series("wheel_torque_Nm"), tw_engine = series("engine_wheel_torque_Nm");
   const auto tw_hpm = series("hpm_wheel_torque_Nm"), t_brake = series("brake_torque_Nm");
@@ -72,10 +73,10 @@ void expect_phhv_dp_run_invariants(const nlohmann::json& j, const std::filesyste
       EXPECT_NEAR(p_next[k], p[k + 1], 1e-6);  // the DP's trajectory uses its P(V_oil) table: < 1 Pa
     }
     fuel_sum += fuel[k];
-    EXPECT_NEAR(fuel[k], rate[k] * dt, 1e-12);
+    EXPECT_NEAR(fuel[k], rate[k] * dt + start_fuel[k], 1e-12);  // the engine's and its clutch transition's
     EXPECT_GE(fuel[k], 0.0);
     if (on[k] == 0.0) {
-      EXPECT_EQ(fuel[k], 0.0);
+      EXPECT_EQ(rate[k], 0.0);
     }
     EXPECT_GE(p[k], 17.0 - 1e-9);
     EXPECT_LE(p[k], 40.0 + 1e-9);
@@ -107,8 +108,8 @@ TEST(CmdDp, UddsAt7000kgWithCappedDemandKeepsTheReferenceFuelBitwise) {
   // The reference result of the plant on the reference grid (231 × 101, final window [30, 30.2]
   // MPa). Restructuring the plant, the DP adapter or the run evaluation must keep it bitwise; only a
   // deliberate change of the plant model may change it, and that change must say so.
-  EXPECT_EQ(j["fuel_g"].get<double>(), 1500.621007646042);
-  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1500.621007646042,"));
+  EXPECT_EQ(j["fuel_g"].get<double>(), 1582.3167174782695);
+  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1582.3167174782695,"));
   EXPECT_EQ(j["grid"]["pressure"].get<double>(), 231.0);
   EXPECT_EQ(j["grid"]["displacement"].get<double>(), 101.0);
   EXPECT_GT(j["capped_steps"].get<long long>(), 0);
@@ -172,13 +173,12 @@ TEST(CmdDp, BadInputExitsTwoWithOneLine) {
   expect_failure("dp --vehicle nosuchtruck --cycle ece15", 2, "nosuchtruck");
   expect_failure("dp --vehicle phhv --cycle nosuchcycle", 2, "nosuchcycle");
   expect_failure("dp --vehicle phhv --cycle ece15 --grid-displacement 10", 2, "must be odd");
-  expect_failure("dp --vehicle phhv --cycle ece15 --gear-state", 2, "--gear-state is for a vehicle without hydraulics");
-  expect_failure("dp --vehicle original --cycle ece15 --gear-state --shift-penalty-g -1", 2, "--shift-penalty-g");
+  expect_failure("dp --vehicle original --cycle ece15 --shift-penalty-g -1", 2, "--shift-penalty-g");
 }
 
-TEST(CmdDp, GearStateCountsFewerShiftsForALittleFuel) {
+TEST(CmdDp, ShiftPenaltyCountsFewerShiftsForALittleFuel) {
   const auto a = run_hhv("dp --vehicle original --cycle ece15 --json");
-  const auto b = run_hhv("dp --vehicle original --cycle ece15 --gear-state --shift-penalty-g 1 --json");
+  const auto b = run_hhv("dp --vehicle original --cycle ece15 --shift-penalty-g 1 --json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
