@@ -12,14 +12,19 @@ double road_load_force(const VehicleParams& v, double mass, double speed, double
   return grade + aero + rolling;
 }
 
+double wheel_side_inertia(const VehicleParams& v, const DrivelineParams& d) {
+  const double i_f2 = d.final_drive_ratio * d.final_drive_ratio;
+  return v.wheels_inertia + (d.driveshaft_inertia + d.final_drive_inertia) * i_f2;
+}
+
 double rotational_inertia_factor(const VehicleParams& v, const DrivelineParams& d, double mass, std::size_t gear,
                                  bool engine_engaged, double hpm_gear_ratio) {
   const double i_f2 = d.final_drive_ratio * d.final_drive_ratio;
-  double j = v.wheels_inertia + (d.driveshaft_inertia + d.final_drive_inertia) * i_f2;
+  double j = wheel_side_inertia(v, d);
   j += d.hpm_inertia * hpm_gear_ratio * hpm_gear_ratio * i_f2;
   if (engine_engaged) {
     const double i_g = d.gear_ratios.at(gear);
-    j += (d.engine_inertia + d.clutch_inertia + d.gearbox_input_inertia) * i_g * i_g * i_f2;
+    j += engine_group_inertia(d) * i_g * i_g * i_f2;
   } else {
     j += d.gearbox_input_inertia * d.gear_ratios.at(gear) * d.gear_ratios.at(gear) * i_f2;
   }

@@ -76,6 +76,16 @@ struct ClutchParams {
 /// Road-load force (N) at speed v (m/s) on slope φ (rad): eq (2.2) divided by R_w.
 double road_load_force(const VehicleParams& v, double mass, double speed, double slope = 0.0);
 
+/// kg·m² at wheel speed of the inertias that always turn with the wheels: J_wheels + (J_o + J_f) i_f²
+/// (the first group of δ).
+double wheel_side_inertia(const VehicleParams& v, const DrivelineParams& d);
+
+/// kg·m² at engine speed of the engine group J_e + J_c + J_i (the group δ counts while the engine clutch
+/// is engaged).
+inline double engine_group_inertia(const DrivelineParams& d) {
+  return d.engine_inertia + d.clutch_inertia + d.gearbox_input_inertia;
+}
+
 /// Rotational inertia factor δ (formula in the file comment). `hpm_gear_ratio` is i_h while the
 /// HPM clutch is engaged, 0 when it is open or the vehicle has no HPM.
 double rotational_inertia_factor(const VehicleParams& v, const DrivelineParams& d, double mass, std::size_t gear,
