@@ -8,36 +8,22 @@
 #include "core/units.hpp"
 
 namespace hhv::ctl {
-namespace {
-
-// J released by the LPA gas while the HPA's oil volume grows from 0 to v (∫ P_LPA dV).
-double lpa_work(const LpaParams& l, double v) {
-  if (l.model == LpaModel::Constant) return l.pressure_precharge * v;
-  const double v0 = l.gas_volume, k = l.polytropic_index, p0 = l.pressure_precharge;
-  if (std::abs(k - 1.0) < 1e-12) return p0 * v0 * std::log((v0 + v) / v0);
-  return p0 * v0 / (k - 1.0) * (1.0 - std::pow(v0 / (v0 + v), k - 1.0));
-}
-
-}  // namespace
 
 RunMetrics evaluate_run(const VehiclePlant& plant, const Run& run) {
   const VehicleConfig& cfg = plant.vehicle();
-  const DrivelineParams& dl = cfg.driveline;
   const bool hyd = plant.has_hydraulics();
   const double Rw = cfg.vehicle.wheel_radius;
   RunMetrics m;
   m.mode_share.assign(kDriveModeCount, 0.0);
   m.gear_share.assign(plant.gears(), 0.0);
-  EnergyBalance& b = m.balance;
   double t_total = 0, t_moving_engine = 0, eta_time = 0, t_eta075 = 0;
   int last_moving_gear = 0;
   const std::size_t n = run.points.size();
   const auto& steps = plant.steps();
-  const double eta_h = hyd ? cfg.hpm.gear_efficiency * dl.final_drive_efficiency : 1.0;
   for (std::size_t k = 0; k < n; ++k) {
     const OperatingPoint& o = run.points[k];
     const double dt = steps[k].dt_s;
-    const double ww = o.speed / Rw, wd = dl.final_drive_ratio * ww;
+    const double ww = o.speed / Rw;
     const bool moving = o.mode != DriveMode::Standstill;
     m.fuel += o.cost;
     m.distance += o.speed * dt;
@@ -48,34 +34,16 @@ RunMetrics evaluate_run(const VehiclePlant& plant, const Run& run) {
       last_moving_gear = o.gear;
     }
     const double pw = o.wheel_torque * ww * dt;
-    b.wheel += pw;
-    b.brakes += o.brake_torque * ww * dt;
-    m.mechanical_brake_energy += o.brake_torque * ww * dt;
     if (o.engine_coupled) {
-      const std::size_t g = static_cast<std::size_t>(o.gear - 1);
-      const double w_in = wd * dl.gear_ratios[g], eta = dl.gear_efficiencies[g] * dl.final_drive_efficiency;
-      const double te = o.engine_torque;
-      b.engine += te * o.engine_speed * dt;
-      if (te >= 0) {
-        b.mesh_losses += te * w_in * (1.0 - eta) * dt;
-        b.slip_losses += te * (o.engine_speed - w_in) * dt;
-        m.engine_energy += te * o.engine_speed * dt;
-      } else {
-        b.mesh_losses += -te * w_in * (1.0 / eta - 1.0) * dt;
-      }
+      if (o.engine_torque >= 0) m.engine_energy += o.engine_torque * o.engine_speed * dt;
       if (moving) {
-        m.gear_share[g] += dt;
+        m.gear_share[static_cast<std::size_t>(o.gear - 1)] += dt;
         t_moving_engine += dt;
       }
     }
     if (hyd && o.hpm_engaged) {
-      const double th = o.hpm_torque, wh = o.hpm_speed;
-      const double shaft = th * wh * dt;
+      const double shaft = o.hpm_torque * o.hpm_speed * dt;
       (shaft > 0 ? m.hpm_shaft_energy_out : m.hpm_shaft_energy_in) += std::abs(shaft);
-      b.mesh_losses += (th >= 0 ? th * wh * (1.0 - eta_h) : -th * wh * (1.0 / eta_h - 1.0)) * dt;
-      b.hydraulic += o.pressure_difference * o.hpm_flow * dt;
-      const HpmPoint hp = plant.hpm().evaluate(o.hpm_displacement, o.pressure_difference, wh);
-      b.hpm_losses += (hp.torque_loss * std::abs(wh) + std::abs(o.pressure_difference) * std::abs(hp.flow_loss)) * dt;
       if (o.hpm_displacement != 0.0 && o.hpm_efficiency > 0.0) {
         m.hpm_working_time += dt;
         eta_time += o.hpm_efficiency * dt;
@@ -90,9 +58,9 @@ RunMetrics evaluate_run(const VehiclePlant& plant, const Run& run) {
             std::max(0.0, plant.hpa().energy(run.pressure[k + 1]) - plant.hpa().energy(run.pressure[k]));
     }
   }
-  b.residual = b.engine + b.hydraulic - (b.wheel + b.brakes + b.mesh_losses + b.slip_losses + b.hpm_losses);
-  b.scale = std::abs(b.engine) + std::abs(b.hydraulic) + std::abs(b.wheel) + b.brakes + b.mesh_losses + b.slip_losses +
-            b.hpm_losses;
+  m.bookkeeping = bookkeeping_balance(plant, run);
+  m.audit = energy_audit(plant, run);
+  m.mechanical_brake_energy = m.audit.mechanical_brake_work;
   m.capped_steps = static_cast<int>(plant.capped_steps().size());
   for (double& s : m.mode_share) s = t_total > 0 ? s / t_total : 0.0;
   for (double& s : m.gear_share) s = t_moving_engine > 0 ? s / t_moving_engine : 0.0;
@@ -102,9 +70,6 @@ RunMetrics evaluate_run(const VehiclePlant& plant, const Run& run) {
     m.p_final = run.pressure.back();
     const Accumulator& hpa = plant.hpa();
     m.hpa_energy_change = hpa.energy(m.p_final) - hpa.energy(m.p_initial);
-    b.stored_change = m.hpa_energy_change -
-                      (lpa_work(cfg.lpa, hpa.oil_volume(m.p_final)) - lpa_work(cfg.lpa, hpa.oil_volume(m.p_initial)));
-    b.hpa_step_defect = -b.stored_change - b.hydraulic;
     m.hpm_mean_efficiency = m.hpm_working_time > 0 ? eta_time / m.hpm_working_time : 0.0;
     m.hpm_eff_above_075_share = m.hpm_working_time > 0 ? t_eta075 / m.hpm_working_time : 0.0;
     m.equivalent_fuel = equivalent_fuel(m.hpa_energy_change, m.hpm_mean_efficiency, m.engine_mean_bsfc);
@@ -148,19 +113,8 @@ void add_run_summary(Summary& s, const RunMetrics& m, bool hyd) {
     modes.emplace_back(plant::to_string(static_cast<DriveMode>(i)), m.mode_share[static_cast<std::size_t>(i)]);
   for (std::size_t g = 0; g < m.gear_share.size(); ++g) gears.emplace_back(std::to_string(g + 1), m.gear_share[g]);
   s.add("mode_share", modes, "1").add("gear_share", gears, "1");
-  const EnergyBalance& b = m.balance;
-  s.add("energy_balance_kWh",
-        NamedValues{{"engine", kWh(b.engine)},
-                    {"hydraulic", kWh(b.hydraulic)},
-                    {"wheel", kWh(b.wheel)},
-                    {"brakes", kWh(b.brakes)},
-                    {"mesh_losses", kWh(b.mesh_losses)},
-                    {"slip_losses", kWh(b.slip_losses)},
-                    {"hpm_losses", kWh(b.hpm_losses)},
-                    {"residual", kWh(b.residual)},
-                    {"stored_change", kWh(b.stored_change)},
-                    {"hpa_step_defect", kWh(b.hpa_step_defect)}},
-        "kWh");
+  s.add("bookkeeping_balance_kWh", bookkeeping_values(m.bookkeeping), "kWh");
+  s.add("energy_audit", energy_audit_values(m.audit), "");
 }
 
 }  // namespace hhv::ctl

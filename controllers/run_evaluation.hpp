@@ -23,35 +23,22 @@
 //   mode_share             share of the run's time per DriveMode.
 //   gear_share             per gear, share of the moving time with the engine coupled.
 //   capped_steps           steps whose acceleration the plant capped (PlantOptions::cap_demand).
-//   energy_balance_kWh     engine shaft work + hydraulic work the HPM takes from the accumulators
-//                          (Δp·q·Δt, the plant's own step) = wheel work + mechanical braking +
-//                          driveline mesh and clutch-slip losses + HPM losses (T_loss·|ω| +
-//                          |Δp|·|Q_loss|), each loss from its model: the residual checks the
-//                          plant's bookkeeping. hpa_step_defect = the gap between that hydraulic
-//                          work and the exact change of the accumulators' stored energy.
+//   bookkeeping_balance_kWh  the plant's own energy books (controllers/energy_audit.hpp): an identity
+//                          of its torque allocation, kept to localize a failure of the audit.
+//   energy_audit           conservation of energy from independent quantities (engine shaft work,
+//                          transitions, the accumulators' exact stored energy against the cycle's
+//                          kinetic energy, switched inertias, road load, brakes and losses), its
+//                          residual and engine_motoring_deficit (controllers/energy_audit.hpp).
 #pragma once
 
 #include <vector>
 
+#include "controllers/energy_audit.hpp"
 #include "controllers/plant_names.hpp"
 #include "controllers/simulator.hpp"
 #include "core/summary.hpp"
 
 namespace hhv::ctl {
-
-struct EnergyBalance {         ///< J over the run
-  double engine = 0;           ///< engine shaft work (net, motoring counted negative)
-  double hydraulic = 0;        ///< Σ Δp·q·Δt taken by the HPM from the accumulators (net)
-  double wheel = 0;            ///< Σ T_w ω_w Δt (net demand at the wheels)
-  double brakes = 0;           ///< mechanical braking
-  double mesh_losses = 0;      ///< gearbox, final drive and HPM gear
-  double slip_losses = 0;      ///< engine clutch slipping at idle (launch)
-  double hpm_losses = 0;       ///< HPM torque and flow losses
-  double residual = 0;         ///< engine + hydraulic − (wheel + brakes + losses)
-  double scale = 0;            ///< Σ of the magnitudes of the flows (for a relative residual)
-  double stored_change = 0;    ///< exact Δ(E_HPA − W_LPA) over the run (eq 2.16 and the LPA gas)
-  double hpa_step_defect = 0;  ///< −stored_change − hydraulic
-};
 
 /// SI units (kg, m, J, Pa, s); the summary keys of the header convert them.
 struct RunMetrics {
@@ -77,7 +64,8 @@ struct RunMetrics {
   int capped_steps = 0;
   std::vector<double> mode_share;  ///< kDriveModeCount
   std::vector<double> gear_share;  ///< per gear
-  EnergyBalance balance;
+  BookkeepingBalance bookkeeping;
+  EnergyAudit audit;
 };
 
 /// The metrics of a completed run on its plant.

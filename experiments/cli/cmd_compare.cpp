@@ -2,7 +2,8 @@
 // analogue — the original truck and the PHHV, each by DP and by the rule-based EMS on the same
 // plant (controllers/ems_case.hpp), their fuel, the PHHV's reduction and the rule-vs-DP gaps;
 // with --mass-sweep the same per mass (Fig. 3.19). Fuel of PHHV runs is corrected to the initial
-// pressure by eq (3.17). Fractions, not percent, in JSON and HDF5.
+// pressure by eq (3.17). Fractions, not percent, in JSON and HDF5. energy_audit.<run> is each run's
+// energy audit (controllers/energy_audit.hpp).
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -108,6 +109,12 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   s.add("capped_steps", static_cast<long long>(hrule.metrics.capped_steps));
   s.add("schedule", hs.name());
   s.add("dp_seconds", odp.solve_seconds + hdp.solve_seconds + same.solve_seconds, "s");
+  // one energy audit per run, named as the fuel keys name the runs
+  s.add("energy_audit.original_dp", ctl::energy_audit_values(odp.metrics.audit), "");
+  s.add("energy_audit.original_rule", ctl::energy_audit_values(orule.metrics.audit), "");
+  s.add("energy_audit.phhv_dp", ctl::energy_audit_values(hdp.metrics.audit), "");
+  s.add("energy_audit.phhv_rule", ctl::energy_audit_values(hrule.metrics.audit), "");
+  s.add("energy_audit.phhv_dp_same_end", ctl::energy_audit_values(same.metrics.audit), "");
   if (keep) {
     keep->orig = std::move(co);
     keep->phhv = std::move(ch);

@@ -1,6 +1,6 @@
 // The forward simulator and the rule-based EMS (controllers/simulator.hpp, rule_based.hpp; thesis
 // §3.3–3.5) on the DP's plant: every simulated step's wheel torque is eq (2.1)–(2.2) with the δ of
-// the clutch states it reports, the energy balance closes, the torque-allocation rules hold step by
+// the clutch states it reports, the plant's bookkeeping balance closes, the torque-allocation rules hold step by
 // step, eq (3.17) with the thesis's numbers, the run evaluation's shift and gear definitions, and
 // DP is a lower bound of the rule-based fuel on the same plant.
 #include "controllers/simulator.hpp"
@@ -135,14 +135,14 @@ class RuleOnEce : public ::testing::Test {
   static ShiftSchedule schedule(const VehiclePlant& p) { return economic_schedule(p); }
 };
 
-TEST_F(RuleOnEce, EnergyBalanceClosesForBothVehicles) {
+TEST_F(RuleOnEce, BookkeepingBalanceClosesForBothVehicles) {
   for (const char* name : {"phhv", "original"}) {
     const Case c(vehicle(name), nedc_cycle(), coarse());
     const VehiclePlant& plant = c.plant;
     RuleBasedStrategy s(schedule(plant));
     const ctl::Run r = simulate(plant, s);
     const RunMetrics m = evaluate_run(plant, r);
-    const EnergyBalance& b = m.balance;
+    const BookkeepingBalance& b = m.bookkeeping;
     EXPECT_LT(std::abs(b.residual), 1e-3 * b.scale) << name << " residual " << b.residual << " of " << b.scale;
     EXPECT_GT(b.engine, 0.0);
     EXPECT_GT(b.mesh_losses, 0.0);

@@ -73,8 +73,8 @@ TEST(CmdSimulate, RuleBasedJsonKeysAndResultFile) {
   EXPECT_LE(j["p_final_MPa"].get<double>(), 40.0);
   EXPECT_GE(j["shift_count"].get<long long>(), 3);
   EXPECT_EQ(j["schedule"], "economic");
-  const double scale = j["energy_balance_kWh"]["engine"].get<double>();
-  EXPECT_LT(std::abs(j["energy_balance_kWh"]["residual"].get<double>()), 1e-3 * scale);
+  const double scale = j["bookkeeping_balance_kWh"]["engine"].get<double>();
+  EXPECT_LT(std::abs(j["bookkeeping_balance_kWh"]["residual"].get<double>()), 1e-3 * scale);
   for (const char* p :
        {"/series/speed_kmh", "/series/hpm_displacement", "/series/regen_force_N", "/series/pedal",
         "/trajectory/pressure_MPa", "/schedule/up_1_2_kmh", "/schedule/down_6_5_kmh", "/braking_rule/regen_N",
