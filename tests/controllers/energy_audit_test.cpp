@@ -1,16 +1,29 @@
-// The energy audit of a run (controllers/energy_audit.hpp) on hand-built runs whose every term
-// follows from the thesis's equations by hand: a cruise costs road load and mesh losses, a coast-down
-// on the brakes turns kinetic energy into road load and brake work, a declutched flywheel gives back
-// its rotating energy, a fuel-cut engine above its drag torque is a motoring deficit.
+// The energy audit of a run (controllers/energy_audit.hpp): on hand-built runs every term follows
+// from the thesis's equations by hand (a cruise costs road load and mesh losses, a coast-down on the
+// brakes turns kinetic energy into road load and brake work, a declutched flywheel gives back its
+// rotating energy, a fuel-cut engine above its drag torque is a motoring deficit); and on every
+// shipped cycle the DP's and the rule-based EMS's runs conserve energy to 1e-3 with no motoring
+// deficit.
+//
+// EnergyAuditOnShippedCycles is EXPECTED TO FAIL on the plant of 0bba72a: it creates energy (a
+// fuel-cut engine absorbing less than its drag torque, the flywheel energy of gear changes and
+// clutch closings for free, the HPA step at its start-of-step pressure). It passes once the plant's
+// fixes land; its output decomposes each run's residual into those defects.
 #include "controllers/energy_audit.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <string>
 
+#include "controllers/ems_case.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/units.hpp"
 #include "core/vehicle_config.hpp"
+#include "tests/support/test_support.hpp"
 
 namespace hhv::ctl {
 namespace {
@@ -137,6 +150,60 @@ TEST(EnergyAudit, AFuelCutEngineTurningAboveItsDragTorqueIsAMotoringDeficit) {
   const double deficit = -0.5 * drag * we * 1.0;
   EXPECT_NEAR(a.engine_motoring_deficit, deficit, 1e-12 * deficit);
   EXPECT_NEAR(a.engine_shaft_work, 2.0 * drag * we, 1e-12 * deficit);  // net: motoring counts negative
+}
+
+// Every cycle the project ships: the built-in ones and the CSV files of the shared data.
+std::set<std::string> shipped_cycles(const std::filesystem::path& dir) {
+  std::set<std::string> names(builtin_cycle_names().begin(), builtin_cycle_names().end());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".csv" && e.path().stem() != "cycle_statistics") names.insert(e.path().stem().string());
+  return names;
+}
+
+// EXPECTED TO FAIL until the plant's energy fixes are merged (file comment).
+TEST(EnergyAuditOnShippedCycles, DpAndRuleRunsConserveEnergyAndNoFuelCutEngineMotorsBelowItsDrag) {
+  HHV_REQUIRE_SHARED_DATA("drive_cycles");
+  const std::filesystem::path dir = test::shared_data_dir() / "drive_cycles";
+  EmsOptions o;
+  o.plant.cap_demand = true;
+  o.problem.pressure_points = 61;  // coarse: the audit's meaning does not depend on the grid
+  o.problem.displacement_points = 41;
+  o.threads = 1;
+  // kWh: the audit's residual and motoring deficit; the residual's parts: the bookkeeping residual,
+  // hpa_step_defect, the flywheel remainder (Σ T_w ω_w Δt − kinetic − rotating − road load) and the
+  // transitions' work − loss
+  std::printf("%-18s %-13s %11s %11s %11s %11s %11s %11s %11s\n", "cycle", "run", "residual", "relative", "motoring",
+              "bookkeeping", "hpa_step", "flywheel", "transitions");
+  for (const char* vehicle : {"phhv", "original"}) {
+    const VehicleConfig v = load_vehicle(vehicle, {"vehicle.mass_kg=7000"}, HHV_SOURCE_DIR "/data");
+    for (const std::string& name : shipped_cycles(dir)) {
+      const DriveCycle cycle = load_drive_cycle(name, dir);
+      EmsCase c(v, cycle, o);
+      const EvaluatedRun dp = solve_dp(c, o);
+      ASSERT_TRUE(dp.ok()) << name << ": " << dp.run.message;
+      const EvaluatedRun rule = simulate_rule(c, o, make_schedule(c, o, &dp));
+      ASSERT_TRUE(rule.ok()) << name << ": " << rule.run.message;
+      for (const EvaluatedRun* e : {&dp, &rule}) {
+        const EnergyAudit& a = e->metrics.audit;
+        const BookkeepingBalance& b = e->metrics.bookkeeping;
+        // what the per-step δ carries vs the trace's kinetic and the switched inertias' energy
+        const double flywheel = b.wheel - (a.kinetic_energy_change + a.rotating_energy_change + a.road_load_work);
+        const std::string run = std::string(vehicle) + "_" + (e == &dp ? "dp" : "rule");
+        const auto kWh = [](double J) { return units::J_to_kWh(J); };
+        std::printf("%-18s %-13s %11.5f %11.2e %11.5f %11.5f %11.5f %11.5f %11.5f\n", name.c_str(), run.c_str(),
+                    kWh(a.residual), a.residual_relative, kWh(a.engine_motoring_deficit), kWh(b.residual),
+                    kWh(b.hpa_step_defect), kWh(flywheel), kWh(a.transition_work - a.transition_loss));
+        EXPECT_LE(std::abs(a.residual_relative), 1e-3) << name << " " << run << ": residual " << kWh(a.residual)
+                                                       << " kWh of " << kWh(a.energy_cycled) << " kWh cycled";
+        // the residual is the plant's defects and nothing else (energy_audit.hpp, "Relation")
+        EXPECT_NEAR(a.residual, b.residual + b.hpa_step_defect + a.transition_work - a.transition_loss + flywheel,
+                    1e-9 * a.energy_cycled)
+            << name << " " << run;
+        EXPECT_NEAR(a.engine_motoring_deficit, 0.0, 1e-6 * a.energy_cycled)
+            << name << " " << run << ": " << kWh(a.engine_motoring_deficit) << " kWh of friction unpaid";
+      }
+    }
+  }
 }
 
 }  // namespace
