@@ -24,7 +24,10 @@
 //            rotating_energy_change  E_rot(last step) − E_rot(first step) of the switched inertias:
 //                                    ½ engine_group_inertia (i_g i_f ω_w)² while the engine clutch is
 //                                    closed, ½ J_h (i_h i_f ω_w)² while the HPM clutch is closed, at
-//                                    the followed speed of the run's start and end (v_k ∓ a_k Δt/2)
+//                                    the followed speed of the run's start and end (v_k ∓ a_k Δt/2).
+//                                    J_i is in the engine group: with the engine declutched the AMT is
+//                                    in neutral (core/vehicle.hpp's δ still counts J_i then; that
+//                                    difference lands in the bracket of "Relation" below)
 //            road_load_work          Σ F_L(v_k) v_k Δt, core road_load_force at the step's mean speed
 //            mechanical_brake_work   Σ T_bm ω_w Δt
 //            mesh_losses, slip_losses, hpm_losses   each from its model (step_dissipation below; the
@@ -44,7 +47,9 @@
 // Relation on the same run: audit residual = bookkeeping residual + hpa_step_defect + Σ transition_work
 // − Σ transition_loss + [Σ T_w ω_w Δt − (kinetic_energy_change + rotating_energy_change +
 // road_load_work)], the bracket being the rotating energy the per-step δ does not carry across
-// gear changes and clutch transitions.
+// gear changes and clutch transitions. The followed trace: the cycle's speeds with the plant's
+// (capped) accelerations; the capped steps keep the cycle's mean speed, so the kinetic energy
+// cap_demand withholds is never paid back (capped_kinetic_shortfall shows it; it is not a residual).
 #pragma once
 
 #include "controllers/simulator.hpp"
