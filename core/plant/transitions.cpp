@@ -37,7 +37,7 @@ double VehiclePlant::engine_group_energy(int gear, double v) const {
   if (gear > 0) {
     const double ratio = dl.gear_ratios[static_cast<std::size_t>(gear - 1)] * dl.final_drive_ratio;
     const double w = std::max(ratio * v / config_.vehicle.wheel_radius, idle);
-    return 0.5 * (dl.engine_inertia + dl.clutch_inertia + dl.gearbox_input_inertia) * w * w;
+    return 0.5 * engine_group_inertia(dl) * w * w;
   }
   if (engine_stop_ == EngineStopPolicy::Idle) return 0.5 * (dl.engine_inertia + dl.clutch_inertia) * idle * idle;
   return 0.0;
