@@ -5,8 +5,10 @@
 // The thesis models the engine as look-up tables (a BSFC map and the full-load curve) driven by the
 // throttle α_e of eq (2.17). EngineModel is exactly that: tabulated T_max(ω), T_drag(ω) and a
 // rectilinear fuel-rate table ṁ_f(ω, T) (kg/s), plus the operating rules every user needs —
-// idle speed, maximum speed, fuel cut on overrun and idle fuel. It is immutable and cheap to query;
-// the array form fuel_rate(span, span, span) is the one the DP engine calls over whole slabs.
+// idle speed, maximum speed, idle fuel, and the fuel between the drag torque and 0 N·m, which the
+// tables do not hold: the Willans line (fuel ∝ indicated torque) down to the fuel cut at T_drag, so
+// that fuel is continuous in T and friction is never free (fuel_rate()). It is immutable and cheap
+// to query; the array form fuel_rate(span, span, span) serves hot loops.
 //
 // Where the tables come from (EngineParams::map_source):
 //  - Physics (default): our own map for a 4-cylinder medium-duty diesel, computed from documented
@@ -150,13 +152,17 @@ class EngineModel {
   /// True if idle ≤ ω ≤ max and T_drag(ω) ≤ T ≤ T_max(ω).
   bool feasible(double w, double torque) const;
 
-  /// Fuel mass rate (kg/s) at speed w (rad/s) delivering brake torque T (N·m):
-  ///  - T ≤ 0 with ω above idle: 0 (fuel cut on overrun);
-  ///  - T ≤ 0 at or below idle: idle_fuel_rate() (the idle governor holds idle speed);
-  ///  - otherwise the fuel table, speed clamped to [idle, max], torque clamped to the table top.
+  /// Fuel mass rate (kg/s) at speed w (rad/s) delivering brake torque T (N·m), continuous in T:
+  ///  - T ≥ 0: the fuel table, speed clamped to [idle, max], torque clamped to the table top;
+  ///  - T < 0 at or below idle: idle_fuel_rate() (the idle governor holds idle speed);
+  ///  - T_drag(ω) < T < 0 above idle: the Willans line, fuel ∝ indicated torque T − T_drag, from 0
+  ///    at T_drag to ṁ_f(ω, 0) at 0: the fuel burnt overcomes the part T − T_drag of the friction;
+  ///  - T ≤ T_drag(ω) above idle: 0 (fuel cut; a coupled engine absorbs exactly its drag).
   double fuel_rate(double w, double torque) const {
-    if (torque <= 0.0) return w > idle_speed_ ? 0.0 : idle_fuel_rate_;
-    return fuel_(w, torque);
+    if (torque >= 0.0) return fuel_(w, torque);
+    if (w <= idle_speed_) return idle_fuel_rate_;
+    const double drag = drag_torque_(w);
+    return torque <= drag ? 0.0 : fuel_(w, 0.0) * ((torque - drag) / -drag);
   }
   /// Array form for hot loops: out[i] = fuel_rate(w[i], torque[i]); spans of equal length.
   void fuel_rate(std::span<const double> w, std::span<const double> torque, std::span<double> out) const;

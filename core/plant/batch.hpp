@@ -80,9 +80,10 @@ inline void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool 
   const double demand_coupled = c.wheel_demand(g, true, hpm_engaged);
   const double demand_declutched = c.wheel_demand(g, false, hpm_engaged);
   const double drive = c.wheel_to_engine_drive[g], overrun = c.wheel_to_engine_overrun[g];
-  const double torque_max = c.engine_torque_max[g];
-  // fuel at T_e ≤ 0: fuel cut, except idling (launch on the slipping clutch, or at idle speed)
-  const double motoring_fuel = (c.clutch_slips[g] || c.engine_speed[g] <= engine_.idle_speed()) ? c.idle_fuel : 0.0;
+  const double torque_max = c.engine_torque_max[g], drag = c.engine_drag[g];
+  // T_e < 0 as EngineModel::fuel_rate: idle fuel while idling (launch on the slipping clutch, or at
+  // idle speed), else the Willans line from the row's 0 N·m fuel down to the fuel cut at T_drag
+  const bool idling = c.clutch_slips[g] || c.engine_speed[g] <= engine_.idle_speed();
   const double declutched = c.declutched_fuel;
   const double inv = c.fuel_row_inverse_step;
   const double* row = c.fuel_row[g];
@@ -93,8 +94,8 @@ inline void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool 
     double coupled;
     if (te > torque_max) {
       coupled = kInf;
-    } else if (te <= 0.0) {
-      coupled = motoring_fuel;
+    } else if (te < 0.0) {
+      coupled = idling ? c.idle_fuel : (te <= drag ? 0.0 : row[0] * ((te - drag) / -drag));
     } else {
       const double t = te * inv;
       std::size_t j = static_cast<std::size_t>(t);

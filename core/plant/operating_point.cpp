@@ -104,7 +104,9 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
     why_not_coupled = hydraulics_ ? "demand above engine + HPM capability at this speed"
                                   : "demand above the engine's capability at this speed";
   } else {
-    engine_torque = std::max(te, c.engine_drag[g]);  // fuel cut below the drag torque; no drag while slipping
+    // T_e: the engine absorbs at most its drag (fuel cut there; the brakes take the rest), none
+    // while the clutch slips; between T_drag and 0 it burns the fuel of the Willans line
+    engine_torque = std::max(te, c.engine_drag[g]);
     coupled_fuel = engine_.fuel_rate(we, engine_torque) * c.dt;
   }
   // (b) engine declutched

@@ -24,7 +24,9 @@
 //                       efficiencies. ω_e ≤ max speed; below idle speed the clutch slips and the
 //                       engine runs at idle (launch), delivering T_e ≥ 0 only. T_e ≤ T_max(ω_e);
 //                       below T_drag(ω_e) the engine motors at T_drag (fuel cut) and the
-//                       mechanical brakes take the rest. Fuel ṁ_f(ω_e, T_e) (core EngineModel).
+//                       mechanical brakes take the rest. Fuel ṁ_f(ω_e, T_e) (core EngineModel:
+//                       continuous through 0 N·m, between T_drag and 0 the Willans line, so a
+//                       coupled engine that absorbs less than its drag burns fuel).
 //                   (b) engine declutched: possible when the HPM (or nothing) covers the demand,
 //                       the brakes taking any excess. Fuel 0 with EngineStopPolicy::StartStop (the
 //                       PHHV default: the thesis's strategy stops the engine while the HPM drives

@@ -194,12 +194,12 @@ TEST(EnginePhysics, BsfcRisesTowardLowLoadAndHighSpeed) {
     for (std::size_t j = 1; j < nt; ++j) ASSERT_GT(f.values()[i * nt + j], f.values()[i * nt + j - 1]);
 }
 
-TEST(EnginePhysics, FuelCutOnOverrunAndIdleFuel) {
+TEST(EnginePhysics, FuelCutAtTheDragTorqueAndIdleFuel) {
   const EngineModel& m = default_engine();
   const double idle = m.idle_speed();
-  EXPECT_EQ(m.fuel_rate(idle * 1.5, 0.0), 0.0);
-  EXPECT_EQ(m.fuel_rate(idle * 1.5, -40.0), 0.0);
-  EXPECT_EQ(m.fuel_rate(m.max_speed(), -1.0), 0.0);
+  EXPECT_EQ(m.fuel_rate(idle * 1.5, m.drag_torque(idle * 1.5)), 0.0);
+  EXPECT_EQ(m.fuel_rate(idle * 1.5, m.drag_torque(idle * 1.5) - 40.0), 0.0);
+  EXPECT_EQ(m.fuel_rate(m.max_speed(), m.drag_torque(m.max_speed()) - 1.0), 0.0);
   EXPECT_GT(m.idle_fuel_rate(), 0.15e-3);  // 0.185 g/s ≈ 670 g/h at 800 rpm, no load
   EXPECT_LT(m.idle_fuel_rate(), 0.25e-3);
   EXPECT_EQ(m.fuel_rate(idle, 0.0), m.idle_fuel_rate());
@@ -208,6 +208,25 @@ TEST(EnginePhysics, FuelCutOnOverrunAndIdleFuel) {
   // A small positive load just above idle costs more than idle.
   EXPECT_GT(m.fuel_rate(idle, 20.0), m.idle_fuel_rate());
   EXPECT_TRUE(std::isinf(m.bsfc(idle, 0.0)));
+}
+
+// Between the drag torque and 0 N·m the engine burns the fuel that overcomes the part T − T_drag of
+// its friction (Willans line: fuel ∝ indicated torque): 0 at T_drag, ṁ_f(ω, 0) at 0, continuous at
+// both ends, and it rises with T. At 1500 rpm T_drag = −60.34 N·m and ṁ_f(ω, 0) = 0.4237 g/s.
+TEST(EnginePhysics, FuelRateIsTheWillansLineBetweenDragAndZeroTorque) {
+  const EngineModel& m = default_engine();
+  const double w = rpm_to_rad_per_s(1500.0), drag = m.drag_torque(w), f0 = m.fuel_rate(w, 0.0);
+  EXPECT_NEAR(drag, -60.34, 0.005);
+  EXPECT_NEAR(f0 * 1e3, 0.4237, 0.00005);
+  EXPECT_EQ(f0, m.fuel_table()(w, 0.0));
+  EXPECT_NEAR(m.fuel_rate(w, 0.5 * drag), 0.5 * f0, 1e-15);
+  EXPECT_NEAR(m.fuel_rate(w, 0.25 * drag), 0.75 * f0, 1e-15);
+  EXPECT_NEAR(m.fuel_rate(w, -1e-9), f0, 1e-10 * f0);         // continuous at 0 N·m
+  EXPECT_NEAR(m.fuel_rate(w, drag + 1e-9), 0.0, 1e-10 * f0);  // and at T_drag
+  EXPECT_EQ(m.fuel_rate(w, drag), 0.0);
+  for (double t = drag; t < 0.0; t += 1.0) EXPECT_LT(m.fuel_rate(w, t), m.fuel_rate(w, t + 1.0)) << t;
+  // at idle speed the governor idles the engine whatever the (negative) torque
+  EXPECT_EQ(m.fuel_rate(m.idle_speed(), 0.5 * m.drag_torque(m.idle_speed())), m.idle_fuel_rate());
 }
 
 TEST(EnginePhysics, DragTorqueIsNegativeAndGrowsWithSpeed) {

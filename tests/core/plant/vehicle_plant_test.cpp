@@ -1,5 +1,6 @@
 // The vehicle plant (core/plant/vehicle_plant.hpp): the idle HPM declutched (Table 4.1), the
-// capability check, option checks, and step tables shared between accumulator designs.
+// capability check, option checks, step tables shared between accumulator designs, and the engine's
+// fuel between its drag torque and 0 N·m.
 #include "core/plant/vehicle_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 
 #include "core/drive_cycle.hpp"
 #include "core/error.hpp"
+#include "core/plant/batch.hpp"
 #include "core/units.hpp"
 #include "core/vehicle.hpp"
 #include "core/vehicle_config.hpp"
@@ -46,6 +48,45 @@ TEST(VehiclePlant, IdleHpmIsDeclutchedWithoutDragLeakOrInertia) {
   EXPECT_GT(working.hpm_torque, 0.0);
   EXPECT_LT(working.pressure_next, 30e6);
   EXPECT_GT(working.delta, idle.delta);  // + (i_h i_f)² J_h / (M R_w²)
+}
+
+// A coupled engine asked for a torque between its drag T_drag(ω) and 0 runs at that torque and burns
+// the Willans-line fuel ṁ_f(ω, 0)·(T_e − T_drag)/(−T_drag) (friction is not free), in the scalar
+// and the batched form alike; the batched fuel is continuous where the fuel cut starts (T_drag).
+// The original vehicle idles while declutched, so on a light deceleration the coupled engine that
+// burns less than idle is the cheaper option: one-step cycles from 40, 60 and 80 km/h at −0.02 …
+// −0.6 m/s².
+TEST(VehiclePlant, CoupledEngineBetweenDragAndZeroTorqueBurnsTheWillansFuel) {
+  const VehicleConfig v = vehicle("original");
+  int found = 0;
+  for (double kmh : {40.0, 60.0, 80.0})
+    for (double a = -0.02; a > -0.6; a -= 0.02) {
+      const VehiclePlant p(v, DriveCycle("coast", {0, 1}, {units::kmh_to_mps(kmh), units::kmh_to_mps(kmh) + a}));
+      const EngineModel& e = p.engine();
+      const StepPhysics s = p.step(0);
+      for (std::size_t g = 0; g < p.gears(); ++g) {
+        const OperatingPoint o = p.operating_point(s, 0.0, 0.0, static_cast<int>(g + 1));
+        const double drag = s.engine_drag[g];
+        if (!o.feasible || !o.engine_coupled || !(o.engine_torque < 0.0 && o.engine_torque > drag)) continue;
+        ++found;
+        ASSERT_GT(s.engine_speed[g], e.idle_speed()) << kmh << " km/h, a = " << a;
+        const double willans = e.fuel_table()(s.engine_speed[g], 0.0) * ((o.engine_torque - drag) / -drag);
+        EXPECT_GT(o.cost, 0.0) << kmh << " km/h, a = " << a;
+        EXPECT_NEAR(o.fuel_rate, willans, 1e-12 * willans) << kmh << " km/h, a = " << a;
+        const double hpm_wheel = 0.0;
+        double fuel = 0.0;
+        p.engine_fuel(s, g, false, 1, &hpm_wheel, &fuel);
+        EXPECT_NEAR(fuel, o.cost, 1e-12 * o.cost) << kmh << " km/h, a = " << a << ", gear " << g + 1;
+        // wheel torques that put the engine 1e-9 of its drag either side of T_drag
+        const double demand = s.wheel_demand(g, true, false), overrun = s.wheel_to_engine_overrun[g];
+        const double around[2] = {demand - drag * (1.0 - 1e-9) / overrun, demand - drag * (1.0 + 1e-9) / overrun};
+        double cut[2];
+        p.engine_fuel(s, g, false, 2, around, cut);
+        EXPECT_NEAR(cut[0], 0.0, 1e-8 * e.fuel_table()(s.engine_speed[g], 0.0) * s.dt);
+        EXPECT_EQ(cut[1], 0.0);
+      }
+    }
+  EXPECT_GE(found, 20);
 }
 
 TEST(VehiclePlant, CapabilityCheckNamesTheFirstStepBeyondEnginePlusHpm) {

@@ -106,9 +106,11 @@ TEST(CmdDp, UddsAt7000kgWithCappedDemandKeepsTheReferenceFuelBitwise) {
   const auto j = nlohmann::json::parse(r.out);
   // The reference result of the plant on the reference grid (231 × 101, final window [30, 30.2]
   // MPa). Restructuring the plant, the DP adapter or the run evaluation must keep it bitwise; only a
-  // deliberate change of the plant model may change it, and that change must say so.
-  EXPECT_EQ(j["fuel_g"].get<double>(), 1500.621007646042);
-  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1500.621007646042,"));
+  // deliberate change of the plant model may change it, and that change must say so. Changed by the
+  // honest plant (issue 13): a coupled engine between its drag torque and 0 N·m burns the Willans-
+  // line fuel instead of overcoming its friction for free (was 1500.621007646042 g).
+  EXPECT_EQ(j["fuel_g"].get<double>(), 1550.032394071818);
+  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1550.032394071818,"));
   EXPECT_EQ(j["grid"]["pressure"].get<double>(), 231.0);
   EXPECT_EQ(j["grid"]["displacement"].get<double>(), 101.0);
   EXPECT_GT(j["capped_steps"].get<long long>(), 0);
