@@ -37,6 +37,14 @@ Accumulator::Accumulator(const AccumulatorParams& params) : params_(params) {
   e_scale_ = p0_ * v0_ / (k_ - 1.0);
 }
 
+// ∫P dV_oil from V_gas to V_gas(1 − u) of P·V_gas^k = const is P·V_gas/(k − 1)·[(1 − u)^(1−k) − 1].
+double Accumulator::mean_pressure(double p, double dv_in) const noexcept {
+  if (dv_in == 0.0) return p;
+  const double u = dv_in / gas_volume(p);
+  if (!(u < 1.0)) return std::numeric_limits<double>::infinity();
+  return p * std::expm1(-(k_ - 1.0) * std::log1p(-u)) / ((k_ - 1.0) * u);
+}
+
 void Accumulator::pressure_after_oil_flow(std::span<const double> p, std::span<const double> dv_in,
                                           std::span<double> out) const noexcept {
   HHV_ASSERT(p.size() == out.size() && dv_in.size() == out.size());
@@ -65,6 +73,17 @@ void LpaParams::validate() const {
 }
 
 LowPressureAccumulator::LowPressureAccumulator(const LpaParams& params) : params_(params) { params_.validate(); }
+
+// The LPA gas V_L = V_L0 + V_oil,HPA grows by dv: ∫P_L dV_L = P_L·V_L/(k − 1)·[1 − (1 + w)^(1−k)],
+// w = dv/V_L (P_L·V_L·ln(1 + w) for k = 1).
+double LowPressureAccumulator::mean_pressure(double hpa_oil_volume, double dv) const noexcept {
+  const double p = pressure(hpa_oil_volume);
+  if (dv == 0.0 || params_.model == LpaModel::Constant) return p;
+  const double w = dv / (params_.gas_volume + hpa_oil_volume);
+  if (!(w > -1.0)) return std::numeric_limits<double>::infinity();
+  const double km1 = params_.polytropic_index - 1.0, l = std::log1p(w);
+  return km1 == 0.0 ? p * l / w : -p * std::expm1(-km1 * l) / (km1 * w);
+}
 
 void validate_accumulator_pair(const AccumulatorParams& hpa, const LpaParams& lpa) {
   hpa.validate();

@@ -11,7 +11,9 @@
 //
 // One step of the DP or the forward simulator moves an oil volume ΔV_oil into the HPA
 // (ΔV_oil = −q_hpa·Δt with the HPM flow of core/hpm.hpp); the new pressure is
-// P' = P·(V_gas/(V_gas − ΔV_oil))^k, and +inf when the gas would be compressed to nothing.
+// P' = P·(V_gas/(V_gas − ΔV_oil))^k, and +inf when the gas would be compressed to nothing. The work
+// of that step is exactly E(P') − E(P) = ∫P dV_oil = P̄·ΔV_oil with the step's mean pressure
+//   P̄ = P/((k − 1) u) · [(1 − u)^(1−k) − 1],   u = ΔV_oil/V_gas(P)            (mean_pressure())
 // Below P0 the polytropic curve is continued mathematically; such states (and those above P_max)
 // are infeasible: a caller checks feasible(P) and gives them +inf cost.
 //
@@ -20,10 +22,10 @@
 // conservation (the circuit is closed: the oil that leaves the HPA, leakage included, ends in the
 // LPA): with P_L0 and V_L0 its pressure and gas volume while the HPA is at P0,
 // P_LPA = P_L0·(V_L0/(V_L0 + V_oil,HPA))^k. Its pressure is a function of the HPA pressure, so
-// Δp = P_HPA − P_LPA(P_HPA) adds no state to the DP. The default, 1 MPa with 150 L of gas (about
-// twice the HPA gas volume), lets the LPA fall only to 0.76 MPa when the HPA is full; the
-// alternative `constant` model (P_LPA = P_L0) is what a single-state model without LPA data
-// would assume, and is available for comparison.
+// Δp = P_HPA − P_LPA(P_HPA) adds no state to the DP; its gas gives the work ∫P_LPA dV of a step
+// back, so the HPM works against the step's mean Δp (mean_pressure_difference()). The default, 1 MPa with 150 L of gas
+// (about twice the HPA gas volume), lets the LPA fall only to 0.76 MPa when the HPA is full; the alternative `constant`
+// model (P_LPA = P_L0) is what a single-state model without LPA data would assume, and is available for comparison.
 #pragma once
 
 #include <cmath>
@@ -79,6 +81,10 @@ class Accumulator {
     const double vg_next = vg - dv_in;
     return vg_next > 0.0 ? p * std::pow(vg / vg_next, k_) : std::numeric_limits<double>::infinity();
   }
+  /// Pa, mean pressure over the step in which oil volume dv_in [m³] flows in from p: the exact work
+  /// (E(P') − E(P))/dv_in of eq (2.16), in a form free of cancellation (expm1, log1p); p at
+  /// dv_in = 0, +inf if the gas would vanish.
+  double mean_pressure(double p, double dv_in) const noexcept;
   /// P0 ≤ p ≤ P_max (exact; NaN is infeasible).
   bool feasible(double p) const noexcept { return p >= p0_ && p <= params_.pressure_max; }
   /// m³, oil volume between P0 and P_max.
@@ -131,6 +137,10 @@ class LowPressureAccumulator {
     return v > 0.0 ? params_.pressure_precharge * std::pow(params_.gas_volume / v, params_.polytropic_index)
                    : std::numeric_limits<double>::infinity();
   }
+  /// Pa, mean LPA pressure while the HPA's oil volume grows by dv [m³] from hpa_oil_volume: the
+  /// exact work ∫P_LPA dV of its gas over the step per unit volume (cancellation-free); the
+  /// pressure itself at dv = 0, +inf if the gas would vanish.
+  double mean_pressure(double hpa_oil_volume, double dv) const noexcept;
 
  private:
   LpaParams params_;
@@ -143,6 +153,13 @@ void validate_accumulator_pair(const AccumulatorParams& hpa, const LpaParams& lp
 /// Pa, HPM working pressure Δp = P_HPA − P_LPA at HPA pressure p_hpa (thesis §2.2.2).
 inline double pressure_difference(const Accumulator& hpa, const LowPressureAccumulator& lpa, double p_hpa) noexcept {
   return p_hpa - lpa.pressure(hpa.oil_volume(p_hpa));
+}
+/// Pa, the mean working pressure of a step that moves oil volume dv_in [m³] into the HPA from
+/// p_hpa: the exact work ∫(P_HPA − P_LPA) dV of the step over dv_in, i.e. [ΔE_HPA − W_LPA]/ΔV with
+/// eq (2.16) and the LPA gas's work; pressure_difference() at dv_in = 0.
+inline double mean_pressure_difference(const Accumulator& hpa, const LowPressureAccumulator& lpa, double p_hpa,
+                                       double dv_in) noexcept {
+  return hpa.mean_pressure(p_hpa, dv_in) - lpa.mean_pressure(hpa.oil_volume(p_hpa), dv_in);
 }
 /// Array form of pressure_difference().
 void pressure_difference(const Accumulator& hpa, const LowPressureAccumulator& lpa, std::span<const double> p_hpa,

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/plant/vehicle_plant.hpp"
 
@@ -19,52 +20,67 @@ inline void VehiclePlant::accumulator_state(std::size_t S, const double* pressur
   }
 }
 
-inline void VehiclePlant::hpm_linear_coefficients(const StepPhysics& c, std::size_t S, const double* dp,
-                                                  const HpmLinear& k) const {
+inline double VehiclePlant::table_work(double v) const {
+  const std::size_t cells = volume_cells_.size() / kCellDoubles;
+  const double t = std::clamp((v - table_volume_lo_) * table_inverse_step_, 0.0, static_cast<double>(cells));
+  const std::size_t j = std::min(static_cast<std::size_t>(t), cells - 1);
+  const double f = t - static_cast<double>(j);
+  const double* cell = volume_cells_.data() + j * kCellDoubles;
+  return cell[2] + f * (cell[3] + f * (cell[4] + f * cell[5]));
+}
+
+inline void VehiclePlant::hpm_linear_coefficients(const StepPhysics& c, std::size_t S, const double* oil_volume,
+                                                  const double* dp, const HpmLinear& k) const {
   for (std::size_t s = 0; s < S; ++s) {
     const HpmPoint p1 = hpm_.evaluate(1.0, dp[s], c.hpm_speed), ph = hpm_.evaluate(0.5, dp[s], c.hpm_speed);
     const HpmPoint n1 = hpm_.evaluate(-1.0, dp[s], c.hpm_speed), nh = hpm_.evaluate(-0.5, dp[s], c.hpm_speed);
-    k.torque_b_pos[s] = 2.0 * (p1.torque_shaft - ph.torque_shaft);
-    k.torque_a_pos[s] = p1.torque_shaft - k.torque_b_pos[s];
     k.flow_b_pos[s] = 2.0 * (p1.flow_from_hpa - ph.flow_from_hpa);
     k.flow_a_pos[s] = p1.flow_from_hpa - k.flow_b_pos[s];
-    k.torque_b_neg[s] = -2.0 * (n1.torque_shaft - nh.torque_shaft);  // T(x) = a + b x, b from x = −1, −½
-    k.torque_a_neg[s] = n1.torque_shaft + k.torque_b_neg[s];
-    k.flow_b_neg[s] = -2.0 * (n1.flow_from_hpa - nh.flow_from_hpa);
+    k.flow_b_neg[s] = -2.0 * (n1.flow_from_hpa - nh.flow_from_hpa);  // q(x) = a + b x, b from x = −1, −½
     k.flow_a_neg[s] = n1.flow_from_hpa + k.flow_b_neg[s];
+    k.pressure_difference[s] = dp[s];
+    k.work[s] = table_work(oil_volume[s]);
   }
 }
 
+// hpm_step of the scalar form: q at the start-of-step Δp, the next pressure from the table's P, the
+// mean Δp_eff = (W(V') − W(V)) / ΔV from its work (the trapezoid of the end Δp's where |ΔV| < h/10,
+// to keep the difference free of cancellation: both err < 1e-3 Pa there), T at Δp_eff. A step that
+// leaves the table (its next pressure is outside the range: infeasible) keeps the start-of-step Δp.
 inline std::size_t VehiclePlant::hpm_row(const StepPhysics& c, double x, std::size_t S, const HpmLinear& k,
                                          const double* __restrict oil_volume, double* __restrict hpm_wheel,
                                          double* __restrict pressure_next) const {
   const bool pos = x > 0.0;
-  const double* ta = pos ? k.torque_a_pos : k.torque_a_neg;
-  const double* tb = pos ? k.torque_b_pos : k.torque_b_neg;
   const double* qa = pos ? k.flow_a_pos : k.flow_a_neg;
   const double* qb = pos ? k.flow_b_pos : k.flow_b_neg;
+  const double* dp0 = k.pressure_difference;
+  const double* w0 = k.work;
+  const double* tc = c.hpm_torque[pos ? 0 : 1];
+  const double torque_at_zero = tc[0] + tc[1] * x, torque_per_dp = tc[2] + tc[3] * x;  // T = that + this·Δp
   const double drive = c.hpm_to_wheel_drive, overrun = c.hpm_to_wheel_overrun, dt = c.dt;
-  const double* table = pressure_table_.data();
-  const double vlo = table_volume_lo_, vinv = table_inverse_step_;
-  const double tlast = static_cast<double>(pressure_table_.size()) - 1.0;
-  const std::size_t ilast = pressure_table_.size() >= 2 ? pressure_table_.size() - 2 : 0;
+  const double* cells = volume_cells_.data();
+  const double vlo = table_volume_lo_, vinv = table_inverse_step_, small = 0.1 / table_inverse_step_;
+  const std::size_t ilast = volume_cells_.size() / kCellDoubles - 1;
+  const double tlast = static_cast<double>(ilast) + 1.0;
   const double below = pressure_min_ - 1e6, above = pressure_max_ + 1e6;
   const double lo = pressure_min_, hi = pressure_max_;
   std::size_t outside = 0;
   for (std::size_t s = 0; s < S; ++s) {
-    const double T = ta[s] + tb[s] * x;
     const double q = qa[s] + qb[s] * x;
+    const double dv = -q * dt;
+    const double t = (oil_volume[s] + dv - vlo) * vinv;
+    const double tc_ = t > 0.0 ? (t < tlast ? t : tlast) : 0.0;
+    std::size_t j = static_cast<std::size_t>(tc_);
+    j = j < ilast ? j : ilast;
+    const double f = tc_ - static_cast<double>(j);
+    const double* cell = cells + j * kCellDoubles;
+    const bool inside = t >= 0.0 && t <= tlast;
+    const double pn = inside ? cell[0] + f * cell[1] : (t < 0.0 ? below : above);
+    const double work = cell[2] + f * (cell[3] + f * (cell[4] + f * cell[5]));
+    const double dp_end = (cell[3] + f * (2.0 * cell[4] + 3.0 * f * cell[5])) * vinv;
+    const double dp = !inside ? dp0[s] : std::abs(dv) > small ? (work - w0[s]) / dv : 0.5 * (dp0[s] + dp_end);
+    const double T = torque_at_zero + torque_per_dp * dp;
     hpm_wheel[s] = T * (T >= 0.0 ? drive : overrun);
-    const double t = (oil_volume[s] - q * dt - vlo) * vinv;
-    double pn;
-    if (t >= 0.0 && t <= tlast) {
-      std::size_t j = static_cast<std::size_t>(t);
-      j = j < ilast ? j : ilast;
-      const double f = t - static_cast<double>(j);
-      pn = table[j] + f * (table[j + 1] - table[j]);
-    } else {
-      pn = t < 0.0 ? below : above;
-    }
     pressure_next[s] = pn;
     outside += !(pn >= lo && pn <= hi);
   }
@@ -110,11 +126,11 @@ inline void VehiclePlant::engine_fuel(const StepPhysics& c, std::size_t g, bool 
 
 inline double VehiclePlant::table_pressure_after(double p, double dv) const {
   const double t = (hpa_.oil_volume(p) + dv - table_volume_lo_) * table_inverse_step_;
-  const double last = static_cast<double>(pressure_table_.size() - 1);
-  if (!(t >= 0.0 && t <= last)) return t < 0.0 ? pressure_min_ - 1e6 : pressure_max_ + 1e6;
-  const std::size_t i = std::min(static_cast<std::size_t>(t), pressure_table_.size() - 2);
+  const std::size_t cells = volume_cells_.size() / kCellDoubles;
+  if (!(t >= 0.0 && t <= static_cast<double>(cells))) return t < 0.0 ? pressure_min_ - 1e6 : pressure_max_ + 1e6;
+  const std::size_t i = std::min(static_cast<std::size_t>(t), cells - 1);
   const double f = t - static_cast<double>(i);
-  return pressure_table_[i] + f * (pressure_table_[i + 1] - pressure_table_[i]);
+  return volume_cells_[i * kCellDoubles] + f * volume_cells_[i * kCellDoubles + 1];
 }
 
 }  // namespace hhv::plant

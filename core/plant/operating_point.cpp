@@ -75,11 +75,12 @@ OperatingPoint VehiclePlant::operating_point(const StepPhysics& c, double pressu
   if (hydraulics_) {
     o.pressure_difference = pressure_difference(hpa_, lpa_, pressure);
     if (o.hpm_engaged) {
-      const HpmPoint hp = hpm_.evaluate(x, o.pressure_difference, c.hpm_speed);
-      o.hpm_torque = hp.torque_shaft;
-      o.hpm_flow = hp.flow_from_hpa;
-      o.hpm_efficiency = hp.eta;
-      o.pressure_next = hpa_.pressure_after_oil_flow(pressure, -hp.flow_from_hpa * c.dt);
+      const HpmStep h = hpm_step(c, pressure, x);
+      o.hpm_torque = h.torque.torque_shaft;
+      o.hpm_flow = h.flow.flow_from_hpa;
+      o.hpm_efficiency = h.torque.eta_mech * h.flow.eta_vol;  // = shaft over hydraulic power (pump: inverse)
+      o.pressure_next = h.pressure_next;
+      o.pressure_difference = h.pressure_difference;
     }
     o.hpm_wheel_torque = hpm_to_wheel(o.hpm_torque);
   }

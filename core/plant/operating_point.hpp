@@ -43,18 +43,22 @@ struct OperatingPoint {
   double engine_torque = 0;     ///< N·m at the flywheel
   bool engine_coupled = false;  ///< engine clutch closed (or slipping) and running
   bool engine_running = false;
-  double fuel_rate = 0;                                             ///< kg/s
-  double hpm_displacement = 0;                                      ///< −1…1
-  double hpm_speed = 0;                                             ///< rad/s
-  double hpm_torque = 0;                                            ///< N·m at the HPM shaft
-  double hpm_wheel_torque = 0;                                      ///< N·m at the wheels
-  double hpm_flow = 0;                                              ///< m³/s out of the HPA
-  double hpm_efficiency = 0;                                        ///< overall η of the HPM
-  bool hpm_engaged = false;                                         ///< HPM clutch closed
-  double engine_wheel_torque = 0;                                   ///< N·m at the wheels
-  double brake_torque = 0;                                          ///< N·m at the wheels, mechanical brakes (>= 0)
-  double pressure = 0, pressure_next = 0, pressure_difference = 0;  ///< Pa
-  int gear = 1;                                                     ///< 1-based
+  double fuel_rate = 0;                    ///< kg/s
+  double hpm_displacement = 0;             ///< −1…1
+  double hpm_speed = 0;                    ///< rad/s
+  double hpm_torque = 0;                   ///< N·m at the HPM shaft
+  double hpm_wheel_torque = 0;             ///< N·m at the wheels
+  double hpm_flow = 0;                     ///< m³/s out of the HPA
+  double hpm_efficiency = 0;               ///< overall η of the HPM
+  bool hpm_engaged = false;                ///< HPM clutch closed
+  double engine_wheel_torque = 0;          ///< N·m at the wheels
+  double brake_torque = 0;                 ///< N·m at the wheels, mechanical brakes (>= 0)
+  double pressure = 0, pressure_next = 0;  ///< Pa, HPA at the step's start and end
+  /// Pa, the HPM's working pressure over the step: the mean Δp = ∫(P_HPA − P_LPA) dV / ΔV of its oil
+  /// volume ΔV (mean_pressure_difference() of core/accumulator.hpp), the Δp its torque acts at, so
+  /// Δp·hpm_flow·Δt is exactly the stored-energy change; the start-of-step Δp without HPM flow.
+  double pressure_difference = 0;
+  int gear = 1;  ///< 1-based
   DriveMode mode = DriveMode::Standstill;
   /// Rotating energy at the step's start, where a clutch closing or opening, an engine start or a
   /// gear change makes an inertia's speed jump: J the engine supplies to synchronize (downshift,

@@ -1,18 +1,28 @@
 // VehiclePlant's scalar helpers for causal strategies: what the HPM can do at the actual pressure
 // without leaving [pressure_min, pressure_max], and the engine's full-load traction envelope (the
-// driver's pedal reference). Same core models as operating_point().
+// driver's pedal reference). Same core models as operating_point(), and the one scalar HPM step
+// (hpm_step) it uses too.
 #include <algorithm>
+#include <cmath>
 
 #include "core/plant/vehicle_plant.hpp"
 #include "core/vehicle.hpp"
 
 namespace hhv::plant {
 
+VehiclePlant::HpmStep VehiclePlant::hpm_step(const StepPhysics& d, double p, double x) const {
+  HpmStep h;
+  h.flow = hpm_.evaluate(x, pressure_difference(hpa_, lpa_, p), d.hpm_speed);
+  const double dv = -h.flow.flow_from_hpa * d.dt;
+  h.pressure_next = hpa_.pressure_after_oil_flow(p, dv);
+  h.pressure_difference = mean_pressure_difference(hpa_, lpa_, p, dv);
+  h.torque = hpm_.evaluate(x, h.pressure_difference, d.hpm_speed);
+  return h;
+}
+
 double VehiclePlant::pressure_after(const StepPhysics& d, double p, double x) const {
   if (!d.hpm_can_engage || x == 0.0) return p;  // declutched, valve closed
-  const double dp = pressure_difference(hpa_, lpa_, p);
-  const HpmPoint h = hpm_.evaluate(x, dp, d.hpm_speed);
-  return hpa_.pressure_after_oil_flow(p, -h.flow_from_hpa * d.dt);
+  return hpm_step(d, p, x).pressure_next;
 }
 
 double VehiclePlant::max_motor_displacement(const StepPhysics& d, double p, double floor) const {
@@ -54,8 +64,7 @@ double VehiclePlant::hpm_to_wheel(double hpm_torque) const {
 
 double VehiclePlant::hpm_wheel_torque(const StepPhysics& d, double p, double x) const {
   if (!d.hpm_can_engage || x == 0.0) return 0.0;  // declutched
-  const double dp = pressure_difference(hpa_, lpa_, p);
-  return hpm_to_wheel(hpm_.evaluate(x, dp, d.hpm_speed).torque_shaft);
+  return hpm_to_wheel(hpm_step(d, p, x).torque.torque_shaft);
 }
 
 double VehiclePlant::displacement_for_wheel_torque(const StepPhysics& d, double p, double wheel_torque,
@@ -63,10 +72,17 @@ double VehiclePlant::displacement_for_wheel_torque(const StepPhysics& d, double 
   if (saturated) *saturated = !d.hpm_can_engage;
   if (!d.hpm_can_engage) return 0.0;
   const DrivelineParams& dl = config_.driveline;
-  const double dp = pressure_difference(hpa_, lpa_, p);
   const double t = wheel_to_machine_torque(wheel_torque, config_.hpm.gear_ratio * dl.final_drive_ratio,
                                            config_.hpm.gear_efficiency * dl.final_drive_efficiency);
-  const HpmDisplacement r = hpm_.displacement_for_torque(t, dp, d.hpm_speed);
+  // The torque acts at the step's mean Δp, which moves with x through the flow: a fixed point from
+  // the start-of-step Δp (each pass shrinks the error about tenfold: ∂Δp_eff/∂x is small).
+  HpmDisplacement r = hpm_.displacement_for_torque(t, pressure_difference(hpa_, lpa_, p), d.hpm_speed);
+  for (int i = 0; i < 50 && r.x != 0.0; ++i) {
+    const HpmDisplacement next = hpm_.displacement_for_torque(t, hpm_step(d, p, r.x).pressure_difference, d.hpm_speed);
+    const bool converged = std::abs(next.x - r.x) <= 1e-15;
+    r = next;
+    if (converged) break;
+  }
   if (saturated) *saturated = r.saturated;
   return r.x;
 }

@@ -43,14 +43,12 @@ void PlantOptions::validate() const {
 }
 
 HpmLinear::HpmLinear(double* b, std::size_t S)
-    : torque_a_pos(b),
-      torque_b_pos(b + S),
-      torque_a_neg(b + 2 * S),
-      torque_b_neg(b + 3 * S),
-      flow_a_pos(b + 4 * S),
-      flow_b_pos(b + 5 * S),
-      flow_a_neg(b + 6 * S),
-      flow_b_neg(b + 7 * S) {}
+    : flow_a_pos(b),
+      flow_b_pos(b + S),
+      flow_a_neg(b + 2 * S),
+      flow_b_neg(b + 3 * S),
+      pressure_difference(b + 4 * S),
+      work(b + 5 * S) {}
 
 VehiclePlant::VehiclePlant(const VehicleConfig& vehicle, const DriveCycle& cycle, PlantOptions options,
                            std::shared_ptr<const StepTable> table)
@@ -94,16 +92,37 @@ VehiclePlant::VehiclePlant(const VehicleConfig& vehicle, const DriveCycle& cycle
 
 VehiclePlant::~VehiclePlant() = default;
 
-// P(V_oil) on a uniform oil-volume grid 1 % wider than the pressure range on each side.
+// The oil-volume table on a uniform grid 1 % wider than the pressure range on each side. Per cell j:
+// P linear between the nodes, and Δp = D_j + B f + A f² through the node values D_j, D_j+1 with the
+// cell's exact mean m_j (mean_pressure_difference, eq 2.16): A = 3 (D_j + D_j+1) − 6 m_j,
+// B = D_j+1 − D_j − A. Its integral is exact at every node (W_j+1 = W_j + h m_j) and within 1e-12 of
+// Δp between them.
 void VehiclePlant::build_pressure_table(std::size_t n) {
   const double v0 = hpa_.oil_volume(pressure_min_), v1 = hpa_.oil_volume(pressure_max_);
   const double margin = 0.01 * (v1 - v0);
   table_volume_lo_ = v0 - margin;
   const double h = (v1 - v0 + 2 * margin) / static_cast<double>(n - 1);
   table_inverse_step_ = 1.0 / h;
-  pressure_table_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    pressure_table_[i] = hpa_.pressure_from_oil_volume(table_volume_lo_ + h * static_cast<double>(i));
+  std::vector<double> p(n), d(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = table_volume_lo_ + h * static_cast<double>(i);
+    p[i] = hpa_.pressure_from_oil_volume(v);
+    d[i] = p[i] - lpa_.pressure(v);
+  }
+  volume_cells_.resize((n - 1) * kCellDoubles);
+  double work = 0.0;
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    const double m = mean_pressure_difference(hpa_, lpa_, p[j], h);
+    const double a = 3.0 * (d[j] + d[j + 1]) - 6.0 * m, b = d[j + 1] - d[j] - a;
+    double* cell = volume_cells_.data() + j * kCellDoubles;
+    cell[0] = p[j];
+    cell[1] = p[j + 1] - p[j];
+    cell[2] = work;
+    cell[3] = h * d[j];
+    cell[4] = h * b / 2.0;
+    cell[5] = h * a / 3.0;
+    work += h * m;
+  }
 }
 
 // Fuel rows: on the map's torque axis when uniform from 0 (the lookup is then the map's bilinear
@@ -192,6 +211,26 @@ void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
     c.engine_drag[g] = c.clutch_slips[g] ? 0.0 : engine_.drag_torque(c.engine_speed[g]);
     for (std::size_t j = 0; j < fuel_torques_.size(); ++j)
       c.fuel_row[g][j] = fuel(c.engine_speed[g], fuel_torques_[j]) * c.dt;
+  }
+  // HPM torque: T = A + B x on each side of x = 0 from x = ±1, ±½, at Δp = 0 and at the nominal
+  // pressure; A and B are affine in Δp > 0.
+  if (c.hpm_can_engage) {
+    const double dp1 = hpm_.params().pressure_nominal;
+    for (int side = 0; side < 2; ++side) {
+      const double sx = side == 0 ? 1.0 : -1.0;
+      double a[2], b[2];
+      for (int i = 0; i < 2; ++i) {
+        const double dp = i == 0 ? 0.0 : dp1;
+        const double t1 = hpm_.evaluate(sx, dp, c.hpm_speed).torque_shaft;
+        const double th = hpm_.evaluate(0.5 * sx, dp, c.hpm_speed).torque_shaft;
+        b[i] = 2.0 * sx * (t1 - th);
+        a[i] = t1 - b[i] * sx;
+      }
+      c.hpm_torque[side][0] = a[0];
+      c.hpm_torque[side][1] = b[0];
+      c.hpm_torque[side][2] = (a[1] - a[0]) / dp1;
+      c.hpm_torque[side][3] = (b[1] - b[0]) / dp1;
+    }
   }
   const double rh = config_.hpm.gear_ratio * dl.final_drive_ratio;
   const double eh = config_.hpm.gear_efficiency * dl.final_drive_efficiency;

@@ -15,10 +15,14 @@
 //                  in the engine driving mode of Table 4.1, so an idle HPM costs neither its drag
 //                  nor its inertia and leaks no oil. Closing it costs nothing in this quasi-static
 //                  model (no synchronization loss).
-//   HPM            T_h, q_hpa from core Hpm at Δp = P − P_LPA(P) (eq 2.14–2.15 with the loss model,
-//                  volumetric efficiency in q_hpa); at the wheel through i_h i_f with the HPM-gear
-//                  and final-drive efficiencies (convention of core/vehicle.hpp).
-//   pressure       P' from the oil volume ΔV = −q_hpa Δt through the polytropic HPA (eq 2.16).
+//   HPM            q_hpa from core Hpm at the start-of-step Δp = P − P_LPA(P) (eq 2.14, volumetric
+//                  loss included) gives the oil volume ΔV = −q_hpa Δt; T_h (eq 2.15 with the loss
+//                  model) at the step's mean Δp_eff = ∫Δp dV / ΔV = [ΔE_HPA − W_LPA]/ΔV (exact, eq
+//                  2.16; mean_pressure_difference() of core/accumulator.hpp), so the shaft work is
+//                  the exact stored-energy change plus the HPM's losses (torque loss at Δp_eff,
+//                  leakage Δp_eff·Q_loss): the step creates no energy. At the wheel through i_h i_f
+//                  with the HPM-gear and final-drive efficiencies (convention of core/vehicle.hpp).
+//   pressure       P' from ΔV through the polytropic HPA (eq 2.16).
 //   engine         two options, the cheaper wins (ties: engine off):
 //                   (a) clutch closed in gear g: T_e = the rest of the demand through i_g i_f with
 //                       efficiencies. ω_e ≤ max speed; below idle speed the clutch slips and the
@@ -37,9 +41,12 @@
 //
 // The batched form tabulates per step (StepPhysics) the wheel demands, speeds, engine limits and
 // the fuel row ṁ_f(ω_e, ·) of every gear on the engine map's own torque axis (the lookup is the
-// map's bilinear value); per slab the HPM's torque and flow are linear in x on each side of 0 at
-// fixed Δp and ω (hpm_linear_coefficients), the next pressure comes from a fine uniform P(V_oil)
-// table (relative error < 1e-8). No allocation, exception or virtual call in the batched calls.
+// map's bilinear value) and the HPM torque, affine in Δp and in x on each side of 0 at the step's ω;
+// per slab the HPM flow is linear in x on each side of 0 at fixed Δp (hpm_linear_coefficients). A
+// fine uniform oil-volume grid holds per cell P(V_oil) (linear: relative error < 1e-8) and the
+// exact work ∫Δp dV (cubic: Δp quadratic through the cell's end values and exact mean, error
+// < 1e-12 of Δp), which give the next pressure and Δp_eff. No allocation, exception or virtual
+// call in the batched calls.
 #pragma once
 
 #include <cstddef>
@@ -72,7 +79,7 @@ struct PlantOptions {
   /// a driver flooring the pedal would. Engine alone, so that a PHHV and its original vehicle
   /// follow the same capped trace. capped_steps() lists them.
   bool cap_demand = false;
-  std::size_t pressure_table_points = 8192;  ///< P(V_oil) table of the batched form; >= 16
+  std::size_t pressure_table_points = 8192;  ///< nodes of the batched form's oil-volume table; >= 16
   /// @throws InputError naming the option and the rule.
   void validate() const;
 };
@@ -99,20 +106,25 @@ struct StepPhysics {
   double fuel_row_inverse_step = 0;                         ///< 1 / torque step of fuel_row
   double fuel_row[kMaxGears][kMaxFuelPoints] = {};          ///< kg per step at torque j·step, per gear
   double hpm_to_wheel_drive = 0, hpm_to_wheel_overrun = 0;  ///< wheel torque per HPM torque
+  /// HPM shaft torque T(x, Δp) = a + b x + (c + e x) Δp as {a, b, c, e} for [0] x > 0, [1] x < 0, at
+  /// hpm_speed for Δp > 0 (every state: validate_accumulator_pair); exact, the loss model is
+  /// affine in |x| and |Δp| at fixed ω. Zero unless hpm_can_engage.
+  double hpm_torque[2][4] = {};
 
   double wheel_demand(std::size_t gear_index, bool engine_coupled, bool hpm_engaged) const {
     return demand[engine_coupled][hpm_engaged][gear_index];
   }
 };
 
-/// The HPM's shaft torque and HPA flow per state of a slab as a + b·x, for x > 0 and for x < 0
-/// (exact: the loss model is linear in |x| at fixed Δp and ω > 0). Arrays of S, inside a buffer of
-/// 8 S doubles the caller owns.
+/// Per state of a slab: the HPA flow at its start-of-step Δp as a + b·x, for x > 0 and for x < 0
+/// (exact: the loss model is linear in |x| at fixed Δp and ω > 0), that Δp, and the work ∫Δp dV
+/// of the oil-volume table up to its oil volume. Arrays of S, inside a buffer of 6 S doubles the
+/// caller owns.
 struct HpmLinear {
-  double *torque_a_pos, *torque_b_pos, *torque_a_neg, *torque_b_neg;
   double *flow_a_pos, *flow_b_pos, *flow_a_neg, *flow_b_neg;
+  double *pressure_difference, *work;
   HpmLinear(double* buffer, std::size_t S);
-  static constexpr std::size_t kDoublesPerState = 8;
+  static constexpr std::size_t kDoublesPerState = 6;
 };
 
 class VehiclePlant {
@@ -192,12 +204,13 @@ class VehiclePlant {
 
   /// HPA oil volume [m³] and pressure difference Δp [Pa] of S pressures.
   void accumulator_state(std::size_t S, const double* pressure, double* oil_volume, double* pressure_difference) const;
-  /// HpmLinear coefficients of S states at Δp (requires step.hpm_can_engage).
-  void hpm_linear_coefficients(const StepPhysics& step, std::size_t S, const double* pressure_difference,
-                               const HpmLinear& out) const;
-  /// Row of displacement x ≠ 0 (HPM engaged): HPM wheel torque and next pressure of S states from
-  /// their oil volumes. Next pressures outside [pressure_min, pressure_max] are pushed 1 MPa beyond
-  /// it where the table ends. Returns how many next pressures lie outside the range.
+  /// HpmLinear of S states from their oil volumes and Δp (requires step.hpm_can_engage).
+  void hpm_linear_coefficients(const StepPhysics& step, std::size_t S, const double* oil_volume,
+                               const double* pressure_difference, const HpmLinear& out) const;
+  /// Row of displacement x ≠ 0 (HPM engaged): HPM wheel torque (at the step's mean Δp, as
+  /// operating_point) and next pressure of S states from their oil volumes. Next pressures outside
+  /// [pressure_min, pressure_max] are pushed 1 MPa beyond it where the table ends. Returns how many
+  /// next pressures lie outside the range.
   std::size_t hpm_row(const StepPhysics& step, double x, std::size_t S, const HpmLinear& coef, const double* oil_volume,
                       double* hpm_wheel_torque, double* pressure_next) const;
   /// Fuel [kg] of the cheaper engine option (coupled in gear, or declutched) for S HPM wheel
@@ -209,6 +222,16 @@ class VehiclePlant {
 
  private:
   void compute_step(std::size_t k, StepPhysics& out) const;
+  // The HPM over a step at x ≠ 0 with its clutch closed, from HPA pressure p: the flow at the
+  // start-of-step Δp, the next pressure, the step's mean Δp (operating point's pressure_difference)
+  // and the HPM at it (its torque). The one scalar rule; hpm_row is its batched form.
+  struct HpmStep {
+    HpmPoint flow, torque;
+    double pressure_next = 0, pressure_difference = 0;
+  };
+  HpmStep hpm_step(const StepPhysics& step, double p, double x) const;
+  // J, the oil-volume table's work ∫Δp dV from its start to oil_volume (clamped to the table).
+  double table_work(double oil_volume) const;
   // N·m at the wheels of an engine torque in gear (index) and of an HPM shaft torque, with the mesh
   // efficiencies of core/vehicle.hpp's convention.
   double engine_to_wheel(std::size_t gear_index, double engine_torque) const;
@@ -230,8 +253,11 @@ class VehiclePlant {
   std::vector<double> accel_;
   std::vector<std::size_t> capped_;
   double pressure_min_ = 0, pressure_max_ = 0;
-  // P(V_oil) on a uniform oil-volume grid from table_volume_lo_ with spacing 1 / table_inverse_step_
-  std::vector<double> pressure_table_;
+  // Uniform oil-volume grid from table_volume_lo_ with spacing h = 1 / table_inverse_step_; per cell
+  // j (kCellDoubles): P_j, P_j+1 − P_j, the work W_j = ∫Δp dV from the grid's start to node j, and
+  // w1, w2, w3 with ∫Δp dV over the cell up to fraction f = f (w1 + f (w2 + f w3)).
+  static constexpr std::size_t kCellDoubles = 6;
+  std::vector<double> volume_cells_;
   double table_volume_lo_ = 0, table_inverse_step_ = 0;
   std::vector<double> fuel_torques_;  // uniform torque axis of the fuel rows
   double fuel_torque_step_ = 0;

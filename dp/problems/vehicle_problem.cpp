@@ -61,13 +61,14 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
   const double* oil_volume;
   if (v.on_grid) {
     oil_volume = node_oil_volume_.data() + v.first_node;
-    if (c.hpm_can_engage) plant_.hpm_linear_coefficients(c, S, node_pressure_difference_.data() + v.first_node, coef);
+    if (c.hpm_can_engage)
+      plant_.hpm_linear_coefficients(c, S, oil_volume, node_pressure_difference_.data() + v.first_node, coef);
   } else {
     double* oil = hpm_wheel + S;
     double* dp = oil + S;
     plant_.accumulator_state(S, P, oil, dp);
     oil_volume = oil;
-    if (c.hpm_can_engage) plant_.hpm_linear_coefficients(c, S, dp, coef);
+    if (c.hpm_can_engage) plant_.hpm_linear_coefficients(c, S, oil, dp, coef);
   }
   const double* xs = controls_.values(0).data();
   const std::size_t nd = displacement_count_;

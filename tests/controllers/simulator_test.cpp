@@ -150,10 +150,10 @@ TEST_F(RuleOnEce, EnergyBalanceClosesForBothVehicles) {
     EXPECT_GT(b.wheel, 0.0);
     if (plant.has_hydraulics()) {
       EXPECT_GT(b.hpm_losses, 0.0);
-      // the plant's Δp·q·Δt at the start-of-step pressure vs the exact change of stored energy
+      // the plant's Δp·q·Δt at the step's mean Δp vs the exact change of stored energy
       double thru = 0;
       for (const auto& o : r.points) thru += std::abs(o.pressure_difference * o.hpm_flow);
-      EXPECT_LT(std::abs(b.hpa_step_defect), 0.03 * thru) << b.hpa_step_defect << " of " << thru;
+      EXPECT_LT(std::abs(b.hpa_step_defect), 1e-3 * thru) << b.hpa_step_defect << " of " << thru;
     } else {
       EXPECT_EQ(b.hydraulic, 0.0);
     }
@@ -214,6 +214,29 @@ TEST_F(RuleOnEce, NoReserveRunsUddsWithinThePressureLimits) {
   const auto lowest = *std::min_element(r.pressure.begin(), r.pressure.end());
   EXPECT_GE(lowest, plant.pressure_min());
   EXPECT_LT(lowest, plant.pressure_min() + 0.05e6);  // it does run the HPA down to its minimum
+}
+
+// The HPA steps of a whole run create no energy: the run's Δp·q·Δt, summed, is the exact change of
+// the energy stored in the HPA and the LPA to 0.1 % of the energy charged into the HPA, for the DP
+// and the rule on UDDS (7000 kg, capped). With the HPM at the start-of-step Δp the reference DP
+// created 0.149 kWh (6.4 % of the energy cycled) and the rule 0.077 kWh.
+TEST_F(RuleOnEce, HpaStepsCreateNoEnergyInDpAndRuleRunsOnUdds) {
+  HHV_REQUIRE_SHARED_DATA("drive_cycles/udds.csv");
+  const DriveCycle udds = load_drive_cycle((hhv::test::shared_data_dir() / "drive_cycles/udds.csv").string());
+  const Case c(vehicle("phhv"), udds, coarse(116, 51));
+  RuleBasedStrategy s(schedule(c.plant));
+  const ctl::Run rule = simulate(c.plant, s);
+  ASSERT_TRUE(rule.ok()) << rule.message;
+  const ctl::Run dp = dp_run(c.problem, 30e6, 30e6);
+  for (const ctl::Run* r : {&rule, &dp}) {
+    double charged = 0;
+    for (std::size_t k = 0; k < r->points.size(); ++k)
+      charged += std::max(0.0, -r->points[k].pressure_difference * r->points[k].hpm_flow * c.plant.steps()[k].dt_s);
+    const EnergyBalance b = evaluate_run(c.plant, *r).balance;
+    EXPECT_GT(charged, 3.6e6) << r->source;  // > 1 kWh into the HPA
+    EXPECT_LT(std::abs(b.hpa_step_defect), 1e-3 * charged)
+        << r->source << ": " << b.hpa_step_defect << " J of " << charged << " J charged";
+  }
 }
 
 TEST_F(RuleOnEce, DpIsALowerBoundOnTheSamePlant) {

@@ -74,7 +74,9 @@ std::size_t signal(const VehicleProblem& p, const char* name) {
 }
 
 // Every (pressure node, displacement, gear) of a few characteristic NEDC steps: the slab evaluate()
-// gives the scalar model's cost and (to the P(V) table's accuracy) its next pressure.
+// gives the scalar model's cost and (to the P(V) table's accuracy) its next pressure where the step
+// stays within the HPA's range (outside it the next state is infeasible and its cost unused: the
+// batched HPM torque there is the start-of-step Δp's).
 TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
   const DriveCycle nedc = nedc_cycle();
   const Problem p_(vehicle("phhv"), nedc, coarse(24, 11));
@@ -102,6 +104,10 @@ TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
       const std::size_t row = ci % p.control_grid().count(0);  // next state shared across gears
       for (std::size_t s = 0; s < S; ++s) {
         const OperatingPoint o = operating_point(p, k, v.x[0][s], x, gear);
+        if (!(o.pressure_next >= 17e6 && o.pressure_next <= 40e6)) {  // the table gives a sentinel outside too
+          EXPECT_TRUE(next[row * S + s] < 17e6 || next[row * S + s] > 40e6) << "k=" << k << " x=" << x;
+          continue;
+        }
         if (!o.feasible) {
           EXPECT_EQ(cost[ci * S + s], kInf) << "k=" << k << " x=" << x << " gear=" << gear << " " << o.reason;
           ++infeasible;
@@ -109,10 +115,7 @@ TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
         }
         ++feasible;
         EXPECT_NEAR(cost[ci * S + s], o.cost, 1e-9 * o.cost + 1e-12) << "k=" << k << " x=" << x << " g=" << gear;
-        if (o.pressure_next >= 17e6 && o.pressure_next <= 40e6)
-          EXPECT_NEAR(next[row * S + s], o.pressure_next, 2.0) << "k=" << k << " x=" << x;  // Pa
-        else  // outside the grid: the table gives a sentinel outside it too
-          EXPECT_TRUE(next[row * S + s] < 17e6 || next[row * S + s] > 40e6);
+        EXPECT_NEAR(next[row * S + s], o.pressure_next, 2.0) << "k=" << k << " x=" << x;  // Pa
       }
     }
   }
@@ -215,14 +218,15 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
     // torque balance at the wheels: engine + HPM − brakes = demand
     EXPECT_NEAR(ew + hw - b, tw, 1e-6 * (std::abs(tw) + 1.0)) << "step " << k;
     EXPECT_GE(b, -1e-9);
-    // HPA energy: the polytropic energy change lies between the flow work at the start and end pressures
+    // HPA energy: the polytropic energy change lies between the flow work at the start and end
+    // pressures, and is the flow work at the step's mean HPA pressure
     const double P0 = tr.x(k), P1 = tr.x(k + 1), dv = -tr.signal(k, i_q) * 1e-3 * p.plant().steps()[k].dt_s;
     const double de = hpa.energy(P1) - hpa.energy(P0);
     const double w0 = P0 * dv, w1 = P1 * dv;
     EXPECT_GE(de, std::min(w0, w1) - 1.0) << "step " << k;
     EXPECT_LE(de, std::max(w0, w1) + 1.0) << "step " << k;
     e_hpa += de;
-    e_flow += 0.5 * (P0 + P1) * dv;
+    e_flow += hpa.mean_pressure(P0, dv) * dv;
     fuel_sig += tr.signal(k, i_fuel);
     const auto m = static_cast<DriveMode>(static_cast<int>(tr.signal(k, i_mode)));
     ++modes[static_cast<int>(m)];
@@ -263,7 +267,9 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
         break;
     }
   }
-  // over the cycle the trapezoidal flow work closes the HPA energy balance
+  // over the cycle the flow work at the steps' mean pressures closes the HPA energy balance (the
+  // trapezoid of the end pressures misses it by Σ P'' ΔV³ / 12: 0.5 kJ once the DP pumps at full
+  // displacement)
   EXPECT_NEAR(e_hpa, e_flow, 1e-3 * std::abs(hpa.energy(35e6) - hpa.energy(30e6)) + 10.0);
   EXPECT_NEAR(fuel_sig * 1e-3, f_phhv, 1e-6 * f_phhv);
   EXPECT_GT(modes[static_cast<int>(DriveMode::RegenerativeBraking)], 20);

@@ -1,6 +1,6 @@
 // The vehicle plant (core/plant/vehicle_plant.hpp): the idle HPM declutched (Table 4.1), the
 // capability check, option checks, step tables shared between accumulator designs, and the engine's
-// fuel between its drag torque and 0 N·m.
+// fuel between its drag torque and 0 N·m, and the energy of an HPA step in both forms.
 #include "core/plant/vehicle_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -8,7 +8,9 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
+#include "core/accumulator.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/error.hpp"
 #include "core/plant/batch.hpp"
@@ -87,6 +89,78 @@ TEST(VehiclePlant, CoupledEngineBetweenDragAndZeroTorqueBurnsTheWillansFuel) {
       }
     }
   EXPECT_GE(found, 20);
+}
+
+// J the LPA gas gives while the HPA's oil volume grows from 0 to v (∫P_LPA dV, polytropic).
+double lpa_work(const LpaParams& l, double v) {
+  const double k = l.polytropic_index;
+  return l.pressure_precharge * l.gas_volume / (k - 1.0) * (1.0 - std::pow(l.gas_volume / (l.gas_volume + v), k - 1.0));
+}
+
+// An HPA step creates no energy: the HPM's shaft work plus its losses (torque loss at the step's
+// mean Δp, leakage Δp_eff·Q_loss) is exactly the change of the energy stored in the HPA and the LPA
+// (eq 2.16), pumping and motoring, small and full displacement, low and high pressure. With the
+// torque at the start-of-step Δp it missed it by about half the step's pressure change over Δp
+// (several per cent at full displacement).
+TEST(VehiclePlant, HpaStepShaftWorkPlusHpmLossesIsTheExactStoredEnergyChange) {
+  const VehicleConfig v = vehicle("phhv");
+  const VehiclePlant p(v, nedc_cycle());
+  std::size_t k = 0;  // a 50 km/h cruise step
+  while (!(std::abs(p.steps()[k].mean_speed_mps - 50 / 3.6) < 0.01 && p.steps()[k].accel_mps2 == 0.0)) ++k;
+  const StepPhysics s = p.step(k);
+  ASSERT_TRUE(s.hpm_can_engage);
+  const Accumulator& hpa = p.hpa();
+  for (double p0 : {18e6, 30e6, 38e6}) {
+    for (double x : {-1.0, -0.3, -0.02, 0.02, 0.3, 1.0}) {
+      const OperatingPoint o = p.operating_point(s, p0, x, 4);
+      ASSERT_TRUE(o.hpm_engaged);
+      const double stored = hpa.energy(o.pressure_next) - hpa.energy(p0) -
+                            (lpa_work(v.lpa, hpa.oil_volume(o.pressure_next)) - lpa_work(v.lpa, hpa.oil_volume(p0)));
+      const double w = o.hpm_speed, dt = s.dt;
+      const HpmPoint at_mean = p.hpm().evaluate(x, o.pressure_difference, w);
+      const HpmPoint at_start = p.hpm().evaluate(x, pressure_difference(hpa, p.lpa(), p0), w);
+      EXPECT_EQ(o.hpm_torque, at_mean.torque_shaft);
+      EXPECT_EQ(o.hpm_flow, at_start.flow_from_hpa);
+      const double losses = at_mean.torque_loss * w * dt + o.pressure_difference * at_start.flow_loss * dt;
+      EXPECT_NEAR(o.hpm_torque * w * dt + losses, -stored, 1e-6 * std::abs(stored)) << p0 << " Pa, x = " << x;
+      // and the operating point's Δp·q·Δt is the stored change
+      EXPECT_NEAR(o.pressure_difference * o.hpm_flow * dt, -stored, 1e-9 * std::abs(stored));
+      EXPECT_LT(o.pressure_difference, std::max(p0, o.pressure_next));
+      EXPECT_GT(o.pressure_difference, std::min(p0, o.pressure_next) - 1.1e6);  // minus the LPA
+    }
+  }
+}
+
+// The batched form is the scalar HPA step: hpm_row's HPM wheel torque (at the mean Δp from the
+// oil-volume table's work) matches operating_point's to 1e-10, its next pressure to the P(V) table's
+// 2 Pa, on and between grid pressures, for every displacement of an 11-point grid.
+TEST(VehiclePlant, BatchedHpmRowIsTheScalarHpaStep) {
+  const VehiclePlant p(vehicle("phhv"), nedc_cycle());
+  std::vector<double> pressure;
+  for (double q = 17e6; q <= 40e6; q += 0.37e6) pressure.push_back(q);
+  const std::size_t S = pressure.size();
+  std::vector<double> oil(S), dp(S), buffer(HpmLinear::kDoublesPerState * S), wheel(S), next(S);
+  p.accumulator_state(S, pressure.data(), oil.data(), dp.data());
+  const HpmLinear coef(buffer.data(), S);
+  int compared = 0;
+  for (std::size_t k : {20ul, 30ul, 45ul, 1100ul}) {  // ECE acceleration, cruise, braking; EUDC
+    const StepPhysics s = p.step(k);
+    if (!s.hpm_can_engage) continue;
+    p.hpm_linear_coefficients(s, S, oil.data(), dp.data(), coef);
+    for (int i = -5; i <= 5; ++i) {
+      if (i == 0) continue;
+      const double x = i / 5.0;
+      p.hpm_row(s, x, S, coef, oil.data(), wheel.data(), next.data());
+      for (std::size_t j = 0; j < S; ++j) {
+        const OperatingPoint o = p.operating_point(s, pressure[j], x, 2);
+        if (!(o.pressure_next >= 17e6 && o.pressure_next <= 40e6)) continue;
+        ++compared;
+        EXPECT_NEAR(wheel[j], o.hpm_wheel_torque, 1e-10 * std::abs(o.hpm_wheel_torque)) << k << " " << x << " " << j;
+        EXPECT_NEAR(next[j], o.pressure_next, 2.0) << k << " " << x << " " << j;
+      }
+    }
+  }
+  EXPECT_GT(compared, 300);
 }
 
 TEST(VehiclePlant, CapabilityCheckNamesTheFirstStepBeyondEnginePlusHpm) {

@@ -21,7 +21,9 @@ using test::quoted;
 using test::run_hhv;
 using ::testing::HasSubstr;
 
-const char* kCoarse = " --grid-pressure 61 --grid-displacement 21";
+// Displacement steps of 0.05: with 0.1 the 3300 kg DP, whose engine pays for motoring above its drag,
+// no longer bounds the rule's continuous displacement (60.9 vs 59.7 g on ECE 15).
+const char* kCoarse = " --grid-pressure 61 --grid-displacement 41";
 
 bool has_object(const std::filesystem::path& file, const std::string& path) {
   const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);

@@ -108,9 +108,10 @@ TEST(CmdDp, UddsAt7000kgWithCappedDemandKeepsTheReferenceFuelBitwise) {
   // MPa). Restructuring the plant, the DP adapter or the run evaluation must keep it bitwise; only a
   // deliberate change of the plant model may change it, and that change must say so. Changed by the
   // honest plant (issue 13): a coupled engine between its drag torque and 0 N·m burns the Willans-
-  // line fuel instead of overcoming its friction for free (was 1500.621007646042 g).
-  EXPECT_EQ(j["fuel_g"].get<double>(), 1550.032394071818);
-  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1550.032394071818,"));
+  // line fuel instead of overcoming its friction for free (1500.621007646042 → 1550.032394071818 g),
+  // and the HPM torque acts at the step's mean Δp, so an HPA step no longer creates energy (→ now).
+  EXPECT_EQ(j["fuel_g"].get<double>(), 1573.0088609065103);
+  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1573.0088609065103,"));
   EXPECT_EQ(j["grid"]["pressure"].get<double>(), 231.0);
   EXPECT_EQ(j["grid"]["displacement"].get<double>(), 101.0);
   EXPECT_GT(j["capped_steps"].get<long long>(), 0);
