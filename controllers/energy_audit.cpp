@@ -96,6 +96,14 @@ EnergyAudit energy_audit(const VehiclePlant& plant, const Run& run) {
     a.engine_shaft_work += s.engine;
     a.transition_work += o.transition_work;
     a.capped_kinetic_shortfall += M_eq * (st.accel_mps2 - plant.accel(k)) * v * dt;
+    if (k > 0) {  // where a capped step breaks the followed trace, the switched inertias jump with it
+      const Mode m = VehiclePlant::mode_of(run.points[k - 1]);
+      const double v_end_before = steps[k - 1].mean_speed_mps + 0.5 * plant.accel(k - 1) * steps[k - 1].dt_s;
+      const double v_start = v - 0.5 * plant.accel(k) * dt;
+      if (v_start != v_end_before)
+        a.capped_rotating_shortfall +=
+            plant.switched_rotating_energy(m, v_end_before) - plant.switched_rotating_energy(m, v_start);
+    }
     a.road_load_work += road_load_force(cfg.vehicle, M, v) * v * dt;
     a.mechanical_brake_work += s.brakes;
     a.mesh_losses += s.mesh_losses;
@@ -110,7 +118,8 @@ EnergyAudit energy_audit(const VehiclePlant& plant, const Run& run) {
   const double v_first = steps.front().mean_speed_mps - 0.5 * plant.accel(0) * steps.front().dt_s;
   const double v_last = steps[n - 1].mean_speed_mps + 0.5 * plant.accel(n - 1) * steps[n - 1].dt_s;
   a.rotating_energy_change = plant.switched_rotating_energy(VehiclePlant::mode_of(run.points[n - 1]), v_last) -
-                             plant.switched_rotating_energy(VehiclePlant::mode_of(run.points[0]), v_first);
+                             plant.switched_rotating_energy(VehiclePlant::mode_of(run.points[0]), v_first) +
+                             a.capped_rotating_shortfall;
   if (plant.has_hydraulics() && run.pressure.size() > n)
     a.accumulator_release =
         accumulator_stored_energy(plant, run.pressure.front()) - accumulator_stored_energy(plant, run.pressure[n]);
@@ -147,6 +156,7 @@ NamedValues energy_audit_values(const EnergyAudit& a) {
           {"accumulator_release_kWh", kWh(a.accumulator_release)},
           {"kinetic_energy_change_kWh", kWh(a.kinetic_energy_change)},
           {"capped_kinetic_shortfall_kWh", kWh(a.capped_kinetic_shortfall)},
+          {"capped_rotating_shortfall_kWh", kWh(a.capped_rotating_shortfall)},
           {"rotating_energy_change_kWh", kWh(a.rotating_energy_change)},
           {"road_load_work_kWh", kWh(a.road_load_work)},
           {"mechanical_brake_work_kWh", kWh(a.mechanical_brake_work)},

@@ -25,7 +25,11 @@
 //                                    (VehiclePlant::switched_rotating_energy: the engine group at
 //                                    max(i_g i_f ω_w, idle) while coupled, idling or standing while
 //                                    declutched, J_h at i_h i_f ω_w while the HPM clutch is closed),
-//                                    at the followed speed of the run's start and end (v_k ∓ a_k Δt/2)
+//                                    at the followed speed of the run's start and end (v_k ∓ a_k Δt/2),
+//                                    plus capped_rotating_shortfall = Σ over the step boundaries a
+//                                    capped step breaks of E_rot(mode before, v end before) −
+//                                    E_rot(mode before, v start after): the jump the broken trace
+//                                    gives the switched inertias, which no step does
 //            road_load_work          Σ F_L(v_k) v_k Δt, core road_load_force at the step's mean speed
 //            mechanical_brake_work   Σ T_bm ω_w Δt
 //            mesh_losses, slip_losses, hpm_losses   each from its model (step_dissipation below; the
@@ -86,6 +90,7 @@ struct BookkeepingBalance {    ///< J over the run (file comment)
 struct EnergyAudit {  ///< J over the run (file comment)
   double engine_shaft_work = 0, transition_work = 0, accumulator_release = 0;
   double kinetic_energy_change = 0, capped_kinetic_shortfall = 0, rotating_energy_change = 0;
+  double capped_rotating_shortfall = 0;  ///< the switched inertias' share of the capped trace's jumps
   double road_load_work = 0, mechanical_brake_work = 0;
   double mesh_losses = 0, slip_losses = 0, hpm_losses = 0, transition_loss = 0;
   double sources = 0, sinks = 0, residual = 0, energy_cycled = 0;

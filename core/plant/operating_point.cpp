@@ -91,12 +91,16 @@ OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double
   if (hydraulics_) {
     o.pressure_difference = pressure_difference(hpa_, lpa_, pressure);
     if (o.hpm_engaged) {
-      // at x = 0 the held unit is isolated from the accumulators (valve closed): its drag alone
-      const HpmPoint hp = hpm_.evaluate(x, x == 0.0 ? 0.0 : o.pressure_difference, c.hpm_speed);
-      o.hpm_torque = hp.torque_shaft;
-      o.hpm_flow = hp.flow_from_hpa;
-      o.hpm_efficiency = hp.eta;
-      o.pressure_next = hpa_.pressure_after_oil_flow(pressure, -hp.flow_from_hpa * c.dt);
+      if (x == 0.0) {  // the held unit is isolated from the accumulators (valve closed): its drag alone
+        o.hpm_torque = hpm_.evaluate(0.0, 0.0, c.hpm_speed).torque_shaft;
+      } else {
+        const HpmStep h = hpm_step(c, pressure, x);
+        o.hpm_torque = h.torque.torque_shaft;
+        o.hpm_flow = h.flow.flow_from_hpa;
+        o.hpm_efficiency = h.torque.eta_mech * h.flow.eta_vol;  // = shaft over hydraulic power (pump: inverse)
+        o.pressure_next = h.pressure_next;
+        o.pressure_difference = h.pressure_difference;
+      }
     }
     o.hpm_wheel_torque = hpm_to_wheel(o.hpm_torque);
   }
@@ -119,7 +123,9 @@ OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double
     why_not_coupled = hydraulics_ ? "demand above engine + HPM capability at this speed"
                                   : "demand above the engine's capability at this speed";
   } else {
-    engine_torque = std::max(te, c.engine_drag[g]);  // fuel cut below the drag torque; no drag while slipping
+    // T_e: the engine absorbs at most its drag (fuel cut there; the brakes take the rest), none
+    // while the clutch slips; between T_drag and 0 it burns the fuel of the Willans line
+    engine_torque = std::max(te, c.engine_drag[g]);
     coupled_fuel = engine_.fuel_rate(we, engine_torque) * c.dt;
   }
   // (b) engine declutched

@@ -128,7 +128,10 @@ TEST(EnergyAudit, AFlywheelDeclutchedAtTheEndGivesBackItsRotatingEnergy) {
   const EnergyAudit a = energy_audit(plant, run_of({coupled(c, 3, v, 0.0, 1e-3), declutched}));
   const DrivelineParams& d = c.driveline;
   const double we = engine_speed(c, 3, v);
-  const double flywheel = 0.5 * (d.engine_inertia + d.clutch_inertia + d.gearbox_input_inertia) * we * we;
+  // declutched, the original truck's engine idles (J_e + J_c at idle) and the AMT input stands
+  const double idle = plant.engine().idle_speed();
+  const double flywheel = 0.5 * (d.engine_inertia + d.clutch_inertia + d.gearbox_input_inertia) * we * we -
+                          0.5 * (d.engine_inertia + d.clutch_inertia) * idle * idle;
   const double road = road_force(c, v) * v * 2.0;
   EXPECT_NEAR(a.rotating_energy_change, -flywheel, 1e-9 * flywheel);
   EXPECT_NEAR(a.road_load_work, road, 1e-9 * road);

@@ -28,7 +28,7 @@ Study study(const std::string& objective, const std::string& dp_extra = "") {
   return parse_study("[study]\nvehicle = 'phhv'\nobjective = '" + objective +
                          "'\ndata_dir = '" HHV_SOURCE_DIR
                          "/data'\n[[case]]\ncycle = 'ece15'\nmass_kg = 7000\n"
-                         "[dp]\ngrid_pressure = 47\ngrid_displacement = 11\n" +
+                         "[dp]\ngrid_pressure = 47\ngrid_displacement = 21\n" +
                          dp_extra +
                          "[rule]\nschedule = 'economic'\n"
                          "[constraints]\nbraking_intensity = 0.1\ngas_volume_max_L = 80\n"

@@ -1,5 +1,6 @@
 // The vehicle plant (core/plant/vehicle_plant.hpp): the idle HPM declutched (Table 4.1), the
-// capability check, option checks, and step tables shared between accumulator designs.
+// capability check, option checks, step tables shared between accumulator designs, and the engine's
+// fuel between its drag torque and 0 N·m, and the energy of an HPA step in both forms.
 #include "core/plant/vehicle_plant.hpp"
 
 #include <gtest/gtest.h>
@@ -7,9 +8,12 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
+#include "core/accumulator.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/error.hpp"
+#include "core/plant/batch.hpp"
 #include "core/units.hpp"
 #include "core/vehicle.hpp"
 #include "core/vehicle_config.hpp"
@@ -46,6 +50,117 @@ TEST(VehiclePlant, IdleHpmIsDeclutchedWithoutDragLeakOrInertia) {
   EXPECT_GT(working.hpm_torque, 0.0);
   EXPECT_LT(working.pressure_next, 30e6);
   EXPECT_GT(working.delta, idle.delta);  // + (i_h i_f)² J_h / (M R_w²)
+}
+
+// A coupled engine asked for a torque between its drag T_drag(ω) and 0 runs at that torque and burns
+// the Willans-line fuel ṁ_f(ω, 0)·(T_e − T_drag)/(−T_drag) (friction is not free), in the scalar
+// and the batched form alike; the batched fuel is continuous where the fuel cut starts (T_drag).
+// The original vehicle idles while declutched, so on a light deceleration the coupled engine that
+// burns less than idle is the cheaper option: one-step cycles from 40, 60 and 80 km/h at −0.02 …
+// −0.6 m/s².
+TEST(VehiclePlant, CoupledEngineBetweenDragAndZeroTorqueBurnsTheWillansFuel) {
+  const VehicleConfig v = vehicle("original");
+  int found = 0;
+  for (double kmh : {40.0, 60.0, 80.0})
+    for (double a = -0.02; a > -0.6; a -= 0.02) {
+      const VehiclePlant p(v, DriveCycle("coast", {0, 1}, {units::kmh_to_mps(kmh), units::kmh_to_mps(kmh) + a}));
+      const EngineModel& e = p.engine();
+      const StepPhysics s = p.step(0);
+      for (std::size_t g = 0; g < p.gears(); ++g) {
+        const OperatingPoint o = p.operating_point(s, 0.0, 0.0, static_cast<int>(g + 1));
+        const double drag = s.engine_drag[g];
+        if (!o.feasible || !o.engine_coupled || !(o.engine_torque < 0.0 && o.engine_torque > drag)) continue;
+        ++found;
+        ASSERT_GT(s.engine_speed[g], e.idle_speed()) << kmh << " km/h, a = " << a;
+        const double willans = e.fuel_table()(s.engine_speed[g], 0.0) * ((o.engine_torque - drag) / -drag);
+        EXPECT_GT(o.cost, 0.0) << kmh << " km/h, a = " << a;
+        EXPECT_NEAR(o.fuel_rate, willans, 1e-12 * willans) << kmh << " km/h, a = " << a;
+        const double hpm_wheel = 0.0;
+        double fuel = 0.0;
+        p.coupled_fuel(s, g, false, 1, &hpm_wheel, &fuel);
+        EXPECT_NEAR(fuel, o.cost, 1e-12 * o.cost) << kmh << " km/h, a = " << a << ", gear " << g + 1;
+        // wheel torques that put the engine 1e-9 of its drag either side of T_drag
+        const double demand = s.wheel_demand(g, true, false), overrun = s.wheel_to_engine_overrun[g];
+        const double around[2] = {demand - drag * (1.0 - 1e-9) / overrun, demand - drag * (1.0 + 1e-9) / overrun};
+        double cut[2];
+        p.coupled_fuel(s, g, false, 2, around, cut);
+        EXPECT_NEAR(cut[0], 0.0, 1e-8 * e.fuel_table()(s.engine_speed[g], 0.0) * s.dt);
+        EXPECT_EQ(cut[1], 0.0);
+      }
+    }
+  EXPECT_GE(found, 20);
+}
+
+// J the LPA gas gives while the HPA's oil volume grows from 0 to v (∫P_LPA dV, polytropic).
+double lpa_work(const LpaParams& l, double v) {
+  const double k = l.polytropic_index;
+  return l.pressure_precharge * l.gas_volume / (k - 1.0) * (1.0 - std::pow(l.gas_volume / (l.gas_volume + v), k - 1.0));
+}
+
+// An HPA step creates no energy: the HPM's shaft work plus its losses (torque loss at the step's
+// mean Δp, leakage Δp_eff·Q_loss) is exactly the change of the energy stored in the HPA and the LPA
+// (eq 2.16), pumping and motoring, small and full displacement, low and high pressure. With the
+// torque at the start-of-step Δp it missed it by about half the step's pressure change over Δp
+// (several per cent at full displacement).
+TEST(VehiclePlant, HpaStepShaftWorkPlusHpmLossesIsTheExactStoredEnergyChange) {
+  const VehicleConfig v = vehicle("phhv");
+  const VehiclePlant p(v, nedc_cycle());
+  std::size_t k = 0;  // a 50 km/h cruise step
+  while (!(std::abs(p.steps()[k].mean_speed_mps - 50 / 3.6) < 0.01 && p.steps()[k].accel_mps2 == 0.0)) ++k;
+  const StepPhysics s = p.step(k);
+  ASSERT_TRUE(s.hpm_can_engage);
+  const Accumulator& hpa = p.hpa();
+  for (double p0 : {18e6, 30e6, 38e6}) {
+    for (double x : {-1.0, -0.3, -0.02, 0.02, 0.3, 1.0}) {
+      const OperatingPoint o = p.operating_point(s, p0, x, 4);
+      ASSERT_TRUE(o.hpm_engaged);
+      const double stored = hpa.energy(o.pressure_next) - hpa.energy(p0) -
+                            (lpa_work(v.lpa, hpa.oil_volume(o.pressure_next)) - lpa_work(v.lpa, hpa.oil_volume(p0)));
+      const double w = o.hpm_speed, dt = s.dt;
+      const HpmPoint at_mean = p.hpm().evaluate(x, o.pressure_difference, w);
+      const HpmPoint at_start = p.hpm().evaluate(x, pressure_difference(hpa, p.lpa(), p0), w);
+      EXPECT_EQ(o.hpm_torque, at_mean.torque_shaft);
+      EXPECT_EQ(o.hpm_flow, at_start.flow_from_hpa);
+      const double losses = at_mean.torque_loss * w * dt + o.pressure_difference * at_start.flow_loss * dt;
+      EXPECT_NEAR(o.hpm_torque * w * dt + losses, -stored, 1e-6 * std::abs(stored)) << p0 << " Pa, x = " << x;
+      // and the operating point's Δp·q·Δt is the stored change
+      EXPECT_NEAR(o.pressure_difference * o.hpm_flow * dt, -stored, 1e-9 * std::abs(stored));
+      EXPECT_LT(o.pressure_difference, std::max(p0, o.pressure_next));
+      EXPECT_GT(o.pressure_difference, std::min(p0, o.pressure_next) - 1.1e6);  // minus the LPA
+    }
+  }
+}
+
+// The batched form is the scalar HPA step: hpm_row's HPM wheel torque (at the mean Δp from the
+// oil-volume table's work) matches operating_point's to 1e-10, its next pressure to the P(V) table's
+// 2 Pa, on and between grid pressures, for every displacement of an 11-point grid.
+TEST(VehiclePlant, BatchedHpmRowIsTheScalarHpaStep) {
+  const VehiclePlant p(vehicle("phhv"), nedc_cycle());
+  std::vector<double> pressure;
+  for (double q = 17e6; q <= 40e6; q += 0.37e6) pressure.push_back(q);
+  const std::size_t S = pressure.size();
+  std::vector<double> oil(S), dp(S), buffer(HpmLinear::kDoublesPerState * S), wheel(S), next(S);
+  p.accumulator_state(S, pressure.data(), oil.data(), dp.data());
+  const HpmLinear coef(buffer.data(), S);
+  int compared = 0;
+  for (std::size_t k : {20ul, 30ul, 45ul, 1100ul}) {  // ECE acceleration, cruise, braking; EUDC
+    const StepPhysics s = p.step(k);
+    if (!s.hpm_can_engage) continue;
+    p.hpm_linear_coefficients(s, S, oil.data(), dp.data(), coef);
+    for (int i = -5; i <= 5; ++i) {
+      if (i == 0) continue;
+      const double x = i / 5.0;
+      p.hpm_row(s, x, S, coef, oil.data(), wheel.data(), next.data());
+      for (std::size_t j = 0; j < S; ++j) {
+        const OperatingPoint o = p.operating_point(s, pressure[j], x, 2);
+        if (!(o.pressure_next >= 17e6 && o.pressure_next <= 40e6)) continue;
+        ++compared;
+        EXPECT_NEAR(wheel[j], o.hpm_wheel_torque, 1e-10 * std::abs(o.hpm_wheel_torque)) << k << " " << x << " " << j;
+        EXPECT_NEAR(next[j], o.pressure_next, 2.0) << k << " " << x << " " << j;
+      }
+    }
+  }
+  EXPECT_GT(compared, 300);
 }
 
 TEST(VehiclePlant, CapabilityCheckNamesTheFirstStepBeyondEnginePlusHpm) {

@@ -21,7 +21,8 @@ using test::quoted;
 using test::run_hhv;
 using ::testing::HasSubstr;
 
-// 41 displacement points: a light truck brakes with x ≈ 0.05, which a coarser grid cannot hold
+// Displacement steps of 0.05: with 0.1 the 3300 kg DP no longer bounds the rule's continuous
+// displacement (62.6 vs 61.8 g on ECE 15 at its end pressure).
 const char* kCoarse = " --grid-pressure 61 --grid-displacement 41";
 
 bool has_object(const std::filesystem::path& file, const std::string& path) {

@@ -107,9 +107,14 @@ TEST(CmdDp, UddsAt7000kgWithCappedDemandKeepsTheReferenceFuelBitwise) {
   const auto j = nlohmann::json::parse(r.out);
   // The reference result of the plant on the reference grid (231 × 101, final window [30, 30.2]
   // MPa). Restructuring the plant, the DP adapter or the run evaluation must keep it bitwise; only a
-  // deliberate change of the plant model may change it, and that change must say so.
-  EXPECT_EQ(j["fuel_g"].get<double>(), 1582.3167174782695);
-  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1582.3167174782695,"));
+  // deliberate change of the plant model may change it, and that change must say so. Changed by the
+  // honest plant (issue 13): a coupled engine between its drag torque and 0 N·m burns the Willans-
+  // line fuel instead of overcoming its friction for free (1500.621007646042 → 1550.032394071818 g),
+  // the HPM torque acts at the step's mean Δp, so that an HPA step no longer creates energy
+  // (→ 1573.0088609065103 g), and the DP's state carries the powertrain's mode, so that clutch,
+  // gear and engine-start transitions pay their rotating energy (→ now).
+  EXPECT_EQ(j["fuel_g"].get<double>(), 1616.6372940160895);
+  EXPECT_THAT(r.out, HasSubstr("\"fuel_g\": 1616.6372940160895,"));
   EXPECT_EQ(j["grid"]["pressure"].get<double>(), 231.0);
   EXPECT_EQ(j["grid"]["displacement"].get<double>(), 101.0);
   EXPECT_GT(j["capped_steps"].get<long long>(), 0);

@@ -31,7 +31,7 @@ cycle = "ece15"
 mass_kg = 7000
 [dp]
 grid_pressure = 121
-grid_displacement = 21
+grid_displacement = 41
 [constraints]
 braking_intensity = 0.1
 gas_volume_max_L = 80
@@ -104,11 +104,12 @@ TEST(CmdOptimize, NloptAndIpoptReachTheBestSweepPointAndRecordTheirHistory) {
         method == "nlopt"
             ? "[optimize]\nmethod = 'nlopt'\nalgorithm = 'LN_COBYLA'\nmax_evaluations = 30\n"
             : "[optimize]\nmethod = 'ipopt'\nsurrogate_rounds = 5\ntrust_radius = 0.15\nxtol_rel = 0.01\n";
-    // Started near the braking limit: on this short cycle the DP fuel's grid noise is large
-    // against the slopes, and the optimizers' job here is the constrained corner.
+    // NLopt starts near the braking limit: on this short cycle the DP fuel's grid noise is large
+    // against the slopes, and the optimizers' job here is the constrained corner. Ipopt starts
+    // farther from it (21 MPa, 50 L), so that its trust region has steps to accept.
     std::string vars = kVariables;
-    vars.replace(vars.find("start = 20"), 10, "start = 19");
-    vars.replace(vars.find("start = 60"), 10, "start = 70");
+    vars.replace(vars.find("start = 20"), 10, method == "nlopt" ? "start = 19" : "start = 21");
+    vars.replace(vars.find("start = 60"), 10, method == "nlopt" ? "start = 70" : "start = 50");
     const auto f = dir.write(method + ".toml", kHead + vars + opt);
     const auto out = dir.path() / (method + ".h5");
     const auto r = run_hhv("optimize " + quoted(f) + " -o " + quoted(out) + " --json");
