@@ -32,12 +32,14 @@ VehicleProblem::VehicleProblem(const plant::VehiclePlant& plant, VehicleProblemO
     // Standstill and an open HPM clutch allow x = 0 only: the grid must hold it.
     HHV_THROW_UNLESS(displacement_count_ % 2 == 1, "displacement_points = " + std::to_string(displacement_count_) +
                                                        " must be odd, so that the grid holds x = 0 (HPM valve closed)");
-    controls_ = ControlGrid({Axis::uniform(-1.0, 1.0, displacement_count_).points(), {0.0, 1.0}, engine},
-                            {"hpm_displacement", "hpm_clutch", "engine_gear"});
+    // the displacement grid with the clutch closed, then x = 0 with the clutch open
+    std::vector<double> hpm = Axis::uniform(-1.0, 1.0, displacement_count_).points();
+    hpm.push_back(0.0);
+    controls_ = ControlGrid({hpm, engine}, {"hpm_displacement", "engine_gear"});
   } else {
     grid_ = StateGrid({Axis::uniform(0.0, 1.0, 2)});  // dummy: the original vehicle has no state
-    displacement_count_ = 1;
-    controls_ = ControlGrid({{0.0}, {0.0}, engine}, {"hpm_displacement", "hpm_clutch", "engine_gear"});
+    displacement_count_ = 0;                          // no HPM: x = 0 with no clutch to close
+    controls_ = ControlGrid({{0.0}, engine}, {"hpm_displacement", "engine_gear"});
   }
   mode_of_control_.resize(controls_.size());
   for (std::size_t c = 0; c < controls_.size(); ++c) mode_of_control_[c] = plant_.mode_index(mode_of_combination(c));
@@ -66,11 +68,11 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
     if (c.hpm_can_engage) plant_.hpm_linear_coefficients(c, S, oil, dp, coef);
   }
   const double* xs = controls_.values(0).data();
-  // (x, HPM clutch) rows share a next state; the original vehicle has no HPM clutch to hold
-  const std::size_t nd = displacement_count_, rows = nd * controls_.count(1);
+  // one row per HPM control: nd displacements with the clutch closed, then the open clutch
+  const std::size_t nd = displacement_count_, rows = controls_.count(0);
   for (std::size_t r = 0; r < rows; ++r) {
-    const double x = xs[r % nd];
-    const bool clutch = r >= nd;
+    const double x = xs[r];
+    const bool clutch = r < nd;
     double* next = v.next[0] + r * v.stride;
     // x ≠ 0 needs the clutch closed; the clutch closes while moving below the HPM's speed limit
     const bool row_possible = clutch ? c.hpm_can_engage : x == 0.0;
@@ -93,7 +95,7 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
 }
 
 plant::Mode VehicleProblem::mode_of_combination(std::size_t c) const {
-  return {static_cast<int>(controls_.index(2, c)), controls_.index(1, c) == 1};
+  return {static_cast<int>(controls_.index(1, c)), controls_.index(0, c) < displacement_count_};
 }
 
 void VehicleProblem::transition_costs(std::size_t /*k*/, const StepCache& c, std::span<double> t) const {

@@ -3,11 +3,11 @@
 // plant (core/plant/vehicle_plant.hpp, which holds all the physics) to the DP engine.
 //
 // PHHV: state HPA pressure P on a uniform grid over the plant's [pressure_min, pressure_max]
-// (eq 3.5); controls HPM displacement fraction x on a uniform grid over [−1, 1] (odd, so that x = 0,
-// the closed valve, is a node), the HPM clutch h (closed for x ≠ 0; open or held closed at x = 0)
-// and the engine's clutch and gear e ∈ {0 (declutched), 1…n}; stage cost the plant's fuel (eq
+// (eq 3.5); controls the HPM's: displacement fraction x on a uniform grid over [−1, 1] (odd, so that
+// x = 0, the closed valve, is a node) with the HPM clutch closed (held at x = 0), then x = 0 with it
+// open; and the engine's clutch and gear e ∈ {0 (declutched), 1…n}; stage cost the plant's fuel (eq
 // 3.1), +inf where it cannot follow; next state the plant's pressure after the step (it depends on
-// x and h). The plant's Mode (gear e, HPM clutch h) is the engine's discrete mode (dp/solver.hpp),
+// the HPM control only). The plant's Mode (gear e, HPM clutch) is the engine's discrete mode (dp/solver.hpp),
 // so that every clutch and gear transition pays its rotating energy (VehiclePlant::transition()),
 // and a gear change between coupled gears shift_penalty besides.
 // Original vehicle: control e only (x ≡ 0) and a dummy 2-node state that never moves, so both
@@ -56,8 +56,10 @@ class VehicleProblem {
   std::size_t scratch_size(std::size_t slab_states) const {
     return (plant::HpmLinear::kDoublesPerState + 3) * slab_states;
   }
-  /// The pressure moves with the displacement and the HPM clutch only.
-  std::size_t next_state_controls() const { return 2; }
+  /// The pressure moves with the HPM control only.
+  std::size_t next_state_controls() const { return 1; }
+  /// The plant's Mode during a step under control combination c.
+  plant::Mode mode_of_combination(std::size_t c) const;
   /// Modes: the plant's.
   std::size_t num_modes() const { return plant_.num_modes(); }
   std::size_t mode_of_control(std::size_t c) const { return mode_of_control_[c]; }
@@ -90,7 +92,6 @@ class VehicleProblem {
   std::vector<double> node_oil_volume_, node_pressure_difference_;  // per state node
   std::vector<std::size_t> mode_of_control_;
   double shift_penalty(plant::Mode from, plant::Mode to) const;
-  plant::Mode mode_of_combination(std::size_t c) const;
 };
 
 }  // namespace hhv::dp

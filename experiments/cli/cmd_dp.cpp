@@ -97,8 +97,9 @@ Solved solve(const DpCommand& cmd, const VehicleConfig& vehicle, const DriveCycl
   const dp::ControlGrid& cg = c.problem.control_grid();
   sm.add("grid",
          NamedValues{{"pressure", static_cast<double>(c.problem.state_grid().size())},
-                     {"displacement", static_cast<double>(cg.count(0))},
-                     {"gear", static_cast<double>(cg.count(1))},
+                     {"displacement", static_cast<double>(c.problem.options().displacement_points)},
+                     {"engine_gear", static_cast<double>(cg.count(1))},
+                     {"modes", static_cast<double>(c.problem.num_modes())},
                      {"steps", static_cast<double>(c.problem.num_steps())}},
          "1");
   return s;
@@ -113,10 +114,13 @@ void write_solved(ResultFile& f, const Solved& s, const DriveCycle& cycle, const
     for (double p : pb.state_grid().axis(0).points()) grid.push_back(p / 1e6);
     f.write_dataset(prefix + "/grids/pressure_MPa", grid, {grid.size()}, "MPa");
   }
-  const auto& disp = pb.control_grid().values(0);
-  f.write_dataset(prefix + "/grids/hpm_displacement", disp, {disp.size()}, "1");
-  const auto& gears = pb.control_grid().values(1);
-  f.write_dataset(prefix + "/grids/gear", gears, {gears.size()}, "1");
+  if (c.plant.has_hydraulics()) {  // the clutch-closed grid (the HPM control's last entry is x = 0 open)
+    const auto& hpm = pb.control_grid().values(0);
+    const std::vector<double> disp(hpm.begin(), hpm.end() - 1);
+    f.write_dataset(prefix + "/grids/hpm_displacement", disp, {disp.size()}, "1");
+  }
+  const auto& engine = pb.control_grid().values(1);
+  f.write_dataset(prefix + "/grids/engine_gear", engine, {engine.size()}, "1");
   const auto& J = s.run.dp.cost_to_go;
   if (!J.empty()) {
     const std::size_t nodes = pb.state_grid().size();

@@ -54,8 +54,8 @@ struct Problem {
 plant::OperatingPoint point_of(const VehicleProblem& p, std::size_t k, double pressure, std::size_t c,
                                std::optional<plant::Mode> previous = std::nullopt) {
   const ControlGrid& g = p.control_grid();
-  const plant::Mode mode{static_cast<int>(g.index(2, c)), g.index(1, c) == 1};
-  return p.plant().operating_point_in(p.plant().step(k), pressure, g.values(0)[g.index(0, c)], mode, previous);
+  return p.plant().operating_point_in(p.plant().step(k), pressure, g.values(0)[g.index(0, c)], p.mode_of_combination(c),
+                                      previous);
 }
 
 DpOptions phhv_options(double p0, double tol = 0.2e6) {
@@ -104,8 +104,8 @@ TEST(VehicleProblem, EvaluateAgreesWithScalarModel) {
     p.evaluate(k, c, v);
     for (std::size_t ci = 0; ci < C; ++ci) {
       const double x = p.control_grid().values(0)[p.control_grid().index(0, ci)];
-      const int gear = static_cast<int>(p.control_grid().index(2, ci));  // 0: declutched
-      const std::size_t row = ci % (2 * p.control_grid().count(0));      // next state shared across gears
+      const int gear = static_cast<int>(p.control_grid().index(1, ci));  // 0: declutched
+      const std::size_t row = ci % p.control_grid().count(0);            // next state shared across gears
       for (std::size_t s = 0; s < S; ++s) {
         const OperatingPoint o = point_of(p, k, v.x[0][s], ci);
         if (!(o.pressure_next >= 17e6 && o.pressure_next <= 40e6)) {  // the table gives a sentinel outside too
