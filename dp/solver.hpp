@@ -429,12 +429,25 @@ class DpSolver {
               std::copy_n(b.rmax.data(), S, rmax + s0);
               std::copy_n(b.rmin.data(), S, rmin + s0);
             }
-            for (std::size_t m = 0; m < M_; ++m)
-              for (std::size_t s = 0; s < S; ++s) {
-                std::int32_t a;
-                Jk[m * ns_ + s0 + s] = static_cast<T>(combine_modes(b, S, s, trans, m, a));
-                if (opt_.store_policy) policy_[(k * M_ + m) * ns_ + s0 + s] = a;
+            for (std::size_t m = 0; m < M_; ++m) {  // combine_modes over the slab, μ outer: vectorizes
+              double* best = b.best.data();
+              std::int32_t* arg = b.arg.data();
+              std::fill_n(best, S, kInf);
+              std::fill_n(arg, S, -1);
+              for (std::size_t mu = 0; mu < M_; ++mu) {
+                const double t = trans[m * M_ + mu];
+                const double* A = b.mode_best.data() + mu * S;
+                const std::int32_t* Aa = b.mode_arg.data() + mu * S;
+                for (std::size_t s = 0; s < S; ++s) {
+                  const double val = A[s] + t;
+                  const bool lower = val < best[s];
+                  best[s] = lower ? val : best[s];
+                  arg[s] = lower ? Aa[s] : arg[s];
+                }
               }
+              for (std::size_t s = 0; s < S; ++s) Jk[m * ns_ + s0 + s] = static_cast<T>(best[s]);
+              if (opt_.store_policy) std::copy_n(arg, S, policy_.begin() + (k * M_ + m) * ns_ + s0);
+            }
           }
         } else
           with_interp(Jn, L1, [&](const auto& interp) {
@@ -639,6 +652,26 @@ class DpSolver {
     return best;
   }
 
+  // Modes: the reach of one off-grid point x of step k (the highest next state not above L1.hi and
+  // the lowest not below L1.lo over the combinations of finite stage cost), as mode_minimize
+  // computes it, without the minimization the boundary line's search does not need.
+  void point_reach(std::size_t k, const typename P::StepCache& cache, double x, const detail::Line& L1, Buffer& pb,
+                   std::uint64_t& evals, double& rmax, double& rmin) const {
+    SlabView v = slab(pb, 1, 1);
+    v.x[0] = &x;
+    p_.evaluate(k, cache, v);
+    evals += nc_;
+    const double tol = kSnap * p_.state_grid().axis(0).step();
+    rmax = -kInf;
+    rmin = kInf;
+    for (std::size_t c = 0; c < nc_; ++c) {
+      if (!(v.cost[c] < kInf)) continue;
+      const double nx = v.next[0][shared_ > 0 ? c % shared_ : c];
+      if (nx <= L1.hi + tol) rmax = std::max(rmax, nx);
+      if (nx >= L1.lo - tol) rmin = std::min(rmin, nx);
+    }
+  }
+
   // Modes: mode_minimize at one off-grid point x of step k, in buffer pb.
   template <class T>
   void point_modes(const T* J, std::size_t k, const typename P::StepCache& cache, const double* x,
@@ -678,7 +711,7 @@ class DpSolver {
       double rmax, rmin;
       std::int32_t arg;
       if constexpr (HasModes<P>)
-        point_modes(J, k, cache, &x, L1, pb.line_jlo.data(), pb.line_jhi.data(), pb, evals, &rmax, &rmin);
+        point_reach(k, cache, x, L1, pb, evals, rmax, rmin);
       else
         point_min(J, k, cache, &x, L1, pb, evals, arg, &rmax, &rmin);
       return upper ? L1.hi - rmin : rmax - L1.lo;  // >= -tol means "can reach"
