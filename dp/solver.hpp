@@ -417,13 +417,8 @@ class DpSolver {
           prepare_extended(b, Jn, jlo1, jhi1);
 #pragma omp for schedule(dynamic, 1) nowait
           for (std::size_t blk = 0; blk < nblocks_; ++blk) {
-            const std::size_t s0 = blk * S_;
-            const std::size_t S = std::min(S_, ns_ - s0);
-            SlabView v = slab(b, S, S_);
-            v.first_node = s0;
-            v.on_grid = true;
-            for (std::size_t d = 0; d < D_; ++d) v.x[d] = sg.node_coordinates(d) + s0;
-            p_.evaluate(k, cache, v);
+            const SlabView v = evaluate_block(k, cache, b, blk);
+            const std::size_t s0 = v.first_node, S = v.num_states;
             mode_minimize(v, Jn, L1, jlo1, jhi1, b, use_lines() ? b.rmax.data() : nullptr, b.rmin.data());
             if (use_lines()) {
               std::copy_n(b.rmax.data(), S, rmax + s0);
@@ -453,13 +448,8 @@ class DpSolver {
           with_interp(Jn, L1, [&](const auto& interp) {
 #pragma omp for schedule(dynamic, 1) nowait
             for (std::size_t blk = 0; blk < nblocks_; ++blk) {
-              const std::size_t s0 = blk * S_;
-              const std::size_t S = std::min(S_, ns_ - s0);
-              SlabView v = slab(b, S, S_);
-              v.first_node = s0;
-              v.on_grid = true;
-              for (std::size_t d = 0; d < D_; ++d) v.x[d] = sg.node_coordinates(d) + s0;
-              p_.evaluate(k, cache, v);
+              const SlabView v = evaluate_block(k, cache, b, blk);
+              const std::size_t s0 = v.first_node, S = v.num_states;
               if (use_lines()) {
                 // reach into the thread's own buffer, copied once per block: written per control, the
                 // shared arrays' cache lines at block edges would bounce between the cores
@@ -541,6 +531,17 @@ class DpSolver {
       arg = pb.arg[0];
       return pb.best[0];
     });
+  }
+
+  // The slab of block blk's nodes in buffer b, evaluated at step k.
+  SlabView evaluate_block(std::size_t k, const typename P::StepCache& cache, Buffer& b, std::size_t blk) const {
+    const std::size_t s0 = blk * S_;
+    SlabView v = slab(b, std::min(S_, ns_ - s0), S_);
+    v.first_node = s0;
+    v.on_grid = true;
+    for (std::size_t d = 0; d < D_; ++d) v.x[d] = p_.state_grid().node_coordinates(d) + s0;
+    p_.evaluate(k, cache, v);
+    return v;
   }
 
   // Modes: A(x, μ) = min over the combinations of mode μ of g + J_{k+1}(x', μ) of every point of

@@ -216,7 +216,7 @@ TEST(VehicleProblem, NedcPhhvBeatsOriginalWithClosedBalancesAndConsistentModes) 
                     i_mode = signal(p, "mode"), i_v = signal(p, "speed_kmh"), i_q = signal(p, "hpm_flow_L_per_s"),
                     i_fuel = signal(p, "fuel_g");
   const auto& hpa = p.plant().hpa();
-  double e_hpa = 0, e_flow = 0, flow_bracket = 0, fuel_sig = 0;
+  double e_hpa = 0, e_flow = 0, fuel_sig = 0;
   int modes[kDriveModeCount] = {};
   for (std::size_t k = 0; k < N; ++k) {
     const double tw = tr.signal(k, i_tw), ew = tr.signal(k, i_ew), hw = tr.signal(k, i_hw), b = tr.signal(k, i_b);
