@@ -31,7 +31,8 @@
 //                  leakage Δp_eff·Q_loss): the step creates no energy. At the wheel through i_h i_f
 //                  with the HPM-gear and final-drive efficiencies (convention of core/vehicle.hpp).
 //   pressure       P' from ΔV through the polytropic HPA (eq 2.16).
-//   engine         two options, the cheaper wins (ties: engine off):
+//   engine         two options; operating_point() takes the cheaper with its transition (ties: engine
+//                  off), operating_point_in() and the DP the one the mode says:
 //                   (a) clutch closed in gear g: T_e = the rest of the demand through i_g i_f with
 //                       efficiencies. ω_e ≤ max speed; below idle speed the clutch slips and the
 //                       engine runs at idle (launch), delivering T_e ≥ 0 only. T_e ≤ T_max(ω_e);
@@ -43,7 +44,7 @@
 //                       the brakes taking any excess. Fuel 0 with EngineStopPolicy::StartStop (the
 //                       PHHV default: the thesis's strategy stops the engine while the HPM drives
 //                       alone), idle fuel with ::Idle (the original vehicle's default).
-//   fuel           ṁ_f Δt (kg), the stage cost of eq (3.1).
+//   fuel           ṁ_f Δt (kg) plus the transition's fuel, the stage cost of eq (3.1).
 //   standstill     a step whose both ends are below 0.01 km/h: demand 0, HPM valve closed (x = 0
 //                  only), engine by the stop policy.
 //
