@@ -68,6 +68,60 @@ struct Line {
   std::size_t first = 0, last = 0;  // nodes inside [lo, hi]; first > last when none
 };
 
+/// J_{k+1}(x) of a 1-D state as lerp_inf(E[a], E[b], f) over the extended array E = [J at the line's
+/// lower end, J_0 … J_{n−1}, J at its upper end] (line == nullptr: the axis alone, Uniform1's
+/// values); a < 0 means +inf. LineInterp reads it; with modes (dp/solver.hpp) one stencil serves
+/// every mode's E.
+[[gnu::always_inline]] inline void stencil_1d(double x, const Axis& axis, const Line* line, double tol, int& a, int& b,
+                                              double& f) {
+  std::size_t i = 0;
+  if (line == nullptr) {
+    if (!axis.locate(x, i, f)) {
+      a = -1;
+      return;
+    }
+    a = static_cast<int>(i) + 1;
+    b = a + 1;
+    return;
+  }
+  const Line& L = *line;
+  const int lo = 0, hi = static_cast<int>(axis.size()) + 1;
+  if (!(x >= L.lo - tol && x <= L.hi + tol)) {
+    a = -1;
+    return;
+  }
+  f = 0.0;
+  if (L.first > L.last) {
+    const double w = L.hi - L.lo;
+    a = lo;
+    b = w <= tol ? lo : hi;
+    if (w > tol) f = std::clamp((x - L.lo) / w, 0.0, 1.0);
+    return;
+  }
+  const int first = static_cast<int>(L.first) + 1, last = static_cast<int>(L.last) + 1;
+  const double xf = axis[L.first], xl = axis[L.last];
+  if (x <= xf) {
+    const double w = xf - L.lo;
+    a = w <= tol ? first : lo;
+    b = first;
+    if (w > tol) f = std::clamp((x - L.lo) / w, 0.0, 1.0);
+    return;
+  }
+  if (x >= xl) {
+    const double w = L.hi - xl;
+    a = last;
+    b = w <= tol ? last : hi;
+    if (w > tol) f = std::clamp((x - xl) / w, 0.0, 1.0);
+    return;
+  }
+  if (axis.is_uniform())
+    Axis::locate_uniform(x, axis.lo(), axis.inv_step(), axis.size(), i, f);
+  else
+    axis.locate(x, i, f);
+  a = static_cast<int>(i) + 1;
+  b = a + 1;
+}
+
 /// J_{k+1} with the boundary-line method: piecewise linear through (lo, jlo), the nodes inside
 /// [lo, hi] and (hi, jhi); +inf outside [lo, hi].
 template <class T>
@@ -77,30 +131,13 @@ struct LineInterp {
   Line line;
   double tol;
   [[gnu::always_inline]] double at(double x) const {
-    if (!(x >= line.lo - tol && x <= line.hi + tol)) return kInf;
-    if (line.first > line.last) {
-      const double w = line.hi - line.lo;
-      if (w <= tol) return line.jlo;
-      return lerp_inf(line.jlo, line.jhi, std::clamp((x - line.lo) / w, 0.0, 1.0));
-    }
-    const double xf = (*axis)[line.first], xl = (*axis)[line.last];
-    if (x <= xf) {
-      const double w = xf - line.lo;
-      if (w <= tol) return static_cast<double>(J[line.first]);
-      return lerp_inf(line.jlo, static_cast<double>(J[line.first]), std::clamp((x - line.lo) / w, 0.0, 1.0));
-    }
-    if (x >= xl) {
-      const double w = line.hi - xl;
-      if (w <= tol) return static_cast<double>(J[line.last]);
-      return lerp_inf(static_cast<double>(J[line.last]), line.jhi, std::clamp((x - xl) / w, 0.0, 1.0));
-    }
-    std::size_t i = 0;
-    double f = 0.0;
-    if (axis->is_uniform())
-      Axis::locate_uniform(x, axis->lo(), axis->inv_step(), axis->size(), i, f);
-    else
-      axis->locate(x, i, f);
-    return lerp_inf(J[i], J[i + 1], f);
+    int a, b;
+    double f;
+    stencil_1d(x, *axis, &line, tol, a, b, f);
+    if (a < 0) return kInf;
+    const int last = static_cast<int>(axis->size()) + 1;
+    const auto e = [&](int i) { return i == 0 ? line.jlo : (i == last ? line.jhi : static_cast<double>(J[i - 1])); };
+    return lerp_inf(e(a), e(b), f);
   }
   [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
     return at(nx[0][idx]);
@@ -173,60 +210,6 @@ inline void minimize_slab(const SlabView& v, const Interp& interp, double* best,
     for (std::size_t s = 0; s < S; ++s)
       if (gmin[s] < kInf) fold(s, gmin[s], m * v.stride + s, static_cast<std::int32_t>(gidx[s]));
   }
-}
-
-/// Modes, 1-D state (dp/solver.hpp): J_{k+1}(x) of every mode as lerp_inf(E[a], E[b], f) over the
-/// mode's extended array E = [J at the line's lower end, J_0 … J_{n−1}, J at its upper end], with
-/// (a, b, f) computed once per next state for all modes; a < 0 means +inf. The same values as
-/// LineInterp (lines) and Uniform1 / Axis::locate (without), bitwise.
-[[gnu::always_inline]] inline void stencil_1d(double x, const Axis& axis, const Line* line, double tol, int& a, int& b,
-                                              double& f) {
-  std::size_t i = 0;
-  if (line == nullptr) {
-    if (!axis.locate(x, i, f)) {
-      a = -1;
-      return;
-    }
-    a = static_cast<int>(i) + 1;
-    b = a + 1;
-    return;
-  }
-  const Line& L = *line;
-  const int lo = 0, hi = static_cast<int>(axis.size()) + 1;
-  if (!(x >= L.lo - tol && x <= L.hi + tol)) {
-    a = -1;
-    return;
-  }
-  f = 0.0;
-  if (L.first > L.last) {
-    const double w = L.hi - L.lo;
-    a = lo;
-    b = w <= tol ? lo : hi;
-    if (w > tol) f = std::clamp((x - L.lo) / w, 0.0, 1.0);
-    return;
-  }
-  const int first = static_cast<int>(L.first) + 1, last = static_cast<int>(L.last) + 1;
-  const double xf = axis[L.first], xl = axis[L.last];
-  if (x <= xf) {
-    const double w = xf - L.lo;
-    a = w <= tol ? first : lo;
-    b = first;
-    if (w > tol) f = std::clamp((x - L.lo) / w, 0.0, 1.0);
-    return;
-  }
-  if (x >= xl) {
-    const double w = L.hi - xl;
-    a = last;
-    b = w <= tol ? last : hi;
-    if (w > tol) f = std::clamp((x - xl) / w, 0.0, 1.0);
-    return;
-  }
-  if (axis.is_uniform())
-    Axis::locate_uniform(x, axis.lo(), axis.inv_step(), axis.size(), i, f);
-  else
-    axis.locate(x, i, f);
-  a = static_cast<int>(i) + 1;
-  b = a + 1;
 }
 
 /// Modes (dp/solver.hpp): folds the combinations `combos` (ascending) of one mode into best/arg

@@ -424,24 +424,10 @@ class DpSolver {
               std::copy_n(b.rmax.data(), S, rmax + s0);
               std::copy_n(b.rmin.data(), S, rmin + s0);
             }
-            for (std::size_t m = 0; m < M_; ++m) {  // combine_modes over the slab, μ outer: vectorizes
-              double* best = b.best.data();
-              std::int32_t* arg = b.arg.data();
-              std::fill_n(best, S, kInf);
-              std::fill_n(arg, S, -1);
-              for (std::size_t mu = 0; mu < M_; ++mu) {
-                const double t = trans[m * M_ + mu];
-                const double* A = b.mode_best.data() + mu * S;
-                const std::int32_t* Aa = b.mode_arg.data() + mu * S;
-                for (std::size_t s = 0; s < S; ++s) {
-                  const double val = A[s] + t;
-                  const bool lower = val < best[s];
-                  best[s] = lower ? val : best[s];
-                  arg[s] = lower ? Aa[s] : arg[s];
-                }
-              }
-              for (std::size_t s = 0; s < S; ++s) Jk[m * ns_ + s0 + s] = static_cast<T>(best[s]);
-              if (opt_.store_policy) std::copy_n(arg, S, policy_.begin() + (k * M_ + m) * ns_ + s0);
+            for (std::size_t m = 0; m < M_; ++m) {
+              combine_modes(b, S, trans, m, b.best.data(), b.arg.data());
+              for (std::size_t s = 0; s < S; ++s) Jk[m * ns_ + s0 + s] = static_cast<T>(b.best[s]);
+              if (opt_.store_policy) std::copy_n(b.arg.data(), S, policy_.begin() + (k * M_ + m) * ns_ + s0);
             }
           }
         } else
@@ -559,7 +545,7 @@ class DpSolver {
     }
     const double tol = kSnap * p_.state_grid().axis(0).step();
     if (D_ == 1) {
-      mode_minimize_1d(v, Jn, L1, jlo1, jhi1, b, rmax, rmin, tol);
+      mode_minimize_1d(v, L1, b, rmax, rmin, tol);
       return;
     }
     for (std::size_t m = 0; m < M_; ++m) {
@@ -592,9 +578,8 @@ class DpSolver {
   }
 
   // b.extended must hold J_{k+1} (prepare_extended).
-  template <class T>
-  void mode_minimize_1d(const SlabView& v, const T* /*Jn*/, const detail::Line& L1, const double* /*jlo1*/,
-                        const double* /*jhi1*/, Buffer& b, double* rmax, double* rmin, double tol) const {
+  void mode_minimize_1d(const SlabView& v, const detail::Line& L1, Buffer& b, double* rmax, double* rmin,
+                        double tol) const {
     const std::size_t S = v.num_states, E = ns_ + 2;
     const Axis& axis = p_.state_grid().axis(0);
     const double* ext = b.extended.data();
@@ -636,21 +621,25 @@ class DpSolver {
     }
   }
 
-  // J_k(x, m) = min_μ A(x, μ) + T_k(m, μ) of point s of a slab of S after mode_minimize, with its
-  // combination and (mode != nullptr) μ. Ties go to the lowest μ.
-  double combine_modes(const Buffer& b, std::size_t S, std::size_t s, const double* trans, std::size_t m,
-                       std::int32_t& arg, std::size_t* mode = nullptr) const {
-    double best = kInf;
-    arg = -1;
+  // J_k(x, m) = min_μ A(x, μ) + T_k(m, μ) of every point of a slab of S after mode_minimize into
+  // best, with its combination into arg and (mode != nullptr) μ into mode. Ties go to the lowest μ;
+  // μ outer, so that the loop over the points is branch-free.
+  void combine_modes(const Buffer& b, std::size_t S, const double* trans, std::size_t m, double* best,
+                     std::int32_t* arg, std::size_t* mode = nullptr) const {
+    std::fill_n(best, S, kInf);
+    std::fill_n(arg, S, -1);
     for (std::size_t mu = 0; mu < M_; ++mu) {
-      const double v = b.mode_best[mu * S + s] + trans[m * M_ + mu];
-      if (v < best) {
-        best = v;
-        arg = b.mode_arg[mu * S + s];
-        if (mode != nullptr) *mode = mu;
+      const double t = trans[m * M_ + mu];
+      const double* A = b.mode_best.data() + mu * S;
+      const std::int32_t* Aa = b.mode_arg.data() + mu * S;
+      for (std::size_t s = 0; s < S; ++s) {
+        const double val = A[s] + t;
+        const bool lower = val < best[s];
+        best[s] = lower ? val : best[s];
+        arg[s] = lower ? Aa[s] : arg[s];
+        if (mode != nullptr) mode[s] = lower ? mu : mode[s];
       }
     }
-    return best;
   }
 
   // Modes: the reach of one off-grid point x of step k (the highest next state not above L1.hi and
@@ -737,9 +726,9 @@ class DpSolver {
     double xl = lo, xh = hi;
     if constexpr (HasModes<P>) {
       point_modes(J, k, cache, &xl, L1, pb.line_jlo.data(), pb.line_jhi.data(), pb, evals);
-      for (std::size_t m = 0; m < M_; ++m) pb.new_jlo[m] = combine_modes(pb, 1, 0, trans, m, arg);
+      for (std::size_t m = 0; m < M_; ++m) combine_modes(pb, 1, trans, m, &pb.new_jlo[m], &arg);
       point_modes(J, k, cache, &xh, L1, pb.line_jlo.data(), pb.line_jhi.data(), pb, evals);
-      for (std::size_t m = 0; m < M_; ++m) pb.new_jhi[m] = combine_modes(pb, 1, 0, trans, m, arg);
+      for (std::size_t m = 0; m < M_; ++m) combine_modes(pb, 1, trans, m, &pb.new_jhi[m], &arg);
       L.jlo = pb.new_jlo[0];
       L.jhi = pb.new_jhi[0];
     } else {
@@ -808,7 +797,8 @@ class DpSolver {
         point_modes(J, k, caches_[0], x.data(), L1, line_costs(line_jlo_, k + 1), line_costs(line_jhi_, k + 1), point_,
                     result_.evaluations);
         std::size_t next_mode = 0;
-        combine_modes(point_, 1, 0, transition_[0].data(), mode, arg, &next_mode);
+        double best;
+        combine_modes(point_, 1, transition_[0].data(), mode, &best, &arg, &next_mode);
         if (arg >= 0) {
           transition = transition_[0][mode * M_ + next_mode];
           mode = next_mode;
