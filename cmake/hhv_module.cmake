@@ -48,10 +48,17 @@ function(hhv_add_module name)
   endif()
 endfunction()
 
-# hhv_add_tests(core LIBS hhv_core): one GoogleTest executable per module, from tests/<module>/**/*_test.cpp.
+# hhv_add_tests(core LIBS hhv_core): one GoogleTest executable per module, from tests/<DIR>/**/*_test.cpp
+# (DIR defaults to the module's name; EXCLUDE lists sub-folders of DIR that are modules of their own).
 function(hhv_add_tests module)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  cmake_parse_arguments(ARG "" "DIR" "LIBS;EXCLUDE" ${ARGN})
+  if(NOT ARG_DIR)
+    set(ARG_DIR ${module})
+  endif()
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}/*_test.cpp)
+  foreach(sub ${ARG_EXCLUDE})
+    list(FILTER sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/${ARG_DIR}/${sub}/")
+  endforeach()
   if(NOT sources)
     return()
   endif()

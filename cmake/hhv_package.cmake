@@ -24,6 +24,10 @@ function(hhv_find_rule target out)
     set(rule "find_dependency(NLopt)")
   elseif(target STREQUAL "FFTW3::fftw3")
     set(rule "find_dependency(FFTW3)")
+  elseif(target STREQUAL "SLICOT::slicot")
+    set(rule "find_dependency(SLICOT)")
+  elseif(target MATCHES "^SUNDIALS::")
+    set(rule "find_dependency(SUNDIALS)")
   elseif(target STREQUAL "Threads::Threads")
     set(rule "find_dependency(Threads)")
   elseif(target STREQUAL "MPI::MPI_C")
@@ -68,7 +72,7 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hhvConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/package/hhvConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/package/hhvConfig.cmake ${PROJECT_BINARY_DIR}/package/hhvConfigVersion.cmake
-              ${PROJECT_SOURCE_DIR}/cmake/FindFFTW3.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/FindFFTW3.cmake ${PROJECT_SOURCE_DIR}/cmake/FindSLICOT.cmake
         DESTINATION ${HHV_CMAKE_INSTALL_DIR})
 # The presets and maps, for an installed hhv: HHV_DATA_PATH=<prefix>/share/hhv/data.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hhv/data)

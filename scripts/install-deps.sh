@@ -9,7 +9,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libnlopt-cxx-dev coinor-libipopt-dev libfftw3-dev
   libopenmpi-dev openmpi-bin
-  python3-h5py python3-matplotlib python3-numpy
+  libsundials-dev libslicot-dev
+  python3-h5py python3-matplotlib python3-numpy python3-scipy
 )
 
 missing=()

@@ -12,7 +12,9 @@ target_compile_definitions(hhv_test_support PUBLIC HHV_BINARY="$<TARGET_FILE:hhv
 
 hhv_add_tests(core LIBS hhv_plant hhv_core)
 hhv_add_tests(dp LIBS hhv_dp)
-hhv_add_tests(controllers LIBS hhv_controllers)
+hhv_add_tests(controllers LIBS hhv_controllers EXCLUDE control transient)
+hhv_add_tests(control DIR controllers/control LIBS hhv_control)
+hhv_add_tests(transient DIR controllers/transient LIBS hhv_transient)
 hhv_add_tests(vibration LIBS hhv_vibration)
 hhv_add_tests(design LIBS hhv_design)
 hhv_add_tests(experiments LIBS hhv_experiments)

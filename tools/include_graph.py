@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """The module include graph of hhv: which module's sources include which module's headers.
 
-Modules are core, plant (core/plant/), dp, controllers, vibration, design and experiments; an edge
-A -> B means a file of A includes a header of B. The allowed direction (docs/architecture.md) is
-core <- plant <- {dp, controllers, vibration} <- design <- experiments, plus dp <- controllers and
-vibration <- controllers. Prints the edges with their counts and every edge against that direction
+Modules are core, plant (core/plant/), control (controllers/control/), dp, vibration, controllers,
+transient (controllers/transient/), design and experiments; an edge A -> B means a file of A
+includes a header of B. The allowed direction (docs/architecture.md) is
+core <- plant <- {dp, controllers, vibration} <- design <- experiments, plus dp <- controllers,
+vibration <- controllers, core <- control <- transient <- {vibration, plant} and transient <- design. Prints the edges with their counts and every edge against that direction
 (the exit status is 1 if there is one). --dot writes the graph in Graphviz's format.
 
     tools/include_graph.py [--dot FILE]
@@ -15,15 +16,18 @@ import re
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-ORDER = ["core", "plant", "dp", "vibration", "controllers", "design", "experiments"]
+ORDER = ["core", "plant", "control", "dp", "vibration", "controllers", "transient", "design", "experiments"]
+FOLDERS = ["core", "dp", "vibration", "controllers", "design", "experiments"]
 # may use: each module and the modules it may include
 ALLOWED = {
     "core": {"core"},
     "plant": {"plant", "core"},
     "dp": {"dp", "plant", "core"},
     "vibration": {"vibration", "plant", "core"},
-    "controllers": {"controllers", "dp", "vibration", "plant", "core"},
-    "design": {"design", "controllers", "dp", "vibration", "plant", "core"},
+    "control": {"control", "core"},
+    "controllers": {"controllers", "control", "dp", "vibration", "plant", "core"},
+    "transient": {"transient", "control", "vibration", "plant", "core"},
+    "design": {"design", "transient", "controllers", "control", "dp", "vibration", "plant", "core"},
     "experiments": set(ORDER),
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
@@ -35,12 +39,14 @@ def module_of(path: str) -> str | None:
         return None
     if parts[0] == "core" and len(parts) > 2 and parts[1] == "plant":
         return "plant"
+    if parts[0] == "controllers" and len(parts) > 2 and parts[1] in ("control", "transient"):
+        return parts[1]
     return parts[0]
 
 
 def edges():
     found = {}
-    for top in ORDER:
+    for top in FOLDERS:
         folder = ROOT / top
         if not folder.is_dir():
             continue
