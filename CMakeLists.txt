@@ -36,6 +36,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+# CVODE (time-domain simulation, the Riccati ODE) and SLICOT (the algebraic Riccati equation), for
+# controllers/control and controllers/transient: found here so both see the imported targets.
+find_package(SUNDIALS REQUIRED)
+find_package(SLICOT REQUIRED)
 include(cmake/hhv_module.cmake)
 
 add_subdirectory(core)

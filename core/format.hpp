@@ -22,4 +22,13 @@ inline std::string format_number(double v, int significant) {
   return buffer.data();
 }
 
+/// printf-style text for messages: format_printf("R = %g must be > 0", r).
+template <class... Args>
+std::string format_printf(const char* format, Args... args) {
+  const int n = std::snprintf(nullptr, 0, format, args...);
+  std::string out(n > 0 ? n : 0, '\0');
+  std::snprintf(out.data(), out.size() + 1, format, args...);
+  return out;
+}
+
 }  // namespace hhv
