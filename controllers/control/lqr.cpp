@@ -149,7 +149,7 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, cons
   const LqProblem lq("lqr", A, B, Q, R, N);
   check_existence(lq);
 
-  const int n = lq.states(), m = lq.inputs(), p = n;
+  const int n = lq.states(), m = lq.inputs(), p = n;  // p: outputs, unused with FACT = 'N'
   const int n2 = 2 * n, nm = 2 * n + m;
   Eigen::MatrixXd q = lq.Q(), r = lq.R(), l = lq.N();  // SB02OD modifies (and restores) these
   Eigen::MatrixXd x(n, n), s(nm, nm), t(nm, n2), u(n2, n2);

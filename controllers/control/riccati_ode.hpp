@@ -43,7 +43,8 @@ struct FiniteHorizonGains {
   RiccatiStatus status = RiccatiStatus::Ok;
   std::string message;             ///< "" when Ok, else e.g. "riccati: the solution escapes at t = 0.31 s (‖P‖_F = 1e+12)"
   double stop_time = 0;            ///< s, where the escape or failure happened (t_0 when Ok)
-  std::vector<double> t;           ///< s, increasing; covers [stop_time, t_f] (stop_time is a sample)
+  std::vector<double> t;           ///< s, increasing, from t_0 (Ok), stop_time (Escaped: P on the bound)
+                                   ///< or the last sample CVODE reached (SolverFailed), to t_f
   std::vector<Eigen::MatrixXd> P;  ///< P(t_k), n×n symmetric
   std::vector<Eigen::MatrixXd> K;  ///< K(t_k), m×n
 
