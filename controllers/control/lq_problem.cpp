@@ -58,8 +58,8 @@ LqProblem::LqProblem(std::string who, const Eigen::MatrixXd& A, const Eigen::Mat
     HHV_THROW_UNLESS(R_(0, 0) > 0.0, who_ + ": R = " + format_number(R_(0, 0)) + " must be > 0");
   } else {
     const double smallest = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(R_, Eigen::EigenvaluesOnly).eigenvalues()(0);
-    HHV_THROW_UNLESS(smallest > 0.0, who_ + ": R is not positive definite (eigenvalue " + format_number(smallest, 6) +
-                                         " ≤ 0)");
+    HHV_THROW_UNLESS(smallest > 0.0,
+                     who_ + ": R is not positive definite (eigenvalue " + format_number(smallest, 6) + " ≤ 0)");
   }
   R_llt_.compute(R_);
   HHV_THROW_UNLESS(R_llt_.info() == Eigen::Success, who_ + ": R is not positive definite (Cholesky failed)");

@@ -48,7 +48,8 @@ std::vector<Complex> eigenvalues_where(const Eigen::MatrixXd& A, double scale, K
   std::vector<Complex> kept;
   for (const Complex& lambda : all) {
     if (!keep(lambda)) continue;
-    const bool seen = std::any_of(kept.begin(), kept.end(), [&](Complex mu) { return std::abs(lambda - mu) <= 1e-8 * scale; });
+    const bool seen =
+        std::any_of(kept.begin(), kept.end(), [&](Complex mu) { return std::abs(lambda - mu) <= 1e-8 * scale; });
     if (!seen) kept.push_back(lambda);
   }
   return kept;
@@ -87,10 +88,10 @@ void check_existence(const LqProblem& lq) {
   const double tol = kLqrTolerance;
 
   const std::vector<Complex> uncontrollable = uncontrollable_unstable_modes(lq.A(), lq.B(), tol);
-  HHV_THROW_UNLESS(uncontrollable.empty(),
-                   who + ": (A, B) is not stabilizable: controllability rank " +
-                       std::to_string(controllability_rank(lq.A(), lq.B(), tol)) + " < " + std::to_string(n) +
-                       ", eigenvalue " + format_eigenvalue(uncontrollable.front()) + " uncontrollable");
+  HHV_THROW_UNLESS(uncontrollable.empty(), who + ": (A, B) is not stabilizable: controllability rank " +
+                                               std::to_string(controllability_rank(lq.A(), lq.B(), tol)) + " < " +
+                                               std::to_string(n) + ", eigenvalue " +
+                                               format_eigenvalue(uncontrollable.front()) + " uncontrollable");
 
   const Eigen::MatrixXd& Q_bar = lq.Q_bar();
   const double q_scale = lq.Q().norm() + (lq.Q() - Q_bar).norm();
@@ -162,9 +163,9 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, cons
   const double tol = 0.0;  // SB02OD's default, machine precision
   double rcond = 0.0;
   int info = 0;
-  sb02od_("C", "B", "N", "U", &jobl, "S", &n, &m, &p, lq.A().data(), &n, lq.B().data(), &n, q.data(), &n, r.data(),
-          &m, l.data(), &n, &rcond, x.data(), &n, alfar.data(), alfai.data(), beta.data(), s.data(), &nm, t.data(),
-          &nm, u.data(), &n2, &tol, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
+  sb02od_("C", "B", "N", "U", &jobl, "S", &n, &m, &p, lq.A().data(), &n, lq.B().data(), &n, q.data(), &n, r.data(), &m,
+          l.data(), &n, &rcond, x.data(), &n, alfar.data(), alfai.data(), beta.data(), s.data(), &nm, t.data(), &nm,
+          u.data(), &n2, &tol, iwork.data(), dwork.data(), &ldwork, bwork.data(), &info, 1, 1, 1, 1, 1, 1);
   if (info < 0) throw std::logic_error("lqr: SB02OD rejected its argument " + std::to_string(-info));
   HHV_THROW_UNLESS(info == 0, "lqr: SB02OD failed (INFO = " + std::to_string(info) + "): " + sb02od_failure(info));
 
@@ -177,14 +178,13 @@ CareSolution solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, cons
   sol.relative_residual = lq.relative_residual(sol.P);
 
   for (const Complex& lambda : sol.closed_loop_eigenvalues) {
-    HHV_THROW_UNLESS(lambda.real() < 0.0, "lqr: closed-loop eigenvalue " + format_eigenvalue(lambda) +
-                                              " is not stable: the CARE is too ill-conditioned (rcond = " +
-                                              format_number(rcond, 3) + ")");
+    HHV_THROW_UNLESS(lambda.real() < 0.0,
+                     "lqr: closed-loop eigenvalue " + format_eigenvalue(lambda) +
+                         " is not stable: the CARE is too ill-conditioned (rcond = " + format_number(rcond, 3) + ")");
   }
-  HHV_THROW_UNLESS(sol.relative_residual <= 1e-8, "lqr: the solution's relative residual " +
-                                                      format_number(sol.relative_residual, 3) +
-                                                      " > 1e-8: the CARE is too ill-conditioned (rcond = " +
-                                                      format_number(rcond, 3) + ")");
+  HHV_THROW_UNLESS(sol.relative_residual <= 1e-8,
+                   "lqr: the solution's relative residual " + format_number(sol.relative_residual, 3) +
+                       " > 1e-8: the CARE is too ill-conditioned (rcond = " + format_number(rcond, 3) + ")");
   return sol;
 }
 

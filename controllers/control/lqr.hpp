@@ -34,11 +34,11 @@ std::vector<std::complex<double>> uncontrollable_unstable_modes(const Eigen::Mat
 bool is_stabilizable(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double tol = kLqrTolerance);
 
 struct CareSolution {
-  Eigen::MatrixXd P;                               ///< stabilizing solution, n×n symmetric ≥ 0
-  Eigen::MatrixXd K;                               ///< optimal gain R⁻¹(BᵀP + Nᵀ), m×n
-  Eigen::VectorXcd closed_loop_eigenvalues;        ///< of A − BK, all with Re < 0 (SB02OD's order)
-  double relative_residual = 0;                    ///< see LqProblem::relative_residual()
-  double rcond = 0;                                ///< SB02OD's reciprocal condition estimate of U11
+  Eigen::MatrixXd P;                         ///< stabilizing solution, n×n symmetric ≥ 0
+  Eigen::MatrixXd K;                         ///< optimal gain R⁻¹(BᵀP + Nᵀ), m×n
+  Eigen::VectorXcd closed_loop_eigenvalues;  ///< of A − BK, all with Re < 0 (SB02OD's order)
+  double relative_residual = 0;              ///< see LqProblem::relative_residual()
+  double rcond = 0;                          ///< SB02OD's reciprocal condition estimate of U11
 };
 
 /// Stabilizing solution of the CARE with cross term N (n×m).

@@ -39,12 +39,10 @@ double Pid::limit(double u) const noexcept { return std::clamp(u, p_.output_min,
 double Pid::integral_rate(double error, double u, double u_lin) const noexcept {
   const double rate = p_.ki * error;
   switch (p_.anti_windup) {
-    case AntiWindup::BackCalculation:
-      return rate + p_.tracking_gain * (u - u_lin);
+    case AntiWindup::BackCalculation: return rate + p_.tracking_gain * (u - u_lin);
     case AntiWindup::ConditionalIntegration:
       return (u_lin > p_.output_max && rate > 0.0) || (u_lin < p_.output_min && rate < 0.0) ? 0.0 : rate;
-    case AntiWindup::None:
-      break;
+    case AntiWindup::None: break;
   }
   return rate;
 }

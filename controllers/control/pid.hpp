@@ -26,15 +26,15 @@ enum class AntiWindup { None, BackCalculation, ConditionalIntegration };
 
 /// Gains in output units per unit of the error (k_i per second, k_d times seconds).
 struct PidParams {
-  double kp = 1.0;                 ///< proportional gain
-  double ki = 0.0;                 ///< 1/s, integral gain
-  double kd = 0.0;                 ///< s, derivative gain
-  double filter_time = 0.01;       ///< s, T_f of the derivative's first-order filter, > 0
+  double kp = 1.0;            ///< proportional gain
+  double ki = 0.0;            ///< 1/s, integral gain
+  double kd = 0.0;            ///< s, derivative gain
+  double filter_time = 0.01;  ///< s, T_f of the derivative's first-order filter, > 0
   DerivativeOn derivative_on = DerivativeOn::Measurement;
   double output_min = -std::numeric_limits<double>::infinity();
   double output_max = std::numeric_limits<double>::infinity();
   AntiWindup anti_windup = AntiWindup::BackCalculation;
-  double tracking_gain = 1.0;      ///< 1/s, k_t of the back-calculation, > 0
+  double tracking_gain = 1.0;  ///< 1/s, k_t of the back-calculation, > 0
   /// @throws InputError naming the field: gains not finite, filter_time ≤ 0, output_min ≥ output_max,
   ///         tracking_gain ≤ 0 (with back-calculation).
   void validate() const;

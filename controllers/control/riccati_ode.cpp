@@ -90,8 +90,8 @@ std::string flag_name(int flag) {
 
 void RiccatiOdeOptions::validate() const {
   auto positive = [](double v, const char* key) {
-    HHV_THROW_UNLESS(std::isfinite(v) && v > 0.0, std::string("riccati: ") + key + " = " + format_number(v) +
-                                                      " must be > 0 and finite");
+    HHV_THROW_UNLESS(std::isfinite(v) && v > 0.0,
+                     std::string("riccati: ") + key + " = " + format_number(v) + " must be > 0 and finite");
   };
   positive(rtol, "rtol");
   positive(atol, "atol");
@@ -104,7 +104,8 @@ Eigen::MatrixXd FiniteHorizonGains::gain(double time) const {
   HHV_ASSERT(!t.empty());
   if (time <= t.front()) return K.front();
   if (time >= t.back()) return K.back();
-  const auto k = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin());  // t[k-1] ≤ time < t[k]
+  const auto k =
+      static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin());  // t[k-1] ≤ time < t[k]
   const double w = (time - t[k - 1]) / (t[k] - t[k - 1]);
   return (1.0 - w) * K[k - 1] + w * K[k];
 }
@@ -120,9 +121,9 @@ FiniteHorizonGains solve_riccati_ode(const Eigen::MatrixXd& A, const Eigen::Matr
                                                            std::to_string(n) + "×" + std::to_string(n) + " like A");
   HHV_THROW_UNLESS(S_f.allFinite(), "riccati: S_f has an entry that is not finite");
   HHV_THROW_UNLESS((S_f - S_f.transpose()).norm() <= 1e-10 * S_f.norm(), "riccati: S_f is not symmetric");
-  HHV_THROW_UNLESS(S_f.norm() < options.escape_bound, "riccati: ‖S_f‖_F = " + format_number(S_f.norm(), 6) +
-                                                          " is not below escape_bound = " +
-                                                          format_number(options.escape_bound));
+  HHV_THROW_UNLESS(S_f.norm() < options.escape_bound,
+                   "riccati: ‖S_f‖_F = " + format_number(S_f.norm(), 6) +
+                       " is not below escape_bound = " + format_number(options.escape_bound));
   HHV_THROW_UNLESS(std::isfinite(t0) && std::isfinite(tf) && tf > t0,
                    "riccati: t_f = " + format_number(tf) + " must be > t_0 = " + format_number(t0));
 
@@ -146,7 +147,8 @@ FiniteHorizonGains solve_riccati_ode(const Eigen::MatrixXd& A, const Eigen::Matr
   check(CVodeSetErrHandlerFn(mem.get(), keep_error, &ode), "CVodeSetErrHandlerFn");
   check(CVodeSetUserData(mem.get(), &ode), "CVodeSetUserData");
   check(CVodeSStolerances(mem.get(), options.rtol, options.atol), "CVodeSStolerances");
-  check(CVodeSetLinearSolver(mem.get(), solver.get(), jac.get()), "CVodeSetLinearSolver");  // difference-quotient Jacobian
+  check(CVodeSetLinearSolver(mem.get(), solver.get(), jac.get()),
+        "CVodeSetLinearSolver");  // difference-quotient Jacobian
   check(CVodeSetMaxNumSteps(mem.get(), options.max_steps), "CVodeSetMaxNumSteps");
   // never step past τ = t_f − t_0: an escape just outside the window is none of its business
   check(CVodeSetStopTime(mem.get(), span), "CVodeSetStopTime");
@@ -180,8 +182,8 @@ FiniteHorizonGains solve_riccati_ode(const Eigen::MatrixXd& A, const Eigen::Matr
     if (flag == CV_ROOT_RETURN) {
       out.status = RiccatiStatus::Escaped;
       out.stop_time = t;
-      out.message = "riccati: the solution escapes at t = " + format_number(t, 6) + " s (‖P‖_F = " +
-                    format_number(ode.P.norm(), 3) + ")";
+      out.message = "riccati: the solution escapes at t = " + format_number(t, 6) +
+                    " s (‖P‖_F = " + format_number(ode.P.norm(), 3) + ")";
       break;
     }
   }

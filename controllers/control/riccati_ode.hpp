@@ -23,11 +23,11 @@
 namespace hhv::control {
 
 struct RiccatiOdeOptions {
-  double rtol = 1e-8;              ///< CVODE's relative tolerance
-  double atol = 1e-10;             ///< CVODE's absolute tolerance on each entry of P
-  double sample_interval = 1e-3;   ///< s, spacing of the output samples from t_f backward
-  double escape_bound = 1e12;      ///< ‖P‖_F at which the solution counts as escaped (+inf: none)
-  long max_steps = 100000;         ///< CVODE steps allowed per sample interval
+  double rtol = 1e-8;             ///< CVODE's relative tolerance
+  double atol = 1e-10;            ///< CVODE's absolute tolerance on each entry of P
+  double sample_interval = 1e-3;  ///< s, spacing of the output samples from t_f backward
+  double escape_bound = 1e12;     ///< ‖P‖_F at which the solution counts as escaped (+inf: none)
+  long max_steps = 100000;        ///< CVODE steps allowed per sample interval
   /// @throws InputError naming the option unless each is > 0 (rtol, atol, sample_interval finite).
   void validate() const;
 };
@@ -41,10 +41,10 @@ enum class RiccatiStatus {
 /// The gains of the window, sampled at t_f, t_f − h, t_f − 2h, …, t_0 (stored in increasing t).
 struct FiniteHorizonGains {
   RiccatiStatus status = RiccatiStatus::Ok;
-  std::string message;             ///< "" when Ok, else e.g. "riccati: the solution escapes at t = 0.31 s (‖P‖_F = 1e+12)"
-  double stop_time = 0;            ///< s, where the escape or failure happened (t_0 when Ok)
-  std::vector<double> t;           ///< s, increasing, from t_0 (Ok), stop_time (Escaped: P on the bound)
-                                   ///< or the last sample CVODE reached (SolverFailed), to t_f
+  std::string message;    ///< "" when Ok, else e.g. "riccati: the solution escapes at t = 0.31 s (‖P‖_F = 1e+12)"
+  double stop_time = 0;   ///< s, where the escape or failure happened (t_0 when Ok)
+  std::vector<double> t;  ///< s, increasing, from t_0 (Ok), stop_time (Escaped: P on the bound)
+                          ///< or the last sample CVODE reached (SolverFailed), to t_f
   std::vector<Eigen::MatrixXd> P;  ///< P(t_k), n×n symmetric
   std::vector<Eigen::MatrixXd> K;  ///< K(t_k), m×n
 

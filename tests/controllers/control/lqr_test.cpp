@@ -42,8 +42,8 @@ TEST(Lqr, ScalarCareMatchesClosedForm) {
   struct Case {
     double a, b, q, r;
   };
-  for (const Case c : {Case{-1.0, 1.0, 1.0, 1.0}, Case{2.0, 0.5, 3.0, 0.1}, Case{0.0, 2.0, 4.0, 9.0},
-                       Case{-5.0, 0.3, 0.01, 2.0}}) {
+  for (const Case c :
+       {Case{-1.0, 1.0, 1.0, 1.0}, Case{2.0, 0.5, 3.0, 0.1}, Case{0.0, 2.0, 4.0, 9.0}, Case{-5.0, 0.3, 0.01, 2.0}}) {
     const CareSolution s = solve_care(scalar(c.a), scalar(c.b), scalar(c.q), scalar(c.r));
     // p = (a r + √D)/b² with D = a²r² + b²q r, written q r/(√D − a r) for a < 0 (no cancellation)
     const double sqrt_d = std::sqrt(c.a * c.a * c.r * c.r + c.b * c.b * c.q * c.r);

@@ -56,7 +56,7 @@ PidParams pi(double kp, double ki) {
 TEST(Pid, ContinuousStepResponsesOfAFirstOrderPlantFollowTheClosedForms) {
   const double r = 1.0, h = 1e-3;
   const Pid pi_cancel(pi(4.0, 4.0 / kTau));  // k_p K/τ = 1 s⁻¹
-  const Pid p_only(pi(4.0, 0.0));             // gain 2/3, rate (1 + 2)/2 = 1.5 s⁻¹
+  const Pid p_only(pi(4.0, 0.0));            // gain 2/3, rate (1 + 2)/2 = 1.5 s⁻¹
   Loop a{0.0, pi_cancel.initial_state(r, 0.0)}, b{0.0, p_only.initial_state(r, 0.0)};
   double worst_pi = 0, worst_p = 0;
   for (int k = 1; k <= 5000; ++k) {

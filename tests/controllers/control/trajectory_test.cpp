@@ -79,8 +79,8 @@ TEST(RateLimiter, SampledStepRampsAtExactlyK) {
     previous = y;
   }
   EXPECT_NEAR(limiter.value(), 1.0, 1e-14);
-  EXPECT_EQ(limiter.step(1.0, dt), 1.0);  // arrived: held, no overshoot
-  EXPECT_EQ(limiter.step(0.999, dt), 0.999);  // a change within K dt passes at once
+  EXPECT_EQ(limiter.step(1.0, dt), 1.0);                      // arrived: held, no overshoot
+  EXPECT_EQ(limiter.step(0.999, dt), 0.999);                  // a change within K dt passes at once
   EXPECT_NEAR(limiter.step(0.0, dt), 0.999 - K * dt, 1e-15);  // and down at −K
 }
 
