@@ -6,6 +6,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -72,7 +73,11 @@ int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
 }
 
 void check(int flag, const char* call) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + call + " failed: " + CVodeGetReturnFlagName(flag));
+  if (flag >= 0) return;
+  char* name = CVodeGetReturnFlagName(flag);  // allocated by CVODE, the caller frees it
+  const std::string message = std::string("CVODE: ") + call + " failed: " + name;
+  std::free(name);
+  throw std::runtime_error(message);
 }
 
 }  // namespace

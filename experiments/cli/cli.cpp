@@ -83,6 +83,7 @@ int run(int argc, char** argv) {
   add_sweep_command(app);
   add_optimize_command(app);
   add_experiments_command(app);
+  add_transient_commands(app);
 
   try {
     app.parse(argc, argv);

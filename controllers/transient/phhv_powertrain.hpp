@@ -1,0 +1,159 @@
+// The PHHV powertrain in the time domain (thesis Fig. 5.1, eq 5.1–5.7, with eq 2.2 for the load):
+// the driveline network (data/drivelines/phhv6.toml by default, in the scenario's gear and mass)
+// with five friction elements — the engine clutch, the HPM clutch, the engine's and the HPM rotor's
+// friction to ground and the tyres' rolling resistance — and the components that drive it:
+//  - the engine (EngineModel): combustion torque after a first-order lag of 50 ms (fuel-injection
+//    response within a few firing events; turbo lag ignored at these loads — our choice), zero
+//    until the scenario fuels it; its friction T_drag(ω) is the ground friction element's capacity
+//    (cranking drag below ignition, motoring drag above), so the engine at rest stays at rest until
+//    the clutch torque exceeds it; no idle governor (the controller sets the torque);
+//  - the engine clutch, eq (2.18): capacity μ F_n R_c N_c from the [clutch] keys, the normal force
+//    following its command after a 30 ms first-order actuator lag (our choice, a pneumatic AMT
+//    clutch actuator); the HPM clutch likewise (μ 0.3, 2 faces, 0.10 m, 17 kN: 1020 N·m, 1.5 × the
+//    HPM's torque at 40 MPa — our choice);
+//  - the HPM (core/hpm.hpp) at the displacement of its control, hpm_actuator.hpp: its ideal torque
+//    x D Δp/2π on the rotor, its friction losses (viscous, Coulomb, hydrodynamic) as the rotor's
+//    ground friction; the HPA/LPA (core/accumulator.hpp) whose oil volume is a state;
+//  - the road load of eq (2.2): aerodynamic drag as a torque on the vehicle node, rolling
+//    resistance M g f_r R_w as that node's ground friction (so a vehicle at rest stays at rest).
+// The energy integrals ride along as states: engine combustion (indicated) work, HPM shaft work,
+// aerodynamic work, damping and friction work per element, hydraulic work Δp·Q, fuel mass.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "controllers/transient/driveline.hpp"
+#include "controllers/transient/hpm_actuator.hpp"
+#include "core/accumulator.hpp"
+#include "core/engine.hpp"
+#include "core/hpm.hpp"
+#include "core/vehicle_config.hpp"
+
+namespace hhv::transient {
+
+/// What the powertrain needs beyond the vehicle file. Defaults: the choices in the header comment.
+struct PowertrainOptions {
+  std::string driveline = "phhv6";      ///< preset or file (vibration::load_driveline)
+  int gear = 4;                         ///< AMT gear held during the scenario
+  double engine_torque_lag = 0.05;      ///< s
+  double clutch_actuator_lag = 0.03;    ///< s, both clutches
+  double hpm_clutch_friction_coefficient = 0.3;
+  double hpm_clutch_mean_radius = 0.10;  ///< m
+  double hpm_clutch_surfaces = 2;
+  double hpm_clutch_max_normal_force = 17000.0;  ///< N
+  double static_friction_ratio = 1.0;   ///< static / kinetic capacity of every friction element
+  HpmActuatorParams hpm_actuator;
+  void validate() const;  ///< @throws ParameterError naming the field
+};
+
+/// The actuators' commands at one instant.
+struct PowertrainCommand {
+  double engine_torque = 0.0;        ///< N·m, brake torque wanted (the combustion part follows with its lag)
+  bool engine_fuelled = false;       ///< false: no combustion (before ignition)
+  double engine_clutch_force = 0.0;  ///< N, normal force wanted
+  double hpm_clutch_force = 0.0;     ///< N
+  double hpm_displacement = 0.0;     ///< displacement fraction wanted, [−1, 1]
+};
+
+/// What a controller measures (and what the run records).
+struct PowertrainMeasurement {
+  double engine_speed = 0.0;         ///< rad/s
+  double clutch_speed = 0.0;         ///< rad/s, engine clutch disc
+  double driveshaft_speed = 0.0;     ///< rad/s (AMT output)
+  double hpm_speed = 0.0;            ///< rad/s
+  double vehicle_speed = 0.0;        ///< m/s
+  double vehicle_acceleration = 0.0; ///< m/s²
+  double engine_torque = 0.0;        ///< N·m, brake torque (combustion + friction)
+  double engine_clutch_torque = 0.0; ///< N·m, transmitted, engine → clutch disc
+  double engine_clutch_capacity = 0.0;  ///< N·m
+  double hpm_clutch_torque = 0.0;    ///< N·m, transmitted, clutch disc → rotor (negative: driving)
+  /// N·m per friction element (Driveline order): the torque its b side receives from its a side.
+  std::vector<double> friction_torque;
+  double hpm_torque = 0.0;           ///< N·m, HPM shaft torque
+  double hpm_displacement = 0.0;     ///< fraction
+  double hpa_pressure = 0.0;         ///< Pa
+  double pressure_difference = 0.0;  ///< Pa, HPA − LPA
+  double driveshaft_torque = 0.0;    ///< N·m, in the driveshaft spring
+  bool engine_clutch_stuck = false;
+  bool hpm_clutch_stuck = false;
+};
+
+class PhhvPowertrain {
+ public:
+  /// @throws InputError for a vehicle without hydraulics, a bad driveline or options.
+  PhhvPowertrain(const VehicleConfig& vehicle, const PowertrainOptions& options);
+
+  // State layout.
+  int size() const { return energy_ + kEnergyTerms; }
+  int mechanical() const { return 0; }
+  int engine_torque_state() const { return engine_torque_; }
+  int engine_clutch_force_state() const { return engine_clutch_force_; }
+  int hpm_clutch_force_state() const { return hpm_clutch_force_; }
+  int actuator_state() const { return actuator_; }
+  int hpa_oil_state() const { return hpa_oil_; }
+  /// Energy integrals, J (fuel in kg), in this order from energy_state() (kHpmShaft: the HPM's ideal
+  /// torque's work; its losses are in the friction terms):
+  enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kFriction0 };
+  int energy_state(int term) const { return energy_ + term; }
+
+  /// The vehicle at rest (or at `speed` m/s, every shaft turning with it, springs relaxed) with the HPA at
+  /// `pressure` Pa, the engine at rest, the HPM clutch stuck and the engine clutch open.
+  std::vector<double> initial_state(double pressure, double speed = 0.0);
+
+  void derivatives(double t, std::span<const double> y, const PowertrainCommand& cmd, std::span<double> ydot);
+  PowertrainMeasurement measure(double t, std::span<const double> y, const PowertrainCommand& cmd);
+
+  // The friction elements' events (Driveline's), evaluated with the command in force.
+  int event_count() const { return driveline_.frictions(); }
+  void event_functions(double t, std::span<const double> y, const PowertrainCommand& cmd, std::span<double> g);
+  int event_direction(int i) const { return driveline_.event_direction(i); }
+  std::vector<std::string> settle(double t, std::span<double> y, const PowertrainCommand& cmd,
+                                  std::span<const int> fired);
+
+  /// Mechanical energy stored (kinetic + springs), J.
+  double stored_energy(std::span<const double> y) const;
+  /// HPA energy, eq (2.16), J, at the state's oil volume.
+  double hpa_energy(std::span<const double> y) const;
+  double hpa_pressure(std::span<const double> y) const;
+
+  const Driveline& driveline() const { return driveline_; }
+  const VehicleConfig& vehicle() const { return vehicle_; }
+  const EngineModel& engine() const { return engine_; }
+  const Hpm& hpm() const { return hpm_; }
+  const Accumulator& hpa() const { return hpa_; }
+  const PowertrainOptions& options() const { return options_; }
+  double gear_ratio() const;
+  /// N·m of clutch capacity per N of normal force.
+  double engine_clutch_gain() const;
+  double hpm_clutch_gain() const;
+  // Node and element indices.
+  int engine_node() const { return engine_node_; }
+  int clutch_node() const { return clutch_node_; }
+  int hpm_node() const { return hpm_node_; }
+  int vehicle_node() const { return vehicle_node_; }
+  int engine_clutch() const { return engine_clutch_; }
+  int hpm_clutch() const { return hpm_clutch_; }
+
+ private:
+  static constexpr int kFrictions = 5;  // engine clutch, HPM clutch, engine, HPM rotor, rolling resistance
+  static constexpr int kEnergyTerms = kFriction0 + kFrictions;
+  void loads(std::span<const double> y, std::span<double> torque, std::span<double> capacity);
+
+  VehicleConfig vehicle_;
+  PowertrainOptions options_;
+  EngineModel engine_;
+  Hpm hpm_;
+  Accumulator hpa_;
+  LowPressureAccumulator lpa_;
+  HpmActuator actuator_model_;
+  Driveline driveline_;
+  DrivelineForces forces_;
+  int engine_node_ = 0, clutch_node_ = 0, output_node_ = 0, hpm_node_ = 0, vehicle_node_ = 0;
+  int engine_clutch_ = 0, hpm_clutch_ = 0, engine_friction_ = 0, hpm_friction_ = 0, rolling_ = 0, driveshaft_shaft_ = 0;
+  int engine_torque_ = 0, engine_clutch_force_ = 0, hpm_clutch_force_ = 0, actuator_ = 0, hpa_oil_ = 0, energy_ = 0;
+  std::vector<double> torque_, capacity_, mech_dot_;
+};
+
+}  // namespace hhv::transient
