@@ -103,6 +103,7 @@ struct Control {
   double lqr_input = 0.0;           // N·m/s
   double throttle = 0.0;
   double speed_feedback = 0.0;      // N·m, the PID's part of the HPM torque
+  PowertrainMeasurement m;          // what the controller measured
 };
 
 class ModeSwitchSystem final : public HybridSystem {
@@ -140,7 +141,7 @@ class ModeSwitchSystem final : public HybridSystem {
     const Control c = control(t, y);
     plant_.derivatives(t, y.first(n_plant_), c.cmd, ydot.first(n_plant_));
     ydot[tc_] = c.clutch_torque_rate;
-    const auto m = plant_.measure(t, y.first(n_plant_), c.cmd);
+    const auto& m = c.m;
     const auto ed = phase_ == Phase::kSpeedRegulation
                         ? engine_pid_.derivatives(engine_pid(y), m.clutch_speed, m.engine_speed)
                         : control::PidState{};
@@ -159,7 +160,7 @@ class ModeSwitchSystem final : public HybridSystem {
     const Control c = control(t, y);
     const int nf = plant_.event_count();
     plant_.event_functions(t, y.first(n_plant_), c.cmd, g.first(nf));
-    const auto m = plant_.measure(t, y.first(n_plant_), c.cmd);
+    const auto& m = c.m;
     const double slip = std::abs(m.clutch_speed - m.engine_speed);
     double next = 1.0;
     switch (phase_) {
@@ -250,7 +251,7 @@ class ModeSwitchSystem final : public HybridSystem {
 
   void sample(double t, std::span<const double> y, std::span<double> v) override {
     const Control c = control(t, y);
-    const auto m = plant_.measure(t, y.first(n_plant_), c.cmd);
+    const auto& m = c.m;
     const auto& d = plant_.driveline();
     std::size_t k = 0;
     for (int i = 0; i < d.state_size(); ++i) v[k++] = y[i];
@@ -296,8 +297,8 @@ class ModeSwitchSystem final : public HybridSystem {
     c.cmd.hpm_clutch_force = o_.powertrain.hpm_clutch_max_normal_force;
     const double tc = y[tc_];
     c.cmd.engine_clutch_force = std::max(tc, 0.0) / plant_.engine_clutch_gain();
-    PowertrainCommand probe = c.cmd;
-    const auto m = plant_.measure(t, y.first(n_plant_), probe);
+    c.m = plant_.measure(y.first(n_plant_));
+    const auto& m = c.m;
     c.speed_target = phase_ == Phase::kHpmDriving ? m.vehicle_speed : v_in_ + a_in_ * (t - t2_);  // eq (5.28)
     const bool fb = o_.speed_feedback && (phase_ == Phase::kCranking || phase_ == Phase::kSpeedRegulation);
     c.speed_feedback = fb ? speed_pid_.output(speed_pid(y), c.speed_target, m.vehicle_speed) : 0.0;
@@ -344,7 +345,7 @@ class ModeSwitchSystem final : public HybridSystem {
 
   void next_phase(double t, std::span<double> y) {
     const Control c = control(t, y);
-    const auto m = plant_.measure(t, y.first(n_plant_), c.cmd);
+    const auto& m = c.m;
     phases_.back().end = t;
     switch (phase_) {
       case Phase::kHpmDriving: start_cranking(t, m); break;

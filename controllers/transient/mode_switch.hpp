@@ -56,9 +56,9 @@ struct ModeSwitchOptions {
   bool mode_switch = true;            ///< false: the launch alone (phase 1 to the end)
   double end_time = 12.0;             ///< s
   // Phase 2: LQR weights of eq (5.19) and its window.
-  double q22 = 1.0;                   ///< (N·m/(rad/s))²-scaled weight on (ω_er − ω_e)²
-  double q34 = 0.1;                   ///< weight on (ω_c − ω_e) T_c
-  double r = 10.0;                    ///< weight on Ṫ_c²
+  double q22 = 1000.0;                ///< weight on (ω_er − ω_e)², (rad/s)⁻² in cost units
+  double q34 = 0.1;                   ///< weight on (ω_c − ω_e) T_c (clutch friction power), W⁻¹
+  double r = 10.0;                    ///< weight on Ṫ_c², (N·m/s)⁻² (cranks in 0.95 s, as the thesis does)
   double lqr_window = 1.5;            ///< s, t_f2 − t_i2
   double ignition_speed = 62.83185307179586;  ///< rad/s (600 rpm)
   double max_cranking_time = 3.0;     ///< s: not ignited by then → infeasible

@@ -182,9 +182,11 @@ void PhhvPowertrain::derivatives(double, std::span<const double> y, const Powert
   for (int f = 0; f < driveline_.frictions(); ++f) ydot[energy_ + kFriction0 + f] = forces_.friction_power[f];
 }
 
-PowertrainMeasurement PhhvPowertrain::measure(double t, std::span<const double> y, const PowertrainCommand& cmd) {
-  std::vector<double> dot(size());
-  derivatives(t, y, cmd, dot);
+PowertrainMeasurement PhhvPowertrain::measure(std::span<const double> y) {
+  loads(y, torque_, capacity_);
+  const int n = driveline_.state_size();
+  driveline_.evaluate(y.first(n), torque_, capacity_, mech_dot_, forces_);
+  const auto& dot = mech_dot_;
   PowertrainMeasurement m;
   const double r = vehicle_.vehicle.wheel_radius;
   m.engine_speed = y[engine_node_];
@@ -197,7 +199,7 @@ PowertrainMeasurement PhhvPowertrain::measure(double t, std::span<const double> 
   m.engine_clutch_torque = forces_.transmitted[engine_clutch_];
   m.engine_clutch_capacity = capacity_[engine_clutch_];
   m.hpm_clutch_torque = forces_.transmitted[hpm_clutch_];
-  m.friction_torque = forces_.transmitted;
+  std::copy(forces_.transmitted.begin(), forces_.transmitted.end(), m.friction_torque.begin());
   m.hpm_torque = torque_[hpm_node_] - forces_.transmitted[hpm_friction_];
   m.hpm_displacement = actuator_model_.displacement(y.subspan(actuator_, HpmActuator::kStates));
   m.hpa_pressure = hpa_pressure(y);

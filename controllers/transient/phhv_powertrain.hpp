@@ -20,6 +20,7 @@
 // aerodynamic work, damping and friction work per element, hydraulic work Δp·Q, fuel mass.
 #pragma once
 
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,7 +71,7 @@ struct PowertrainMeasurement {
   double engine_clutch_capacity = 0.0;  ///< N·m
   double hpm_clutch_torque = 0.0;    ///< N·m, transmitted, clutch disc → rotor (negative: driving)
   /// N·m per friction element (Driveline order): the torque its b side receives from its a side.
-  std::vector<double> friction_torque;
+  std::array<double, 5> friction_torque{};
   double hpm_torque = 0.0;           ///< N·m, HPM shaft torque
   double hpm_displacement = 0.0;     ///< fraction
   double hpa_pressure = 0.0;         ///< Pa
@@ -103,7 +104,8 @@ class PhhvPowertrain {
   std::vector<double> initial_state(double pressure, double speed = 0.0);
 
   void derivatives(double t, std::span<const double> y, const PowertrainCommand& cmd, std::span<double> ydot);
-  PowertrainMeasurement measure(double t, std::span<const double> y, const PowertrainCommand& cmd);
+  /// The measurements at a state (they depend on the state alone: the commands act through lags).
+  PowertrainMeasurement measure(std::span<const double> y);
 
   // The friction elements' events (Driveline's), evaluated with the command in force.
   int event_count() const { return driveline_.frictions(); }

@@ -146,6 +146,8 @@ void run_transient(const TransientCommand& c) {
   }
   for (const auto& e : errors)
     if (!e.empty()) throw InfeasibleError(e);
+  for (const auto& r : runs)
+    if (r.status == transient::ModeSwitchStatus::kInfeasible) throw InfeasibleError(r.message);
   if (c.out.json) {
     if (runs.size() == 1) std::cout << run_json(runs[0]).dump(2) << "\n";
     else {
@@ -156,8 +158,6 @@ void run_transient(const TransientCommand& c) {
   } else {
     for (const auto& r : runs) print_run(r);
   }
-  for (const auto& r : runs)
-    if (r.status == transient::ModeSwitchStatus::kInfeasible) throw InfeasibleError(r.message);
   if (!c.out.output.empty()) write_runs(c, runs, vehicle);
 }
 

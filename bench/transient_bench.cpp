@@ -1,0 +1,26 @@
+// The default mode-switch scenario (controllers/transient/mode_switch.hpp): 12 s simulated with
+// 1 kHz dense output, on one thread. The real-time factor is 12 s / the reported time.
+#include <benchmark/benchmark.h>
+
+#include "controllers/transient/mode_switch.hpp"
+#include "core/vehicle_config.hpp"
+
+namespace {
+
+void BM_ModeSwitchDefaultScenario(benchmark::State& state) {
+  const hhv::VehicleConfig vehicle = hhv::load_vehicle("phhv");
+  const hhv::transient::ModeSwitchOptions options;
+  long steps = 0;
+  for (auto _ : state) {
+    const auto run = hhv::transient::simulate_mode_switch(vehicle, options);
+    steps = run.trajectory.stats.steps;
+    benchmark::DoNotOptimize(run.metrics.clutch_work);
+  }
+  state.counters["simulated_s"] = options.end_time;
+  state.counters["cvode_steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_ModeSwitchDefaultScenario)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+}  // namespace
+
+BENCHMARK_MAIN();
