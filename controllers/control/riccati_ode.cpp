@@ -1,6 +1,6 @@
 #include "controllers/control/riccati_ode.hpp"
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -106,8 +106,10 @@ Eigen::MatrixXd FiniteHorizonGains::gain(double time) const {
   if (time >= t.back()) return K.back();
   const auto k =
       static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin());  // t[k-1] ≤ time < t[k]
-  const double w = (time - t[k - 1]) / (t[k] - t[k - 1]);
-  return (1.0 - w) * K[k - 1] + w * K[k];
+  const double h = t[k] - t[k - 1], s = (time - t[k - 1]) / h;
+  const double h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s), h10 = s * (1.0 - s) * (1.0 - s);
+  const double h01 = s * s * (3.0 - 2.0 * s), h11 = s * s * (s - 1.0);
+  return h00 * K[k - 1] + (h10 * h) * K_rate[k - 1] + h01 * K[k] + (h11 * h) * K_rate[k];
 }
 
 FiniteHorizonGains solve_riccati_ode(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
@@ -161,6 +163,9 @@ FiniteHorizonGains solve_riccati_ode(const Eigen::MatrixXd& A, const Eigen::Matr
     out.t.push_back(t);
     out.P.push_back(P);
     out.K.push_back(lq.gain(P));
+    // dP/dt = −F(P); K is affine in P, so dK/dt = K(Ṗ) − K(0).
+    const Eigen::MatrixXd P_rate = -lq.riccati(P);
+    out.K_rate.push_back(lq.gain(P_rate) - lq.gain(Eigen::MatrixXd::Zero(P.rows(), P.cols())));
   };
   record(tf, S);
   const auto intervals = static_cast<long>(std::ceil(span / options.sample_interval * (1.0 - 1e-12)));
@@ -191,6 +196,7 @@ FiniteHorizonGains solve_riccati_ode(const Eigen::MatrixXd& A, const Eigen::Matr
   std::reverse(out.t.begin(), out.t.end());
   std::reverse(out.P.begin(), out.P.end());
   std::reverse(out.K.begin(), out.K.end());
+  std::reverse(out.K_rate.begin(), out.K_rate.end());
   return out;
 }
 

@@ -47,9 +47,12 @@ struct FiniteHorizonGains {
                           ///< or the last sample CVODE reached (SolverFailed), to t_f
   std::vector<Eigen::MatrixXd> P;  ///< P(t_k), n×n symmetric
   std::vector<Eigen::MatrixXd> K;  ///< K(t_k), m×n
+  std::vector<Eigen::MatrixXd> K_rate;  ///< dK/dt at t_k = R⁻¹Bᵀ Ṗ(t_k), Ṗ from the Riccati equation
 
   bool ok() const { return status == RiccatiStatus::Ok; }
-  /// K(t) linear between samples, held at the first or last sample outside [t.front(), t.back()].
+  /// K(t): cubic Hermite between samples on K and dK/dt (C¹, error O(h⁴): a simulator's step is not
+  /// held to the sample spacing by kinks in its right-hand side), held at the first or last sample
+  /// outside [t.front(), t.back()].
   Eigen::MatrixXd gain(double time) const;
 };
 

@@ -1,6 +1,6 @@
 #include "controllers/transient/hybrid_system.hpp"
 
-#include <cvode/cvode.h>
+#include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -23,6 +23,7 @@ void IntegratorOptions::validate() const {
   for (double a : absolute_tolerances) HHV_THROW_UNLESS(a > 0.0, format_printf("absolute_tolerances: %g must be > 0", a));
   HHV_THROW_UNLESS(output_rate > 0.0, format_printf("output_rate = %g Hz must be > 0", output_rate));
   HHV_THROW_UNLESS(max_step >= 0.0, format_printf("max_step = %g s must be >= 0", max_step));
+  HHV_THROW_UNLESS(max_order >= 1 && max_order <= 5, format_printf("max_order = %d must be in 1..5", max_order));
   HHV_THROW_UNLESS(max_events > 0, format_printf("max_events = %d must be > 0", max_events));
 }
 
@@ -63,6 +64,12 @@ std::span<double> view_mut(N_Vector v, int n) { return {N_VGetArrayPointer(v), s
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto& sys = *static_cast<HybridSystem*>(user);
   sys.derivatives(t, view(y, sys.size()), view_mut(ydot, sys.size()));
+  return 0;
+}
+
+int quadrature_rhs(sunrealtype t, N_Vector y, N_Vector qdot, void* user) {
+  auto& sys = *static_cast<HybridSystem*>(user);
+  sys.quadratures(t, view(y, sys.size()), view_mut(qdot, sys.quadrature_count()));
   return 0;
 }
 
@@ -112,7 +119,22 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   check(CVodeSetLinearSolver(mem.get(), ls.get(), jac.get()), "CVodeSetLinearSolver");
   check(CVodeSetMaxNumSteps(mem.get(), options.max_steps_between_outputs), "CVodeSetMaxNumSteps");
   if (options.max_step > 0.0) check(CVodeSetMaxStep(mem.get(), options.max_step), "CVodeSetMaxStep");
+  check(CVodeSetMaxOrd(mem.get(), options.max_order), "CVodeSetMaxOrd");
   check(CVodeSetStopTime(mem.get(), t_end), "CVodeSetStopTime");
+  const int nq = system.quadrature_count();
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> q(N_VNew_Serial(std::max(nq, 1), ctx.get()));
+  N_VConst(0.0, q.get());
+  if (nq > 0) {
+    check(CVodeQuadInit(mem.get(), quadrature_rhs, q.get()), "CVodeQuadInit");
+    check(CVodeQuadSStolerances(mem.get(), options.relative_tolerance, options.quadrature_absolute_tolerance),
+          "CVodeQuadSStolerances");
+    check(CVodeSetQuadErrCon(mem.get(), SUNTRUE), "CVodeSetQuadErrCon");
+  }
+  auto read_quadratures = [&] {
+    if (nq == 0) return;
+    double tq = 0.0;
+    check(CVodeGetQuad(mem.get(), &tq, q.get()), "CVodeGetQuad");
+  };
   const int ng = system.event_count();
   std::vector<int> directions(ng), found(ng);
   auto set_directions = [&] {
@@ -127,7 +149,7 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   const std::size_t ns = out.signals.size();
   std::vector<double> row(ns);
   auto record = [&](double t, N_Vector state) {
-    system.sample(t, view(state, n), row);
+    system.sample(t, view(state, n), view(q.get(), nq), row);
     out.time.push_back(t);
     out.values.insert(out.values.end(), row.begin(), row.end());
   };
@@ -154,6 +176,7 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
     const double t_sample = t0 + next * dt;
     const int flag = CVode(mem.get(), t_sample, y.get(), &t, CV_NORMAL);
     check(flag, "CVode");
+    read_quadratures();
     if (flag == CV_ROOT_RETURN) {
       check(CVodeGetRootInfo(mem.get(), found.data()), "CVodeGetRootInfo");
       if (++out.stats.events > options.max_events)
@@ -163,6 +186,7 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
         system.settle(t, view_mut(y.get(), n));
         add_stats();
         check(CVodeReInit(mem.get(), t, y.get()), "CVodeReInit");
+        if (nq > 0) check(CVodeQuadReInit(mem.get(), q.get()), "CVodeQuadReInit");
         set_directions();
         // An event on a sample time: CVODE cannot be asked for a time it has reached.
         if (t >= t_sample - 1e-12 * std::max(1.0, std::abs(t))) {
@@ -178,6 +202,7 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   out.end_time = running ? t_end : t;
   if (!running && (out.time.empty() || out.time.back() < t)) record(t, y.get());
   out.final_state.assign(N_VGetArrayPointer(y.get()), N_VGetArrayPointer(y.get()) + n);
+  out.final_quadratures.assign(N_VGetArrayPointer(q.get()), N_VGetArrayPointer(q.get()) + nq);
 
   add_stats();
   return out;

@@ -6,6 +6,9 @@
 // state changes and it may reset continuous states (a clutch locking merges two speeds). After
 // every event the integrator restarts CVODE from the event time (CVodeReInit), so no step ever
 // straddles a change of the equations. Output is dense: CVODE's interpolant at every sample time.
+// Integrals that nothing depends on (energies, fuel) are quadratures (CVODES): they are integrated
+// along, under the same error control, but stay out of the Newton system, whose dense LU is the
+// integrator's main cost.
 #pragma once
 
 #include <span>
@@ -26,6 +29,9 @@ class HybridSystem {
   virtual ~HybridSystem() = default;
   /// Number of continuous states.
   virtual int size() const = 0;
+  /// Number of quadratures q̇ = h(t, y) (integrals nothing depends on).
+  virtual int quadrature_count() const { return 0; }
+  virtual void quadratures(double, std::span<const double>, std::span<double>) {}
   /// ẏ = f(t, y) in the current discrete state.
   virtual void derivatives(double t, std::span<const double> y, std::span<double> ydot) = 0;
   /// Number of event functions (fixed for the whole run).
@@ -42,7 +48,7 @@ class HybridSystem {
   virtual void settle(double t, std::span<double> y) = 0;
   /// The recorded signals and their values at (t, y).
   virtual std::vector<SignalInfo> signals() const = 0;
-  virtual void sample(double t, std::span<const double> y, std::span<double> values) = 0;
+  virtual void sample(double t, std::span<const double> y, std::span<const double> q, std::span<double> values) = 0;
 };
 
 /// Integration options. Tolerances are CVODE's (relative, and absolute per state from the model's
@@ -50,9 +56,14 @@ class HybridSystem {
 struct IntegratorOptions {
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-8;    ///< used for every state without its own value
+  double quadrature_absolute_tolerance = 1e-6;  ///< for every quadrature (J, kg: their own units)
   std::vector<double> absolute_tolerances;  ///< per state, optional (size() entries)
   double output_rate = 1000.0;         ///< Hz, dense output samples (the thesis's plots need ≥ 1 kHz)
   double max_step = 0.0;               ///< s, 0 = CVODE's choice
+  /// BDF order limit, 1–5. BDF orders above 2 are not A-stable: near the imaginary axis (the lightly
+  /// damped driveline modes) orders 4–5 need more steps than 3 (the default scenario: 13.7 k steps
+  /// at order 5, 8.6 k at 3).
+  int max_order = 3;
   long max_steps_between_outputs = 100000;
   int max_events = 100000;             ///< a run with more is reported as chattering
   void validate() const;
@@ -79,6 +90,7 @@ struct Trajectory {
   std::vector<double> time;           ///< s
   std::vector<double> values;         ///< row-major: time.size() × signals.size()
   std::vector<double> final_state;
+  std::vector<double> final_quadratures;
   double end_time = 0.0;              ///< s, where the run ended (t_end or a model's stop)
   IntegratorStats stats;
 

@@ -136,6 +136,10 @@ class ModeSwitchSystem final : public HybridSystem {
   double switch_start() const { return t2_; }
 
   int size() const override { return n_plant_ + 5; }
+  int quadrature_count() const override { return plant_.quadrature_count(); }
+  void quadratures(double t, std::span<const double> y, std::span<double> q) override {
+    plant_.quadratures(y.first(n_plant_), control(t, y).cmd, q);
+  }
 
   void derivatives(double t, std::span<const double> y, std::span<double> ydot) override {
     const Control c = control(t, y);
@@ -249,7 +253,7 @@ class ModeSwitchSystem final : public HybridSystem {
     return s;
   }
 
-  void sample(double t, std::span<const double> y, std::span<double> v) override {
+  void sample(double t, std::span<const double> y, std::span<const double> q, std::span<double> v) override {
     const Control c = control(t, y);
     const auto& m = c.m;
     const auto& d = plant_.driveline();
@@ -277,9 +281,9 @@ class ModeSwitchSystem final : public HybridSystem {
     v[k++] = m.hpa_pressure;
     v[k++] = m.pressure_difference;
     v[k++] = m.driveshaft_torque;
-    v[k++] = y[plant_.energy_state(PhhvPowertrain::kFriction0 + plant_.engine_clutch())];
-    v[k++] = y[plant_.energy_state(PhhvPowertrain::kHydraulic)];
-    v[k++] = y[plant_.energy_state(PhhvPowertrain::kFuel)];
+    v[k++] = q[PhhvPowertrain::kFriction0 + plant_.engine_clutch()];
+    v[k++] = q[PhhvPowertrain::kHydraulic];
+    v[k++] = q[PhhvPowertrain::kFuel];
   }
 
  private:
@@ -423,13 +427,14 @@ ModeSwitchMetrics metrics_of(const Trajectory& tr, const ModeSwitchSystem& sys, 
   ModeSwitchMetrics m;
   const auto& plant = sys.plant();
   const auto& y = tr.final_state;
+  const auto& q = tr.final_quadratures;
   // Mechanical energy balance from independent integrals (phhv_powertrain.hpp).
-  const double input = y[plant.energy_state(PhhvPowertrain::kCombustion)] + y[plant.energy_state(PhhvPowertrain::kHpmShaft)];
-  double losses = y[plant.energy_state(PhhvPowertrain::kAero)] + y[plant.energy_state(PhhvPowertrain::kDamping)];
-  for (int f = 0; f < plant.driveline().frictions(); ++f) losses += y[plant.energy_state(PhhvPowertrain::kFriction0 + f)];
+  const double input = q[PhhvPowertrain::kCombustion] + q[PhhvPowertrain::kHpmShaft];
+  double losses = q[PhhvPowertrain::kAero] + q[PhhvPowertrain::kDamping];
+  for (int f = 0; f < plant.driveline().frictions(); ++f) losses += q[PhhvPowertrain::kFriction0 + f];
   const double stored = plant.stored_energy(y) - plant.stored_energy(y0);
   m.energy_residual_relative = input != 0.0 ? (input - losses - stored) / std::abs(input) : 0.0;
-  m.fuel = y[plant.energy_state(PhhvPowertrain::kFuel)];
+  m.fuel = q[PhhvPowertrain::kFuel];
 
   // The switch: from the start of phase 2 to the end of phase 4 (or the end of the run).
   double t_start = -1.0, t_end = tr.end_time;

@@ -13,9 +13,7 @@ NetworkSimulation::NetworkSimulation(Driveline driveline, DrivelineLoads loads)
       dot_(driveline_.state_size()) {}
 
 std::vector<double> NetworkSimulation::initial_state(std::span<const double> driveline_state) const {
-  std::vector<double> y(size(), 0.0);
-  std::copy(driveline_state.begin(), driveline_state.end(), y.begin());
-  return y;
+  return {driveline_state.begin(), driveline_state.end()};
 }
 
 void NetworkSimulation::load(double t, std::span<const double> y) {
@@ -29,9 +27,14 @@ void NetworkSimulation::derivatives(double t, std::span<const double> y, std::sp
   load(t, y);
   const int m = driveline_.state_size();
   driveline_.evaluate(y.first(m), torque_, capacity_, ydot.first(m), forces_);
-  ydot[m] = forces_.input_power;
-  ydot[m + 1] = forces_.damping_power;
-  for (int f = 0; f < driveline_.frictions(); ++f) ydot[m + 2 + f] = forces_.friction_power[f];
+}
+
+void NetworkSimulation::quadratures(double t, std::span<const double> y, std::span<double> qdot) {
+  load(t, y);
+  driveline_.evaluate(y, torque_, capacity_, dot_, forces_);
+  qdot[kInputWork] = forces_.input_power;
+  qdot[kDampingWork] = forces_.damping_power;
+  for (int f = 0; f < driveline_.frictions(); ++f) qdot[kFrictionWork0 + f] = forces_.friction_power[f];
 }
 
 void NetworkSimulation::event_functions(double t, std::span<const double> y, std::span<double> g) {
@@ -62,7 +65,7 @@ std::vector<SignalInfo> NetworkSimulation::signals() const {
   return s;
 }
 
-void NetworkSimulation::sample(double t, std::span<const double> y, std::span<double> values) {
+void NetworkSimulation::sample(double t, std::span<const double> y, std::span<const double>, std::span<double> values) {
   load(t, y);
   const int m = driveline_.state_size();
   driveline_.evaluate(y.first(m), torque_, capacity_, dot_, forces_);

@@ -23,21 +23,22 @@ class NetworkSimulation final : public HybridSystem {
 
   const Driveline& driveline() const { return driveline_; }
   Driveline& driveline() { return driveline_; }
-  /// Index of the first energy integral in the state: input work, damping work, then one friction
-  /// work per element (J).
-  int energy_offset() const { return driveline_.state_size(); }
-  /// Initial state: the given driveline state and zero energy integrals.
+  /// The quadratures: input work, damping work, then one friction work per element (J).
+  enum Energy { kInputWork, kDampingWork, kFrictionWork0 };
+  /// Initial state: the given driveline state.
   std::vector<double> initial_state(std::span<const double> driveline_state) const;
 
-  int size() const override { return driveline_.state_size() + 2 + driveline_.frictions(); }
+  int size() const override { return driveline_.state_size(); }
   void derivatives(double t, std::span<const double> y, std::span<double> ydot) override;
+  int quadrature_count() const override { return 2 + driveline_.frictions(); }
+  void quadratures(double t, std::span<const double> y, std::span<double> qdot) override;
   int event_count() const override { return driveline_.frictions(); }
   void event_functions(double t, std::span<const double> y, std::span<double> g) override;
   int event_direction(int i) const override { return driveline_.event_direction(i); }
   bool handle_events(double t, std::span<double> y, std::span<const int> found) override;
   void settle(double t, std::span<double> y) override;
   std::vector<SignalInfo> signals() const override;
-  void sample(double t, std::span<const double> y, std::span<double> values) override;
+  void sample(double t, std::span<const double> y, std::span<const double> q, std::span<double> values) override;
 
   /// Events as they happened: time and what changed ("clutch locks").
   const std::vector<EventRecord>& events() const { return events_; }

@@ -69,7 +69,6 @@ PhhvPowertrain::PhhvPowertrain(const VehicleConfig& vehicle, const PowertrainOpt
   hpm_clutch_force_ = m + 2;
   actuator_ = m + 3;
   hpa_oil_ = actuator_ + HpmActuator::kStates;
-  energy_ = hpa_oil_ + 1;
   torque_.assign(driveline_.nodes(), 0.0);
   capacity_.assign(driveline_.frictions(), 0.0);
   mech_dot_.assign(m, 0.0);
@@ -172,14 +171,24 @@ void PhhvPowertrain::derivatives(double, std::span<const double> y, const Powert
   const double dp = pressure_difference(hpa_, lpa_, p);
   const HpmPoint hp = hpm_.evaluate(x, dp, y[hpm_node_]);
   ydot[hpa_oil_] = -hp.flow_from_hpa;
-  ydot[energy_ + kCombustion] = y[engine_torque_] * we;
-  ydot[energy_ + kHpmShaft] = hp.torque_ideal * y[hpm_node_];
-  ydot[energy_ + kAero] = -torque_[vehicle_node_] * y[vehicle_node_];
-  ydot[energy_ + kDamping] = forces_.damping_power;
-  ydot[energy_ + kHydraulic] = dp * hp.flow_from_hpa;
-  const double brake = y[engine_torque_] + drag;
-  ydot[energy_ + kFuel] = cmd.engine_fuelled && we > 0.0 ? engine_.fuel_rate(we, brake) : 0.0;
-  for (int f = 0; f < driveline_.frictions(); ++f) ydot[energy_ + kFriction0 + f] = forces_.friction_power[f];
+}
+
+void PhhvPowertrain::quadratures(std::span<const double> y, const PowertrainCommand& cmd, std::span<double> q) {
+  loads(y, torque_, capacity_);
+  const int m = driveline_.state_size();
+  driveline_.evaluate(y.first(m), torque_, capacity_, mech_dot_, forces_);
+  const double we = y[engine_node_], wh = y[hpm_node_];
+  const double x = actuator_model_.displacement(y.subspan(actuator_, HpmActuator::kStates));
+  const double dp = pressure_difference(hpa_, lpa_, hpa_pressure(y));
+  const HpmPoint hp = hpm_.evaluate(x, dp, wh != 0.0 ? wh : 1e-300);
+  q[kCombustion] = y[engine_torque_] * we;
+  q[kHpmShaft] = hp.torque_ideal * wh;
+  q[kAero] = -torque_[vehicle_node_] * y[vehicle_node_];
+  q[kDamping] = forces_.damping_power;
+  q[kHydraulic] = dp * hp.flow_from_hpa;
+  const double brake = y[engine_torque_] + engine_.drag_torque(std::abs(we));
+  q[kFuel] = cmd.engine_fuelled && we > 0.0 ? engine_.fuel_rate(we, brake) : 0.0;
+  for (int f = 0; f < driveline_.frictions(); ++f) q[kFriction0 + f] = forces_.friction_power[f];
 }
 
 PowertrainMeasurement PhhvPowertrain::measure(std::span<const double> y) {

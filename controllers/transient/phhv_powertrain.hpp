@@ -16,8 +16,8 @@
 //    ground friction; the HPA/LPA (core/accumulator.hpp) whose oil volume is a state;
 //  - the road load of eq (2.2): aerodynamic drag as a torque on the vehicle node, rolling
 //    resistance M g f_r R_w as that node's ground friction (so a vehicle at rest stays at rest).
-// The energy integrals ride along as states: engine combustion (indicated) work, HPM shaft work,
-// aerodynamic work, damping and friction work per element, hydraulic work Δp·Q, fuel mass.
+// The energy integrals ride along as quadratures: engine combustion (indicated) work, HPM ideal
+// work, aerodynamic work, damping and friction work per element, hydraulic work Δp·Q, fuel mass.
 #pragma once
 
 #include <array>
@@ -87,17 +87,18 @@ class PhhvPowertrain {
   PhhvPowertrain(const VehicleConfig& vehicle, const PowertrainOptions& options);
 
   // State layout.
-  int size() const { return energy_ + kEnergyTerms; }
+  int size() const { return hpa_oil_ + 1; }
   int mechanical() const { return 0; }
   int engine_torque_state() const { return engine_torque_; }
   int engine_clutch_force_state() const { return engine_clutch_force_; }
   int hpm_clutch_force_state() const { return hpm_clutch_force_; }
   int actuator_state() const { return actuator_; }
   int hpa_oil_state() const { return hpa_oil_; }
-  /// Energy integrals, J (fuel in kg), in this order from energy_state() (kHpmShaft: the HPM's ideal
-  /// torque's work; its losses are in the friction terms):
+  /// The quadratures, J (fuel in kg), in this order (kHpmShaft: the HPM's ideal torque's work; its
+  /// losses are in the friction terms; kFriction0 + f: friction element f's work):
   enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kFriction0 };
-  int energy_state(int term) const { return energy_ + term; }
+  int quadrature_count() const { return kEnergyTerms; }
+  void quadratures(std::span<const double> y, const PowertrainCommand& cmd, std::span<double> qdot);
 
   /// The vehicle at rest (or at `speed` m/s, every shaft turning with it, springs relaxed) with the HPA at
   /// `pressure` Pa, the engine at rest, the HPM clutch stuck and the engine clutch open.
@@ -154,7 +155,7 @@ class PhhvPowertrain {
   DrivelineForces forces_;
   int engine_node_ = 0, clutch_node_ = 0, output_node_ = 0, hpm_node_ = 0, vehicle_node_ = 0;
   int engine_clutch_ = 0, hpm_clutch_ = 0, engine_friction_ = 0, hpm_friction_ = 0, rolling_ = 0, driveshaft_shaft_ = 0;
-  int engine_torque_ = 0, engine_clutch_force_ = 0, hpm_clutch_force_ = 0, actuator_ = 0, hpa_oil_ = 0, energy_ = 0;
+  int engine_torque_ = 0, engine_clutch_force_ = 0, hpm_clutch_force_ = 0, actuator_ = 0, hpa_oil_ = 0;
   std::vector<double> torque_, capacity_, mech_dot_;
 };
 

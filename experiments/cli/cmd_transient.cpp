@@ -43,6 +43,8 @@ struct TransientCommand {
   double demand_wheel_torque = kDefaults.demand_wheel_torque;
   int gear = kDefaults.powertrain.gear;
   double output_rate = kDefaults.integrator.output_rate;
+  double relative_tolerance = kDefaults.integrator.relative_tolerance;
+  int max_order = kDefaults.integrator.max_order;
   int threads = 0;
 };
 
@@ -73,6 +75,8 @@ nlohmann::ordered_json run_json(const transient::ModeSwitchRun& run) {
   j["energy_residual_relative"] = m.energy_residual_relative;
   j["final_speed_kmh"] = units::mps_to_kmh(run.trajectory.column("vehicle_speed_m_per_s").back());
   j["integrator_steps"] = run.trajectory.stats.steps;
+  j["integrator_rhs_evaluations"] = run.trajectory.stats.rhs_evaluations;
+  j["integrator_jacobians"] = run.trajectory.stats.jacobian_evaluations;
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
   for (const auto& e : run.events) events.push_back({{"time_s", e.time}, {"event", e.what}});
   j["events"] = events;
@@ -130,6 +134,8 @@ void run_transient(const TransientCommand& c) {
           o.demand_wheel_torque = c.demand_wheel_torque;
           o.powertrain.gear = c.gear;
           o.integrator.output_rate = c.output_rate;
+          o.integrator.relative_tolerance = c.relative_tolerance;
+          o.integrator.max_order = c.max_order;
           o.resolved(vehicle);  // every case's bad input before any run
           cases.push_back(o);
         }
@@ -170,6 +176,8 @@ void add_common(CLI::App* sub, const std::shared_ptr<TransientCommand>& c) {
   sub->add_option("--gear", c->gear, "AMT gear held during the scenario")->capture_default_str();
   sub->add_option("--output-rate", c->output_rate, "samples per second of the recorded signals [Hz]")
       ->capture_default_str();
+  sub->add_option("--rtol", c->relative_tolerance, "CVODE's relative tolerance")->capture_default_str();
+  sub->add_option("--max-order", c->max_order, "CVODE's BDF order limit (1-5)")->capture_default_str();
   sub->add_option("--threads", c->threads, "OpenMP threads over the runs of a sweep (0: all)");
   sub->callback([c] { run_transient(*c); });
 }

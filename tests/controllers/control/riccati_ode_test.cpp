@@ -125,7 +125,7 @@ TEST(RiccatiOde, IndefiniteQThatDoesNotEscapeIsIntegrated) {
   EXPECT_THROW(solve_care(scalar(-1.0), scalar(1.0), scalar(-0.5), scalar(1.0)), InputError);
 }
 
-TEST(RiccatiOde, SamplesFromTheFinalTimeAndInterpolatesTheGainLinearly) {
+TEST(RiccatiOde, SamplesFromTheFinalTimeAndInterpolatesTheGainByCubicHermite) {
   RiccatiOdeOptions options;
   options.sample_interval = 0.1;
   const FiniteHorizonGains g = scalar_window(1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 1.05, options);
@@ -136,8 +136,15 @@ TEST(RiccatiOde, SamplesFromTheFinalTimeAndInterpolatesTheGainLinearly) {
   EXPECT_NEAR(g.t[1], 0.05, 1e-15);
   EXPECT_NEAR(g.t[10], 0.95, 1e-15);
   EXPECT_EQ(g.t[11], 1.05);
-  const double mid = 0.5 * (g.t[3] + g.t[4]);
-  EXPECT_NEAR(g.gain(mid)(0, 0), 0.5 * (g.K[3](0, 0) + g.K[4](0, 0)), 1e-15);
+  // Hermite at the midpoint: the mean plus h/8 (K̇₀ − K̇₁); K̇ is the Riccati equation's (scalar:
+  // dK/dt = (b/r) dp/dt, dp/dt = −(2 a p − b² p²/r + q)).
+  const double mid = 0.5 * (g.t[3] + g.t[4]), h = g.t[4] - g.t[3];
+  for (int k : {3, 4}) {
+    const double p = g.P[k](0, 0);
+    EXPECT_NEAR(g.K_rate[k](0, 0), -(2.0 * p - p * p + 1.0), 1e-12);
+  }
+  EXPECT_NEAR(g.gain(mid)(0, 0),
+              0.5 * (g.K[3](0, 0) + g.K[4](0, 0)) + h / 8.0 * (g.K_rate[3](0, 0) - g.K_rate[4](0, 0)), 1e-14);
   EXPECT_EQ(g.gain(g.t[5])(0, 0), g.K[5](0, 0));
   EXPECT_EQ(g.gain(-1.0)(0, 0), g.K.front()(0, 0));
   EXPECT_EQ(g.gain(2.0)(0, 0), 0.0);  // K(t_f) = R⁻¹BᵀS_f = 0

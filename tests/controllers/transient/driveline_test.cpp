@@ -42,7 +42,7 @@ TEST(FrictionClutch, ConstantTorqueEngagementSlipsForTheClosedFormTimeAndWork) {
   const double t_lock = w0 / (torque * (1.0 / ja + 1.0 / jb));
   EXPECT_NEAR(event_time(sim, "clutch locks"), t_lock, 1e-9);
   const double work = 0.5 * ja * jb / (ja + jb) * w0 * w0;
-  EXPECT_NEAR(run.final_state[sim.energy_offset() + 2], work, 1e-7 * work);
+  EXPECT_NEAR(run.final_quadratures[NetworkSimulation::kFrictionWork0], work, 1e-7 * work);
   const double w_end = ja * w0 / (ja + jb);
   EXPECT_NEAR(run.final_state[0], w_end, 1e-9 * w_end);
   EXPECT_NEAR(run.final_state[1], w_end, 1e-9 * w_end);
@@ -132,6 +132,7 @@ TEST(LockedDriveline, FreeResponseFrequenciesAreTheModalAnalysisFrequencies) {
   opt.relative_tolerance = 1e-9;
   opt.absolute_tolerance = 1e-12;
   opt.output_rate = 2000.0;
+  opt.max_order = 5;  // smooth and undamped: the high orders take the long steps
   const Trajectory run = integrate(sim, sim.initial_state(x0), 0.0, 6.0, opt);
   const std::vector<double> w = run.column("speed_input");
   int checked = 0;
@@ -167,14 +168,14 @@ TEST(DrivelineEnergy, InputWorkIsKineticSpringDampingAndFrictionWorkToOnePartPer
   const std::vector<double> x0(sim.driveline().state_size(), 0.0);
   const Trajectory run = integrate(sim, sim.initial_state(x0), 0.0, 4.0, opt);
   const auto& y = run.final_state;
-  const int e = sim.energy_offset();
+  const auto& q = run.final_quadratures;
   const double stored = sim.driveline().kinetic_energy(y) + sim.driveline().spring_energy(y);
-  double losses = y[e + 1];
-  for (int f = 0; f < sim.driveline().frictions(); ++f) losses += y[e + 2 + f];
-  const double input = y[e];
+  double losses = q[NetworkSimulation::kDampingWork];
+  for (int f = 0; f < sim.driveline().frictions(); ++f) losses += q[NetworkSimulation::kFrictionWork0 + f];
+  const double input = q[NetworkSimulation::kInputWork];
   EXPECT_GT(stored, 1000.0);
   EXPECT_NEAR(input, stored + losses, 1e-6 * input);
-  EXPECT_GT(y[e + 2], 0.0);  // the engine clutch slipped
+  EXPECT_GT(q[NetworkSimulation::kFrictionWork0], 0.0);  // the engine clutch slipped
   EXPECT_NE(event_time(sim, "engine_clutch locks"), -1.0);
   EXPECT_NE(event_time(sim, "vehicle_friction breaks away"), -1.0);
 }

@@ -25,7 +25,7 @@ class StepRig final : public HybridSystem {
   bool handle_events(double, std::span<double>, std::span<const int>) override { return true; }
   void settle(double, std::span<double>) override {}
   std::vector<SignalInfo> signals() const override { return {{"x", "1"}, {"pc", "Pa"}}; }
-  void sample(double, std::span<const double> y, std::span<double> v) override {
+  void sample(double, std::span<const double> y, std::span<const double>, std::span<double> v) override {
     v[0] = actuator_.displacement(y);
     v[1] = y[2] - y[3];
   }
