@@ -26,8 +26,8 @@ const char* phase_name(Phase p) {
 // Default controller gains (our tuning on the default scenario; docs/transient-control.md).
 control::PidParams default_engine_speed_pid() {
   control::PidParams p;
-  p.kp = 15.0;   // N·m per rad/s of ω_c − ω_e
-  p.ki = 60.0;   // N·m per rad
+  p.kp = 4.0;  // N·m per rad/s of ω_c − ω_e (J_e/k_p = 0.2 s, four times the torque lag)
+  p.ki = 8.0;  // N·m per rad
   p.kd = 0.0;
   p.derivative_on = control::DerivativeOn::Measurement;
   p.output_min = -150.0;
@@ -39,8 +39,8 @@ control::PidParams default_engine_speed_pid() {
 
 control::PidParams default_speed_pid() {
   control::PidParams p;
-  p.kp = 400.0;   // N·m of HPM shaft torque per m/s of V_tar − V
-  p.ki = 2000.0;  // N·m per m
+  p.kp = 1500.0;  // N·m of HPM shaft torque per m/s of V_tar − V
+  p.ki = 500.0;   // N·m per m
   p.kd = 0.0;
   p.output_min = -300.0;
   p.output_max = 300.0;
@@ -151,7 +151,7 @@ class ModeSwitchSystem final : public HybridSystem {
                         : control::PidState{};
     ydot[engine_pid_state_] = ed.integral;
     ydot[engine_pid_state_ + 1] = ed.filter;
-    const bool fb = o_.speed_feedback && (phase_ == Phase::kCranking || phase_ == Phase::kSpeedRegulation);
+    const bool fb = o_.speed_feedback && phase_ >= Phase::kCranking && phase_ <= Phase::kEngagement;
     const auto sd = fb ? speed_pid_.derivatives(speed_pid(y), c.speed_target, m.vehicle_speed) : control::PidState{};
     ydot[speed_pid_state_] = sd.integral;
     ydot[speed_pid_state_ + 1] = sd.filter;
@@ -304,7 +304,7 @@ class ModeSwitchSystem final : public HybridSystem {
     c.m = plant_.measure(y.first(n_plant_));
     const auto& m = c.m;
     c.speed_target = phase_ == Phase::kHpmDriving ? m.vehicle_speed : v_in_ + a_in_ * (t - t2_);  // eq (5.28)
-    const bool fb = o_.speed_feedback && (phase_ == Phase::kCranking || phase_ == Phase::kSpeedRegulation);
+    const bool fb = o_.speed_feedback && phase_ >= Phase::kCranking && phase_ <= Phase::kEngagement;
     c.speed_feedback = fb ? speed_pid_.output(speed_pid(y), c.speed_target, m.vehicle_speed) : 0.0;
     // The clutch torque the HPM must make up for: reflected to the driveshaft, i_g/i_h at the HPM.
     const double compensation = -m.engine_clutch_torque * i_g_ / i_h_;
@@ -330,12 +330,15 @@ class ModeSwitchSystem final : public HybridSystem {
         c.cmd.engine_fuelled = true;
         c.cmd.engine_torque = control::Cubic(te4_, engine_target_torque(t), t4_, o_.torque_transfer_time).value(t);  // (5.25)
         c.clutch_torque_rate = tc >= clutch_max_ ? 0.0 : (fast_ ? o_.clutch_fast_rate : o_.clutch_slow_rate);
-        c.hpm_torque_ref = control::Cubic(th4_, 0.0, t4_, o_.torque_transfer_time).value(t);  // eq (5.26)
+        // Eq (5.26); the speed feedback fades out with the HPM's share of the torque.
+        c.speed_feedback *= control::Cubic(1.0, 0.0, t4_, o_.torque_transfer_time).value(t);
+        c.hpm_torque_ref = control::Cubic(th4_, 0.0, t4_, o_.torque_transfer_time).value(t) + c.speed_feedback;
         break;
       }
       case Phase::kEngineDriving:
         c.cmd.engine_fuelled = true;
         c.cmd.engine_torque = engine_target_torque(t);  // eq (5.27)
+        c.clutch_torque_rate = tc >= clutch_max_ ? 0.0 : o_.clutch_fast_rate;  // the clutch closes fully
         c.cmd.hpm_clutch_force = 0.0;
         c.hpm_torque_ref = 0.0;
         break;
@@ -369,7 +372,7 @@ class ModeSwitchSystem final : public HybridSystem {
         phase_ = Phase::kEngagement;
         t4_ = t;
         te4_ = c.cmd.engine_torque;
-        th4_ = c.hpm_torque_ref;
+        th4_ = c.hpm_torque_ref - c.speed_feedback;  // the feedback goes on, fading (phase 4)
         break;
       case Phase::kEngagement: phase_ = Phase::kEngineDriving; break;
       case Phase::kEngineDriving: break;
@@ -437,9 +440,9 @@ ModeSwitchMetrics metrics_of(const Trajectory& tr, const ModeSwitchSystem& sys, 
   m.fuel = q[PhhvPowertrain::kFuel];
 
   // The switch: from the start of phase 2 to the end of phase 4 (or the end of the run).
-  double t_start = -1.0, t_end = tr.end_time;
+  double t_start = -1.0, t_end = tr.end_time, t_ignition = tr.end_time;
   for (const auto& p : sys.phases()) {
-    if (p.phase == Phase::kCranking) t_start = p.start;
+    if (p.phase == Phase::kCranking) t_start = p.start, t_ignition = p.end > 0.0 ? p.end : tr.end_time;
     if (p.phase == Phase::kEngagement && p.end > 0.0) t_end = p.end;
   }
   const auto time = tr.time;
@@ -454,8 +457,8 @@ ModeSwitchMetrics metrics_of(const Trajectory& tr, const ModeSwitchSystem& sys, 
   const double i_f = plant.vehicle().driveline.final_drive_ratio;
   const bool switched = t_start >= 0.0;
   const double from = switched ? t_start : 0.0, to = switched ? t_end : tr.end_time;
-  double jerk_sq = 0.0, fluct_sq = 0.0;
-  int n_jerk = 0, n_fluct = 0;
+  double jerk_sq = 0.0, fluct_sq = 0.0, cranking_jerk_sq = 0.0;
+  int n_jerk = 0, n_fluct = 0, n_cranking = 0;
   std::size_t first = time.size(), last = 0;
   for (std::size_t k = 0; k < time.size(); ++k) {
     if (time[k] < from || time[k] > to) continue;
@@ -466,6 +469,11 @@ ModeSwitchMetrics metrics_of(const Trajectory& tr, const ModeSwitchSystem& sys, 
       m.max_abs_jerk = std::max(m.max_abs_jerk, std::abs(j));
       jerk_sq += j * j;
       ++n_jerk;
+      if (switched && time[k] <= t_ignition) {
+        m.cranking_max_abs_jerk = std::max(m.cranking_max_abs_jerk, std::abs(j));
+        cranking_jerk_sq += j * j;
+        ++n_cranking;
+      }
     }
     const double f = w_ds[k] - i_f * w_v[k];
     fluct_sq += f * f;
@@ -473,9 +481,11 @@ ModeSwitchMetrics metrics_of(const Trajectory& tr, const ModeSwitchSystem& sys, 
     if (switched) {
       m.max_speed_error = std::max(m.max_speed_error, std::abs(target[k] - speed[k]));
       m.peak_clutch_torque = std::max(m.peak_clutch_torque, std::abs(clutch[k]));
+      if (time[k] <= t_ignition) m.cranking_peak_clutch_torque = std::max(m.cranking_peak_clutch_torque, std::abs(clutch[k]));
     }
   }
   m.rms_jerk = n_jerk ? std::sqrt(jerk_sq / n_jerk) : 0.0;
+  m.cranking_rms_jerk = n_cranking ? std::sqrt(cranking_jerk_sq / n_cranking) : 0.0;
   m.driveshaft_fluctuation = n_fluct ? std::sqrt(fluct_sq / n_fluct) : 0.0;
   const auto& hpa_model = plant.hpa();
   m.launch_hydraulic_energy = hpa_model.energy(hpa.front()) - hpa_model.energy(switched ? hpa[first] : hpa.back());

@@ -9,9 +9,11 @@
 //      of eq (5.23)–(5.24);
 //   4. engagement and torque transfer: the clutch force rises slowly, then fast once the slip is
 //      small; engine torque up and HPM torque down along the cubics of eq (5.25)–(5.26);
-//   5. engine driving (eq 5.27): T_e = T_dri/(i_g i_f), HPM at zero displacement, its clutch open.
-// In phases 2–3 the HPM also follows the target speed of eq (5.28), V_tar = V_in + a_in Δt, by
-// feed-forward plus a PID (Fig. 5.5), or by feed-forward alone (`speed_feedback = false`, Fig. 5.8).
+//   5. engine driving (eq 5.27): T_e = T_dri/(i_g i_f), HPM at zero displacement, its clutch open,
+//      the engine clutch closing fully at the fast rate.
+// In phases 2–4 the HPM also follows the target speed of eq (5.28), V_tar = V_in + a_in Δt, by
+// feed-forward plus a PID (Fig. 5.5; in phase 4 its output fades with the HPM's share of the
+// torque), or by feed-forward alone (`speed_feedback = false`, Fig. 5.8).
 //
 // The LQR of phase 2. With x = [θ_e, ω_er − ω_e, ω_c − ω_e, T_c] and u = Ṫ_c (eq 5.11–5.16), the
 // pair (A, B) has controllability rank 2 < 4 (θ_e and the constant disturbance are not
@@ -88,6 +90,10 @@ struct ModeSwitchMetrics {
   double duration = 0.0;               ///< s, start of phase 2 to the end of phase 4
   double max_speed_error = 0.0;        ///< m/s, |V_tar − V| during the switch, eq (5.28)
   double peak_clutch_torque = 0.0;     ///< N·m
+  // The same over the cranking (phase 2) alone, which the LQR controls (Fig. 5.9).
+  double cranking_max_abs_jerk = 0.0;  ///< m/s³
+  double cranking_rms_jerk = 0.0;      ///< m/s³
+  double cranking_peak_clutch_torque = 0.0;  ///< N·m
   double driveshaft_fluctuation = 0.0; ///< rad/s, RMS of ω_driveshaft − i_f ω_wheel (torsional part)
   double launch_hydraulic_energy = 0.0;  ///< J, HPA energy used from t = 0 to the switch (or the end)
   double fuel = 0.0;                   ///< kg

@@ -70,6 +70,9 @@ nlohmann::ordered_json run_json(const transient::ModeSwitchRun& run) {
   j["duration_s"] = m.duration;
   j["max_speed_error_kmh"] = units::mps_to_kmh(m.max_speed_error);
   j["peak_clutch_torque_Nm"] = m.peak_clutch_torque;
+  j["cranking_max_abs_jerk_m_per_s3"] = m.cranking_max_abs_jerk;
+  j["cranking_rms_jerk_m_per_s3"] = m.cranking_rms_jerk;
+  j["cranking_peak_clutch_torque_Nm"] = m.cranking_peak_clutch_torque;
   j["driveshaft_speed_fluctuation_rad_per_s"] = m.driveshaft_fluctuation;
   j["fuel_g"] = m.fuel * 1e3;
   j["energy_residual_relative"] = m.energy_residual_relative;
