@@ -153,6 +153,7 @@ void validate(const Network& net, const std::string& source) {
     if (!nodes.contains(c.to)) fail(key + ".to", "unknown node '" + c.to + "'");
     if (c.from == c.to) fail(key, "connects a node to itself");
     if (!positive_finite(c.ratio)) fail(key + ".ratio", "= " + fmt(c.ratio) + " must be > 0");
+    if (c.gearbox_ratio && net.gear_ratios.empty()) fail(key + ".ratio", "\"gearbox\" needs [gearbox] ratios");
   }
   for (std::size_t g = 0; g < net.gear_ratios.size(); ++g) {
     if (!positive_finite(net.gear_ratios[g])) fail("gearbox.ratios[" + std::to_string(g) + "]", "must be > 0");
@@ -306,13 +307,18 @@ Network parse_network(const std::string& text, const std::string& source) {
     for (std::size_t i = 0; i < a->size(); ++i) {
       const toml::table& t = *(*a)[i].as_table();
       const std::string p = "clutch[" + std::to_string(i) + "].";
-      r.only_keys(t, p, {"name", "from", "to", "engaged", "description"});
+      r.only_keys(t, p, {"name", "from", "to", "engaged", "ratio", "description"});
       Clutch c;
       c.name = r.string(t, p, "name", true);
       c.from = r.string(t, p, "from", true);
       c.to = r.string(t, p, "to", true);
       c.engaged = r.boolean(t, p, "engaged", true);
       c.description = r.string(t, p, "description", false);
+      if (const toml::node* n = t.get("ratio")) {
+        if (!n->is_string() || n->value<std::string>().value() != "gearbox")
+          r.fail(p + "ratio", "must be \"gearbox\" (a synchronizer in the selected gear) or left out", n);
+        c.gearbox_ratio = true;
+      }
       net.clutches.push_back(c);
     }
   }
@@ -392,8 +398,9 @@ System assemble(const Network& net, const AssembleOptions& options) {
   for (const auto& c : net.clutches) {
     if (!c.engaged) continue;
     const int a = node_index.at(c.from), b = node_index.at(c.to);
-    adj[a].push_back({b, 1.0 / c.ratio});  // θ_b = θ_a / r
-    adj[b].push_back({a, c.ratio});
+    const double r = c.gearbox_ratio ? net.gear_ratios.at(net.gear - 1) : c.ratio;
+    adj[a].push_back({b, 1.0 / r});  // θ_b = θ_a / r
+    adj[b].push_back({a, r});
   }
   std::vector<int> dof(n_nodes, -1);
   std::vector<double> scale(n_nodes, 0.0);
@@ -681,13 +688,14 @@ std::string to_toml(const Network& net) {
     if (!s.description.empty()) o << "description = " << quoted(s.description) << "\n";
   }
   for (const auto& c : net.clutches) {
-    if (c.ratio != 1.0) {
+    if (c.ratio != 1.0 && !c.gearbox_ratio) {
       // A rigid geared link (from reduce()) has no TOML form; write it as a very stiff shaft would
       // change the model, so refuse.
       throw InputError("to_toml: network '" + net.name + "' has a rigid geared link '" + c.name + "'");
     }
     o << "\n[[clutch]]\nname = " << quoted(c.name) << "\nfrom = " << quoted(c.from) << "\nto = " << quoted(c.to)
       << "\nengaged = " << (c.engaged ? "true" : "false") << "\n";
+    if (c.gearbox_ratio) o << "ratio = \"gearbox\"\n";
     if (!c.description.empty()) o << "description = " << quoted(c.description) << "\n";
   }
   if (!net.modes.empty()) {

@@ -22,27 +22,43 @@ Driveline::Driveline(const vibration::Network& network, const std::vector<std::s
                      double static_ratio)
     : network_(network) {
   HHV_THROW_UNLESS(static_ratio >= 1.0, format_printf("static_ratio = %g must be >= 1 (static friction ≥ kinetic)", static_ratio));
-  vibration::Network open = network;
-  for (auto& c : open.clutches) {
-    HHV_THROW_UNLESS(c.ratio == 1.0, "network '" + network.name + "': clutch '" + c.name +
-                                         "' has a ratio; a friction clutch joins two nodes at one speed");
-    c.engaged = false;
+  assemble_shafts();
+  for (const auto& c : network.clutches) {
+    const double r = c.gearbox_ratio ? network.gear_ratios.at(network.gear - 1) : c.ratio;
+    frictions_.push_back({c.name, node(c.from), node(c.to), static_ratio, r, c.gearbox_ratio});
   }
+  for (const auto& n : ground_frictions)
+    frictions_.push_back({n + "_friction", node(n), FrictionElement::kGround, static_ratio, 1.0, false});
+  HHV_THROW_UNLESS(frictions() <= kMaxStuck, format_printf("%d friction elements: at most %d", frictions(), kMaxStuck));
+  contact_.assign(frictions(), Contact::kSlipping);
+  direction_.assign(frictions(), 0);
+}
+
+// Every node its own DOF with scale 1 (every clutch open, no rigid connection), in the current gear.
+void Driveline::assemble_shafts() {
+  vibration::Network open = network_;
+  for (auto& c : open.clutches) c.engaged = false;
   const vibration::System sys = vibration::assemble(open);
-  // Every node is its own DOF with scale 1 (no clutch engaged, no rigid connection).
+  node_names_.clear();
+  inertia_.clear();
+  shafts_.clear();
   for (int d = 0; d < sys.size(); ++d) {
-    HHV_THROW_UNLESS(sys.members[d].size() == 1, "network '" + network.name + "': node group '" + sys.dof_names[d] +
+    HHV_THROW_UNLESS(sys.members[d].size() == 1, "network '" + network_.name + "': node group '" + sys.dof_names[d] +
                                                      "' is rigid; give it as one inertia for the time domain");
     node_names_.push_back(sys.members[d][0]);
     inertia_.push_back(sys.J(d, d));
   }
   for (const auto& e : sys.elements) shafts_.push_back({e.name, e.a, e.b, e.ga, e.gb, e.stiffness, e.damping});
-  for (const auto& c : network.clutches) frictions_.push_back({c.name, node(c.from), node(c.to), static_ratio});
-  for (const auto& n : ground_frictions)
-    frictions_.push_back({n + "_friction", node(n), FrictionElement::kGround, static_ratio});
-  HHV_THROW_UNLESS(frictions() <= kMaxStuck, format_printf("%d friction elements: at most %d", frictions(), kMaxStuck));
-  contact_.assign(frictions(), Contact::kSlipping);
-  direction_.assign(frictions(), 0);
+}
+
+void Driveline::set_gear(int gear) {
+  for (int f = 0; f < frictions(); ++f)
+    HHV_THROW_UNLESS(!(frictions_[f].gearbox_ratio && contact_[f] == Contact::kStuck),
+                     "set_gear: synchronizer '" + frictions_[f].name + "' is engaged; release it first");
+  vibration::set_gear(network_, gear);
+  assemble_shafts();
+  for (auto& e : frictions_)
+    if (e.gearbox_ratio) e.ratio = network_.gear_ratios.at(gear - 1);
 }
 
 int Driveline::node(const std::string& name) const {
@@ -75,7 +91,7 @@ DrivelineForces Driveline::make_forces() const {
 
 double Driveline::slip_speed(int f, std::span<const double> state) const {
   const auto& e = frictions_[f];
-  return state[e.a] - (e.b == FrictionElement::kGround ? 0.0 : state[e.b]);
+  return state[e.a] - (e.b == FrictionElement::kGround ? 0.0 : e.ratio * state[e.b]);
 }
 
 void Driveline::solve_constraints(std::span<const double> force, std::span<double> lambda) const {
@@ -83,15 +99,15 @@ void Driveline::solve_constraints(std::span<const double> force, std::span<doubl
   if (m == 0) return;
   SmallMatrix M = SmallMatrix::Zero(m, m);
   SmallVector rhs(m);
-  // Row i of G: +1 at a, −1 at b. (G J⁻¹ Gᵀ)_ij = Σ_n G_in G_jn / J_n.
+  // Row i of G: +1 at a, −r at b. (G J⁻¹ Gᵀ)_ij = Σ_n G_in G_jn / J_n.
   auto g = [&](int row, int n) {
     const auto& e = frictions_[stuck_[row]];
-    return (n == e.a ? 1.0 : 0.0) - (n == e.b ? 1.0 : 0.0);
+    return (n == e.a ? 1.0 : 0.0) - (n == e.b ? e.ratio : 0.0);
   };
   for (int i = 0; i < m; ++i) {
     const auto& ei = frictions_[stuck_[i]];
     double r = force[ei.a] / inertia_[ei.a];
-    if (ei.b != FrictionElement::kGround) r -= force[ei.b] / inertia_[ei.b];
+    if (ei.b != FrictionElement::kGround) r -= ei.ratio * force[ei.b] / inertia_[ei.b];
     rhs(i) = -r;
     for (int j = 0; j < m; ++j) {
       double s = 0.0;
@@ -136,7 +152,7 @@ void Driveline::evaluate(std::span<const double> state, std::span<const double> 
     forces.transmitted[f] = t;
     forces.friction_power[f] = t * forces.slip[f];
     force[e.a] -= t;
-    if (e.b != FrictionElement::kGround) force[e.b] += t;
+    if (e.b != FrictionElement::kGround) force[e.b] += e.ratio * t;
   }
   double lambda[kMaxStuck];
   solve_constraints({force, static_cast<std::size_t>(n)}, lambda);
@@ -144,7 +160,7 @@ void Driveline::evaluate(std::span<const double> state, std::span<const double> 
     const auto& e = frictions_[stuck_[i]];
     forces.transmitted[stuck_[i]] = -lambda[i];
     force[e.a] += lambda[i];
-    if (e.b != FrictionElement::kGround) force[e.b] -= lambda[i];
+    if (e.b != FrictionElement::kGround) force[e.b] -= e.ratio * lambda[i];
   }
   for (int i = 0; i < n; ++i) state_dot[i] = force[i] / inertia_[i];
 }
@@ -198,12 +214,13 @@ std::vector<std::string> Driveline::settle(std::span<double> state, std::span<co
       fired[f] = 0;
       if (capacity[f] <= 0.0) continue;  // an open clutch at equal speeds transmits nothing
       const std::vector<double> saved(state.begin(), state.end());
-      // Lock: equal speeds with the two inertias' momentum kept.
+      // Lock: ω_a = r ω_b by the impulse P that a gives b (a loses P/J_a, b gains r P/J_b).
       if (e.b == FrictionElement::kGround) {
         state[e.a] = 0.0;
       } else {
-        const double w = (inertia_[e.a] * state[e.a] + inertia_[e.b] * state[e.b]) / (inertia_[e.a] + inertia_[e.b]);
-        state[e.a] = state[e.b] = w;
+        const double p = slip / (1.0 / inertia_[e.a] + e.ratio * e.ratio / inertia_[e.b]);
+        state[e.a] -= p / inertia_[e.a];
+        state[e.b] += e.ratio * p / inertia_[e.b];
       }
       const int old_direction = direction_[f];
       set_contact(f, Contact::kStuck);

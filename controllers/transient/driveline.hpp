@@ -7,11 +7,13 @@
 // coordinate) and shaft twists δ = g_a θ_a + g_b θ_b (δ̇ = g_a ω_a + g_b ω_b), so the state needs no
 // angles and does not depend on which clutches are stuck.
 //
-// A friction element joins two nodes (a clutch) or a node and the ground (the engine's friction,
-// the tyres' rolling resistance). Slipping, it transmits its kinetic capacity T_cap in the direction
-// of the slip speed Δω = ω_a − ω_b (eq 2.18: T = μ F_n r N sgn Δω): b receives +T, a gives −T.
-// Stuck, it is a constraint ω_a = ω_b (ω_a = 0 to ground) whose torque λ follows from the equations
-// of motion: with J diagonal, forces F and the stuck rows G (G ω = 0),
+// A friction element joins two nodes (a clutch; a synchronizer, across the selected gear ratio r)
+// or a node and the ground (the engine's friction, the tyres' rolling resistance). Slipping, it
+// transmits its kinetic capacity T_cap in the direction of the slip speed Δω = ω_a − r ω_b
+// (eq 2.18: T = μ F_n r N sgn Δω): a gives −T, b receives +r T (the synchronizer's T_s on the input
+// shaft and −T_s i_g on the gears, eq 6.3–6.4). Stuck, it is a constraint ω_a = r ω_b (ω_a = 0 to
+// ground) whose torque λ follows from the equations of motion: with J diagonal, forces F and the
+// stuck rows G (G ω = 0),
 //     J ω̇ = F + Gᵀλ,   (G J⁻¹ Gᵀ) λ = −G J⁻¹ F,
 // and the transmitted torque is −λ. A stuck element breaks away when |λ| exceeds its static
 // capacity; a slipping one locks when Δω crosses zero and the torque it would then carry is within
@@ -35,6 +37,8 @@ struct FrictionElement {
   int a = 0;
   int b = kGround;
   double static_ratio = 1.0;  ///< static capacity / kinetic capacity (≥ 1)
+  double ratio = 1.0;         ///< ω_a / ω_b when stuck
+  bool gearbox_ratio = false; ///< ratio follows the selected gear (a synchronizer)
 };
 
 /// What the element is doing between events.
@@ -74,6 +78,10 @@ class Driveline {
   int slip_direction(int f) const { return direction_[f]; }
   /// Sets a contact state (scenarios start with clutches stuck or slipping; tests).
   void set_contact(int f, Contact c, int direction = 0);
+  /// Selects the AMT gear: the shafts and synchronizers across the gearbox take its ratio. A stuck
+  /// synchronizer must be released first. @throws InputError for a gear out of range.
+  void set_gear(int gear);
+  int gear() const { return network_.gear; }
 
   /// ẏ of the mechanical block and the forces, for node torques T (N·m, node coordinates) and
   /// kinetic capacities T_cap ≥ 0 (N·m) per friction element.
@@ -106,6 +114,7 @@ class Driveline {
     int a = -1, b = -1;  // node indices, −1 = ground
     double ga = 0.0, gb = 0.0, stiffness = 0.0, damping = 0.0;
   };
+  void assemble_shafts();
   void solve_constraints(std::span<const double> force, std::span<double> lambda) const;
   double slip_speed(int f, std::span<const double> state) const;
 

@@ -110,6 +110,7 @@ class ModeSwitchSystem final : public HybridSystem {
  public:
   ModeSwitchSystem(const VehicleConfig& vehicle, const ModeSwitchOptions& o)
       : o_(o), plant_(vehicle, o.powertrain), engine_pid_(o.engine_speed_pid), speed_pid_(o.speed_pid) {
+    HHV_THROW_UNLESS(plant_.has_hpm(), "vehicle '" + vehicle.name + "' has no HPM: the mode switch needs a PHHV");
     n_plant_ = plant_.size();
     tc_ = n_plant_;
     engine_pid_state_ = n_plant_ + 1;
@@ -123,12 +124,12 @@ class ModeSwitchSystem final : public HybridSystem {
   }
 
   std::vector<double> initial_state() {
-    std::vector<double> y = plant_.initial_state(o_.initial_pressure);
+    std::vector<double> y = plant_.initial_state({o_.initial_pressure, 0.0, false});
     y.resize(size(), 0.0);
     return y;
   }
 
-  const PhhvPowertrain& plant() const { return plant_; }
+  const Powertrain& plant() const { return plant_; }
   Phase phase() const { return phase_; }
   const std::vector<PhaseRecord>& phases() const { return phases_; }
   const std::vector<EventRecord>& events() const { return events_; }
@@ -259,7 +260,7 @@ class ModeSwitchSystem final : public HybridSystem {
     const auto& d = plant_.driveline();
     std::size_t k = 0;
     for (int i = 0; i < d.state_size(); ++i) v[k++] = y[i];
-    for (double torque : m.friction_torque) v[k++] = torque;
+    for (int f = 0; f < d.frictions(); ++f) v[k++] = m.friction_torque[f];
     for (int i = 0; i < HpmActuator::kStates; ++i) v[k++] = y[plant_.actuator_state() + i];
     v[k++] = static_cast<double>(phase_);
     v[k++] = m.vehicle_speed;
@@ -281,9 +282,9 @@ class ModeSwitchSystem final : public HybridSystem {
     v[k++] = m.hpa_pressure;
     v[k++] = m.pressure_difference;
     v[k++] = m.driveshaft_torque;
-    v[k++] = q[PhhvPowertrain::kFriction0 + plant_.engine_clutch()];
-    v[k++] = q[PhhvPowertrain::kHydraulic];
-    v[k++] = q[PhhvPowertrain::kFuel];
+    v[k++] = q[Powertrain::kFriction0 + plant_.engine_clutch()];
+    v[k++] = q[Powertrain::kHydraulic];
+    v[k++] = q[Powertrain::kFuel];
   }
 
  private:
@@ -411,7 +412,7 @@ class ModeSwitchSystem final : public HybridSystem {
   }
 
   ModeSwitchOptions o_;
-  PhhvPowertrain plant_;
+  Powertrain plant_;
   control::Pid engine_pid_, speed_pid_;
   int n_plant_ = 0, tc_ = 0, engine_pid_state_ = 0, speed_pid_state_ = 0;
   double i_g_ = 1.0, i_f_ = 1.0, i_h_ = 1.0, r_w_ = 0.5, clutch_max_ = 0.0;
@@ -431,13 +432,13 @@ ModeSwitchMetrics metrics_of(const Trajectory& tr, const ModeSwitchSystem& sys, 
   const auto& plant = sys.plant();
   const auto& y = tr.final_state;
   const auto& q = tr.final_quadratures;
-  // Mechanical energy balance from independent integrals (phhv_powertrain.hpp).
-  const double input = q[PhhvPowertrain::kCombustion] + q[PhhvPowertrain::kHpmShaft];
-  double losses = q[PhhvPowertrain::kAero] + q[PhhvPowertrain::kDamping];
-  for (int f = 0; f < plant.driveline().frictions(); ++f) losses += q[PhhvPowertrain::kFriction0 + f];
+  // Mechanical energy balance from independent integrals (powertrain.hpp).
+  const double input = q[Powertrain::kCombustion] + q[Powertrain::kHpmShaft];
+  double losses = q[Powertrain::kAero] + q[Powertrain::kDamping];
+  for (int f = 0; f < plant.driveline().frictions(); ++f) losses += q[Powertrain::kFriction0 + f];
   const double stored = plant.stored_energy(y) - plant.stored_energy(y0);
   m.energy_residual_relative = input != 0.0 ? (input - losses - stored) / std::abs(input) : 0.0;
-  m.fuel = q[PhhvPowertrain::kFuel];
+  m.fuel = q[Powertrain::kFuel];
 
   // The switch: from the start of phase 2 to the end of phase 4 (or the end of the run).
   double t_start = -1.0, t_end = tr.end_time, t_ignition = tr.end_time;

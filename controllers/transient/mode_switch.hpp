@@ -1,6 +1,6 @@
 // The PHHV's launch on the HPM and its switch from HPM driving to engine driving, thesis §5.3
 // (eq 5.8–5.28, Fig. 5.2–5.5), as an explicit five-phase state machine over the time-domain
-// powertrain (phhv_powertrain.hpp):
+// powertrain (powertrain.hpp):
 //   1. HPM driving (eq 5.8): T_h = T_dri/(i_h i_f), the driver's throttle rising at most at rate K;
 //   2. engine cranking: the engine clutch torque's rate u = Ṫ_c from a finite-horizon LQR (eq 5.11–
 //      5.22; see below), the HPM compensating the clutch torque, T_h += T_c i_g/i_h;
@@ -32,7 +32,7 @@
 
 #include "controllers/control/pid.hpp"
 #include "controllers/transient/hybrid_system.hpp"
-#include "controllers/transient/phhv_powertrain.hpp"
+#include "controllers/transient/powertrain.hpp"
 
 namespace hhv::transient {
 

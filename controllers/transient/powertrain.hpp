@@ -1,7 +1,9 @@
-// The PHHV powertrain in the time domain (thesis Fig. 5.1, eq 5.1–5.7, with eq 2.2 for the load):
-// the driveline network (data/drivelines/phhv6.toml by default, in the scenario's gear and mass)
-// with five friction elements — the engine clutch, the HPM clutch, the engine's and the HPM rotor's
-// friction to ground and the tyres' rolling resistance — and the components that drive it:
+// A truck powertrain in the time domain (thesis Fig. 5.1, eq 5.1–5.7; Fig. 6.1, eq 6.1–6.8; eq 2.2
+// for the load): a driveline network (data/drivelines/phhv6.toml by default; phhv7 adds the AMT's
+// gears and synchronizer; original6/original7 have no HPM), in the scenario's gear and mass, with
+// its friction elements — the engine clutch, the synchronizer and the HPM clutch if the network has
+// them, the engine's and the HPM rotor's friction to ground and the tyres' rolling resistance — and
+// the components that drive it:
 //  - the engine (EngineModel): combustion torque after a first-order lag of 50 ms (fuel-injection
 //    response within a few firing events; turbo lag ignored at these loads — our choice), zero
 //    until the scenario fuels it; its friction T_drag(ω) is the ground friction element's capacity
@@ -14,6 +16,10 @@
 //  - the HPM (core/hpm.hpp) at the displacement of its control, hpm_actuator.hpp: its ideal torque
 //    x D Δp/2π on the rotor, its friction losses (viscous, Coulomb, hydrodynamic) as the rotor's
 //    ground friction; the HPA/LPA (core/accumulator.hpp) whose oil volume is a state;
+//  - the synchronizer (eq 6.3–6.4): a cone clutch, T_s = μ F r_c / sin α (oil, μ 0.1; 60 mm cone
+//    radius, 7° cone angle, 2.5 kN from the shift actuator: 123 N·m; 20 ms actuator lag — our
+//    choices for a medium-duty AMT); it joins the input shaft and the gears across the selected
+//    gear's ratio, so it can only stick when the speeds match;
 //  - the road load of eq (2.2): aerodynamic drag as a torque on the vehicle node, rolling
 //    resistance M g f_r R_w as that node's ground friction (so a vehicle at rest stays at rest).
 // The energy integrals ride along as quadratures: engine combustion (indicated) work, HPM ideal
@@ -44,6 +50,11 @@ struct PowertrainOptions {
   double hpm_clutch_mean_radius = 0.10;  ///< m
   double hpm_clutch_surfaces = 2;
   double hpm_clutch_max_normal_force = 17000.0;  ///< N
+  double synchronizer_friction_coefficient = 0.1;
+  double synchronizer_cone_radius = 0.06;  ///< m
+  double synchronizer_cone_angle = 0.12217304763960307;  ///< rad (7°)
+  double synchronizer_max_force = 2500.0;  ///< N
+  double synchronizer_actuator_lag = 0.02;  ///< s
   double static_friction_ratio = 1.0;   ///< static / kinetic capacity of every friction element
   HpmActuatorParams hpm_actuator;
   void validate() const;  ///< @throws ParameterError naming the field
@@ -56,12 +67,22 @@ struct PowertrainCommand {
   double engine_clutch_force = 0.0;  ///< N, normal force wanted
   double hpm_clutch_force = 0.0;     ///< N
   double hpm_displacement = 0.0;     ///< displacement fraction wanted, [−1, 1]
+  double synchronizer_force = 0.0;   ///< N, axial force wanted
+};
+
+/// Where a scenario starts.
+struct InitialCondition {
+  double hpa_pressure = 0.0;  ///< Pa (ignored without an HPM)
+  double speed = 0.0;         ///< m/s, every shaft turning with the vehicle, springs relaxed
+  bool engine_coupled = false;  ///< true: the engine clutch stuck, the engine at its gear's speed; false: at rest, open
 };
 
 /// What a controller measures (and what the run records).
 struct PowertrainMeasurement {
   double engine_speed = 0.0;         ///< rad/s
   double clutch_speed = 0.0;         ///< rad/s, engine clutch disc
+  double input_speed = 0.0;          ///< rad/s, AMT input shaft
+  double gears_speed = 0.0;          ///< rad/s, AMT gears on the output shaft (the output's without them)
   double driveshaft_speed = 0.0;     ///< rad/s (AMT output)
   double hpm_speed = 0.0;            ///< rad/s
   double vehicle_speed = 0.0;        ///< m/s
@@ -70,8 +91,9 @@ struct PowertrainMeasurement {
   double engine_clutch_torque = 0.0; ///< N·m, transmitted, engine → clutch disc
   double engine_clutch_capacity = 0.0;  ///< N·m
   double hpm_clutch_torque = 0.0;    ///< N·m, transmitted, clutch disc → rotor (negative: driving)
+  double synchronizer_torque = 0.0;  ///< N·m, on the input shaft's side
   /// N·m per friction element (Driveline order): the torque its b side receives from its a side.
-  std::array<double, 5> friction_torque{};
+  std::array<double, 8> friction_torque{};
   double hpm_torque = 0.0;           ///< N·m, HPM shaft torque
   double hpm_displacement = 0.0;     ///< fraction
   double hpa_pressure = 0.0;         ///< Pa
@@ -81,10 +103,10 @@ struct PowertrainMeasurement {
   bool hpm_clutch_stuck = false;
 };
 
-class PhhvPowertrain {
+class Powertrain {
  public:
   /// @throws InputError for a vehicle without hydraulics, a bad driveline or options.
-  PhhvPowertrain(const VehicleConfig& vehicle, const PowertrainOptions& options);
+  Powertrain(const VehicleConfig& vehicle, const PowertrainOptions& options);
 
   // State layout.
   int size() const { return hpa_oil_ + 1; }
@@ -92,17 +114,18 @@ class PhhvPowertrain {
   int engine_torque_state() const { return engine_torque_; }
   int engine_clutch_force_state() const { return engine_clutch_force_; }
   int hpm_clutch_force_state() const { return hpm_clutch_force_; }
+  int synchronizer_force_state() const { return synchronizer_force_; }
   int actuator_state() const { return actuator_; }
   int hpa_oil_state() const { return hpa_oil_; }
   /// The quadratures, J (fuel in kg), in this order (kHpmShaft: the HPM's ideal torque's work; its
   /// losses are in the friction terms; kFriction0 + f: friction element f's work):
   enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kFriction0 };
-  int quadrature_count() const { return kEnergyTerms; }
+  int quadrature_count() const { return kFriction0 + driveline_.frictions(); }
   void quadratures(std::span<const double> y, const PowertrainCommand& cmd, std::span<double> qdot);
 
-  /// The vehicle at rest (or at `speed` m/s, every shaft turning with it, springs relaxed) with the HPA at
-  /// `pressure` Pa, the engine at rest, the HPM clutch stuck and the engine clutch open.
-  std::vector<double> initial_state(double pressure, double speed = 0.0);
+  /// The state at `start`: the HPM clutch (and the synchronizer) stuck, the engine clutch as asked.
+  /// @throws InputError for an HPA pressure outside its range.
+  std::vector<double> initial_state(const InitialCondition& start);
 
   void derivatives(double t, std::span<const double> y, const PowertrainCommand& cmd, std::span<double> ydot);
   /// The measurements at a state (they depend on the state alone: the commands act through lags).
@@ -126,22 +149,28 @@ class PhhvPowertrain {
   const EngineModel& engine() const { return engine_; }
   const Hpm& hpm() const { return hpm_; }
   const Accumulator& hpa() const { return hpa_; }
+  bool has_hpm() const { return hpm_node_ >= 0; }
+  bool has_synchronizer() const { return synchronizer_ >= 0; }
+  /// Selects the AMT gear (the synchronizer must be slipping). @throws InputError.
+  void select_gear(int gear) { driveline_.set_gear(gear); }
   const PowertrainOptions& options() const { return options_; }
   double gear_ratio() const;
   /// N·m of clutch capacity per N of normal force.
   double engine_clutch_gain() const;
   double hpm_clutch_gain() const;
+  double synchronizer_gain() const;
   // Node and element indices.
   int engine_node() const { return engine_node_; }
   int clutch_node() const { return clutch_node_; }
   int hpm_node() const { return hpm_node_; }
   int vehicle_node() const { return vehicle_node_; }
   int engine_clutch() const { return engine_clutch_; }
-  int hpm_clutch() const { return hpm_clutch_; }
+  int hpm_clutch() const { return hpm_clutch_; }  ///< −1 without an HPM
+  int synchronizer() const { return synchronizer_; }  ///< −1 without one
+  int input_node() const { return input_node_; }
+  int output_node() const { return output_node_; }
 
  private:
-  static constexpr int kFrictions = 5;  // engine clutch, HPM clutch, engine, HPM rotor, rolling resistance
-  static constexpr int kEnergyTerms = kFriction0 + kFrictions;
   void loads(std::span<const double> y, std::span<double> torque, std::span<double> capacity);
 
   VehicleConfig vehicle_;
@@ -153,9 +182,12 @@ class PhhvPowertrain {
   HpmActuator actuator_model_;
   Driveline driveline_;
   DrivelineForces forces_;
-  int engine_node_ = 0, clutch_node_ = 0, output_node_ = 0, hpm_node_ = 0, vehicle_node_ = 0;
-  int engine_clutch_ = 0, hpm_clutch_ = 0, engine_friction_ = 0, hpm_friction_ = 0, rolling_ = 0, driveshaft_shaft_ = 0;
-  int engine_torque_ = 0, engine_clutch_force_ = 0, hpm_clutch_force_ = 0, actuator_ = 0, hpa_oil_ = 0;
+  int engine_node_ = 0, clutch_node_ = 0, input_node_ = 0, gears_node_ = -1, output_node_ = 0, hpm_node_ = -1;
+  int vehicle_node_ = 0;
+  int engine_clutch_ = 0, synchronizer_ = -1, hpm_clutch_ = -1, engine_friction_ = 0, hpm_friction_ = -1, rolling_ = 0;
+  int driveshaft_shaft_ = 0;
+  int engine_torque_ = 0, engine_clutch_force_ = 0, hpm_clutch_force_ = 0, synchronizer_force_ = 0, actuator_ = 0;
+  int hpa_oil_ = 0;
   std::vector<double> torque_, capacity_, mech_dot_;
 };
 
