@@ -185,7 +185,11 @@ void Powertrain::loads(std::span<const double> y, std::span<double> torque, std:
     capacity[hpm_friction_] = hp.torque_loss;
     capacity[hpm_clutch_] = hpm_clutch_gain() * std::max(y[hpm_clutch_force_], 0.0);
   }
-  if (has_synchronizer()) capacity[synchronizer_] = synchronizer_gain() * std::max(y[synchronizer_force_], 0.0);
+  // Synchronizing, the cone's friction torque; engaged, the dog teeth hold whatever the gear carries.
+  if (has_synchronizer())
+    capacity[synchronizer_] = driveline_.contact(synchronizer_) == Contact::kStuck
+                                  ? kDogClutchCapacity
+                                  : synchronizer_gain() * std::max(y[synchronizer_force_], 0.0);
   const auto& v = vehicle_.vehicle;
   const double speed = y[vehicle_node_] * v.wheel_radius;
   torque[vehicle_node_] = -0.5 * v.air_density * v.frontal_area * v.drag_coefficient * speed * std::abs(speed) *

@@ -19,7 +19,8 @@
 //  - the synchronizer (eq 6.3–6.4): a cone clutch, T_s = μ F r_c / sin α (oil, μ 0.1; 60 mm cone
 //    radius, 7° cone angle, 2.5 kN from the shift actuator: 123 N·m; 20 ms actuator lag — our
 //    choices for a medium-duty AMT); it joins the input shaft and the gears across the selected
-//    gear's ratio, so it can only stick when the speeds match;
+//    gear's ratio, so it can only stick when the speeds match; stuck, its dog teeth are engaged and
+//    hold any torque (a form fit) until the shift actuator releases it (release());
 //  - the road load of eq (2.2): aerodynamic drag as a torque on the vehicle node, rolling
 //    resistance M g f_r R_w as that node's ground friction (so a vehicle at rest stays at rest).
 // The energy integrals ride along as quadratures: engine combustion (indicated) work, HPM ideal
@@ -153,6 +154,10 @@ class Powertrain {
   bool has_synchronizer() const { return synchronizer_ >= 0; }
   /// Selects the AMT gear (the synchronizer must be slipping). @throws InputError.
   void select_gear(int gear) { driveline_.set_gear(gear); }
+  /// Lets a stuck friction element slip (its direction is decided at the next settle()).
+  void release(int friction) {
+    if (driveline_.contact(friction) == Contact::kStuck) driveline_.set_contact(friction, Contact::kSlipping, 0);
+  }
   const PowertrainOptions& options() const { return options_; }
   double gear_ratio() const;
   /// N·m of clutch capacity per N of normal force.
@@ -171,6 +176,7 @@ class Powertrain {
   int output_node() const { return output_node_; }
 
  private:
+  static constexpr double kDogClutchCapacity = 1e7;  // N·m: a form fit, never slips
   void loads(std::span<const double> y, std::span<double> torque, std::span<double> capacity);
 
   VehicleConfig vehicle_;

@@ -84,6 +84,7 @@ int run(int argc, char** argv) {
   add_optimize_command(app);
   add_experiments_command(app);
   add_transient_commands(app);
+  add_gearshift_command(app);
 
   try {
     app.parse(argc, argv);

@@ -28,6 +28,7 @@ void add_sweep_command(CLI::App& app);        // experiments/cli/cmd_sweep.cpp
 void add_optimize_command(CLI::App& app);     // experiments/cli/cmd_optimize.cpp
 void add_experiments_command(CLI::App& app);  // experiments/cli/cmd_experiments.cpp
 void add_transient_commands(CLI::App& app);   // experiments/cli/cmd_transient.cpp
+void add_gearshift_command(CLI::App& app);    // experiments/cli/cmd_gearshift.cpp
 
 /// Parses argv, runs the chosen command and returns the process exit code.
 int run(int argc, char** argv);

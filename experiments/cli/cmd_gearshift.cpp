@@ -1,0 +1,136 @@
+// `hhv gearshift --from G --to G' [--vehicle phhv|original|FILE] [--speed-kmh V] [--pedal P]
+// [--pressure-MPa P] [-o F.h5] [--json]`: a power-on gear shift in the time domain (thesis §6.2,
+// controllers/transient/gear_shift.hpp). `--compare` runs the original truck at the same operating
+// point beside the PHHV (Fig. 6.6 e–f). JSON: the shift's metrics and phases (a list with --compare);
+// HDF5: every signal as /series (or /runs/<vehicle>/series), with units.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "controllers/transient/gear_shift.hpp"
+#include "core/error.hpp"
+#include "core/result_file.hpp"
+#include "core/units.hpp"
+#include "core/vehicle_config.hpp"
+#include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
+
+namespace hhv::cli {
+namespace {
+
+struct GearShiftCommand {
+  VehicleOptions vehicle;
+  OutputOptions out;
+  int from = 3, to = 4;
+  double speed_kmh = 0.0;
+  double pedal = transient::GearShiftOptions{}.pedal;
+  double pressure_MPa = units::Pa_to_MPa(transient::GearShiftOptions{}.hpa_pressure);
+  bool compare = false;
+};
+
+nlohmann::ordered_json run_json(const std::string& vehicle, const transient::GearShiftRun& run) {
+  nlohmann::ordered_json j;
+  j["vehicle"] = vehicle;
+  j["status"] = run.completed ? "completed" : "infeasible";
+  if (!run.message.empty()) j["message"] = run.message;
+  j["from_gear"] = run.options.from_gear;
+  j["to_gear"] = run.options.to_gear;
+  j["speed_kmh"] = units::mps_to_kmh(run.options.speed);
+  const auto& m = run.metrics;
+  j["accel_before_m_per_s2"] = m.accel_before;
+  j["accel_drop_m_per_s2"] = m.accel_drop;
+  j["speed_change_kmh"] = units::mps_to_kmh(m.speed_change);
+  j["duration_s"] = m.duration;
+  j["max_abs_jerk_m_per_s3"] = m.max_abs_jerk;
+  j["clutch_work_J"] = m.clutch_work;
+  j["synchronizer_work_J"] = m.synchronizer_work;
+  j["hydraulic_energy_kJ"] = m.hydraulic_energy / 1e3;
+  j["energy_residual_relative"] = m.energy_residual_relative;
+  nlohmann::ordered_json phases = nlohmann::ordered_json::array();
+  for (const auto& p : run.phases)
+    phases.push_back({{"name", transient::shift_phase_name(p.phase)}, {"start_s", p.start}, {"end_s", p.end}});
+  j["phases"] = phases;
+  nlohmann::ordered_json events = nlohmann::ordered_json::array();
+  for (const auto& e : run.events) events.push_back({{"time_s", e.time}, {"event", e.what}});
+  j["events"] = events;
+  return j;
+}
+
+void run_gearshift(const GearShiftCommand& c) {
+  if (!c.out.output.empty()) check_output_path(c.out.output);
+  std::vector<std::pair<std::string, VehicleConfig>> vehicles{{c.vehicle.vehicle, c.vehicle.load()}};
+  if (c.compare) {
+    VehicleOptions original = c.vehicle;
+    original.vehicle = "original";
+    vehicles.emplace_back("original", original.load());
+  }
+  std::vector<transient::GearShiftRun> runs;
+  for (const auto& [name, v] : vehicles) {
+    transient::GearShiftOptions o;
+    o.from_gear = c.from;
+    o.to_gear = c.to;
+    o.speed = units::kmh_to_mps(c.speed_kmh);
+    o.pedal = c.pedal;
+    o.hpa_pressure = units::MPa_to_Pa(c.pressure_MPa);
+    runs.push_back(transient::simulate_gear_shift(v, o));
+  }
+  for (const auto& r : runs)
+    if (!r.completed) throw InfeasibleError(r.message);
+  if (c.out.json) {
+    if (runs.size() == 1) {
+      std::cout << run_json(vehicles[0].first, runs[0]).dump(2) << "\n";
+    } else {
+      nlohmann::ordered_json list = nlohmann::ordered_json::array();
+      for (std::size_t k = 0; k < runs.size(); ++k) list.push_back(run_json(vehicles[k].first, runs[k]));
+      std::cout << list.dump(2) << "\n";
+    }
+  } else {
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const auto& m = runs[k].metrics;
+      std::printf("%s %d→%d at %.1f km/h: accel %.3f m/s², drop %.3f m/s², speed change %+.3f km/h, %.3f s, max "
+                  "|jerk| %.2f m/s³, clutch %.0f J, synchronizer %.1f J, HPA %.2f kJ\n",
+                  vehicles[k].first.c_str(), c.from, c.to, units::mps_to_kmh(runs[k].options.speed), m.accel_before,
+                  m.accel_drop, units::mps_to_kmh(m.speed_change), m.duration, m.max_abs_jerk, m.clutch_work,
+                  m.synchronizer_work, m.hydraulic_energy / 1e3);
+    }
+  }
+  if (!c.out.output.empty()) {
+    ResultFile file(c.out.output, command_line(), to_toml(vehicles[0].second));
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const auto& tr = runs[k].trajectory;
+      const std::string prefix = runs.size() == 1 ? "/series/" : "/runs/" + vehicles[k].first + "/series/";
+      file.write_dataset(prefix + "time_s", tr.time, {tr.time.size()}, "s");
+      for (const auto& s : tr.signals) {
+        const auto col = tr.column(s.name);
+        file.write_dataset(prefix + s.name, col, {col.size()}, s.unit);
+      }
+      file.write_attribute(runs.size() == 1 ? "/summary" : "/runs/" + vehicles[k].first + "/summary", "json",
+                           run_json(vehicles[k].first, runs[k]).dump());
+    }
+    file.commit();
+  }
+}
+
+}  // namespace
+
+void add_gearshift_command(CLI::App& app) {
+  auto c = std::make_shared<GearShiftCommand>();
+  auto* sub = app.add_subcommand("gearshift", "Power-on gear shift with HPM torque compensation (thesis 6.2, Fig. 6.6-6.7)");
+  sub->add_option("--from", c->from, "gear before the shift")->capture_default_str();
+  sub->add_option("--to", c->to, "gear after it (a neighbour)")->capture_default_str();
+  sub->add_option("--speed-kmh", c->speed_kmh, "vehicle speed [km/h]; 0: the engine at 1900 rpm (up) / 1200 rpm (down)")
+      ->capture_default_str();
+  sub->add_option("--pedal", c->pedal, "pedal α of eq (2.17): engine torque / full-load torque")->capture_default_str();
+  sub->add_option("--pressure-MPa", c->pressure_MPa, "HPA pressure at the start [MPa]")->capture_default_str();
+  sub->add_flag("--compare", c->compare, "also run the original truck at the same operating point");
+  c->vehicle.add_to(*sub);
+  c->out.add_to(*sub);
+  sub->callback([c] { run_gearshift(*c); });
+}
+
+}  // namespace hhv::cli
