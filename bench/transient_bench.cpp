@@ -1,7 +1,9 @@
-// The default mode-switch scenario (controllers/transient/mode_switch.hpp): 12 s simulated with
-// 1 kHz dense output, on one thread. The real-time factor is 12 s / the reported time.
+// The default mode-switch scenario (controllers/transient/mode_switch.hpp, 12 s simulated) and the
+// PHHV's 3→4 upshift (gear_shift.hpp, 4.56 s), with 1 kHz dense output, on one thread. The real-time
+// factor is the simulated time / the reported time.
 #include <benchmark/benchmark.h>
 
+#include "controllers/transient/gear_shift.hpp"
 #include "controllers/transient/mode_switch.hpp"
 #include "core/vehicle_config.hpp"
 
@@ -20,6 +22,19 @@ void BM_ModeSwitchDefaultScenario(benchmark::State& state) {
   state.counters["cvode_steps"] = static_cast<double>(steps);
 }
 BENCHMARK(BM_ModeSwitchDefaultScenario)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_GearShiftUpshift3To4(benchmark::State& state) {
+  const hhv::VehicleConfig vehicle = hhv::load_vehicle("phhv");
+  const hhv::transient::GearShiftOptions options;
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const auto run = hhv::transient::simulate_gear_shift(vehicle, options);
+    simulated = run.trajectory.end_time;
+    benchmark::DoNotOptimize(run.metrics.accel_drop);
+  }
+  state.counters["simulated_s"] = simulated;
+}
+BENCHMARK(BM_GearShiftUpshift3To4)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 }  // namespace
 

@@ -23,13 +23,15 @@
 namespace hhv::cli {
 namespace {
 
+const transient::GearShiftOptions kShiftDefaults;
+
 struct GearShiftCommand {
   VehicleOptions vehicle;
   OutputOptions out;
   int from = 3, to = 4;
   double speed_kmh = 0.0;
-  double pedal = transient::GearShiftOptions{}.pedal;
-  double pressure_MPa = units::Pa_to_MPa(transient::GearShiftOptions{}.hpa_pressure);
+  double pedal = kShiftDefaults.pedal;
+  double pressure_MPa = units::Pa_to_MPa(kShiftDefaults.hpa_pressure);
   bool compare = false;
 };
 

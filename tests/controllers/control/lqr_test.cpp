@@ -148,6 +148,21 @@ TEST(Lqr, RefusesTheThesisModeSwitchProblemNamingControllabilityRank2Of4) {
   EXPECT_EQ(msg, "lqr: (A, B) is not stabilizable: controllability rank 2 < 4, eigenvalue 0 uncontrollable");
 }
 
+TEST(Lqr, RefusesTheThesisGearShiftProblemWhoseRedundantStateIsUncontrollable) {
+  // Eq (6.16)–(6.17) without E: X = [ω_e − ω_c, T_e, T_c, T_e − T_c], U = [Ṫ_e, Ṫ_c]; x4 − (x2 − x3)
+  // never changes, so rank [B AB …] = 3 < 4 with the eigenvalue 0 uncontrollable.
+  const double Je = 0.7927;  // kg·m²
+  MatrixXd A = MatrixXd::Zero(4, 4), B(4, 2), Q = MatrixXd::Zero(4, 4), R = MatrixXd::Identity(2, 2);
+  A(0, 1) = 1 / Je;
+  A(0, 2) = -1 / Je;
+  B << 0, 0, 1, 0, 0, 1, 1, -1;
+  Q(0, 0) = 1;
+  Q(3, 3) = 1;
+  EXPECT_EQ(controllability_rank(A, B), 3);
+  EXPECT_EQ(refusal([&] { solve_care(A, B, Q, R); }),
+            "lqr: (A, B) is not stabilizable: controllability rank 3 < 4, eigenvalue 0 uncontrollable");
+}
+
 TEST(Lqr, RefusesIndefiniteQOnStabilizableSystemNamingTheEigenvalue) {
   MatrixXd A(2, 2), B(2, 1), Q(2, 2);
   A << 0, 1, 0, 0;

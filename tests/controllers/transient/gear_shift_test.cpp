@@ -1,0 +1,73 @@
+// Power-on gear shifting (thesis §6.2): the PHHV against the original truck at the same operating
+// point (Fig. 6.6 e–f, Fig. 6.7), the energy balance, and the refusals.
+#include "controllers/transient/gear_shift.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "core/vehicle_config.hpp"
+
+namespace hhv::transient {
+namespace {
+
+GearShiftRun shift(const std::string& vehicle, int from, int to) {
+  GearShiftOptions o;
+  o.from_gear = from;
+  o.to_gear = to;
+  return simulate_gear_shift(load_vehicle(vehicle), o);
+}
+
+TEST(GearShift, PhhvUpshiftKeepsItsAccelerationWhileTheOriginalTrucksDrops) {
+  const GearShiftRun phhv = shift("phhv", 3, 4), original = shift("original", 3, 4);
+  ASSERT_TRUE(phhv.completed) << phhv.message;
+  ASSERT_TRUE(original.completed) << original.message;
+  // Same operating point: the same speed and nearly the same acceleration before the shift.
+  EXPECT_DOUBLE_EQ(phhv.options.speed, original.options.speed);
+  EXPECT_NEAR(phhv.metrics.accel_before, original.metrics.accel_before, 0.05);
+  // Fig. 6.6 (f): the PHHV's acceleration is kept, the original truck's drops (torque interruption).
+  EXPECT_LT(original.metrics.accel_drop, 3.0 * phhv.metrics.accel_drop);
+  EXPECT_LT(original.metrics.accel_drop, -0.8);
+  // Fig. 6.6 (e): the PHHV gains more speed over the shift.
+  EXPECT_GT(phhv.metrics.speed_change, original.metrics.speed_change + 0.5 / 3.6);
+  // Both end in 4th gear, driving; the HPM spent accumulator energy, the synchronizer worked.
+  EXPECT_EQ(phhv.trajectory.column("gear").back(), 4.0);
+  EXPECT_EQ(phhv.phases.back().phase, ShiftPhase::kDrivingAfter);
+  EXPECT_GT(phhv.metrics.hydraulic_energy, 10e3);
+  EXPECT_EQ(original.metrics.hydraulic_energy, 0.0);
+  EXPECT_GT(phhv.metrics.synchronizer_work, 50.0);
+}
+
+TEST(GearShift, DownshiftRegulatesTheEngineSpeedFirstAndOnlyTheOriginalTruckSlowsDown) {
+  const GearShiftRun phhv = shift("phhv", 6, 5), original = shift("original", 6, 5);
+  ASSERT_TRUE(phhv.completed) << phhv.message;
+  ASSERT_TRUE(original.completed) << original.message;
+  bool regulated = false;
+  for (const auto& p : phhv.phases) regulated |= p.phase == ShiftPhase::kEngineSpeed;
+  EXPECT_TRUE(regulated);  // Fig. 6.4–6.5: the engine catches up with the faster clutch disc
+  EXPECT_LT(original.metrics.speed_change, 0.0);
+  EXPECT_GT(phhv.metrics.speed_change, 0.0);
+  EXPECT_EQ(phhv.trajectory.column("gear").back(), 5.0);
+}
+
+TEST(GearShift, InputWorkBalancesStoredEnergyDampingAndFrictionToOnePartPerMillion) {
+  GearShiftOptions o;
+  o.integrator.relative_tolerance = 1e-9;
+  o.integrator.absolute_tolerance = 1e-9;
+  const GearShiftRun run = simulate_gear_shift(load_vehicle("phhv"), o);
+  ASSERT_TRUE(run.completed) << run.message;
+  EXPECT_LT(std::abs(run.metrics.energy_residual_relative), 1e-6);
+}
+
+TEST(GearShift, RefusesGearsThatAreNotNeighboursASpeedOutsideTheGearsAndNoPedal) {
+  const VehicleConfig v = load_vehicle("phhv");
+  GearShiftOptions skip, fast, idle;
+  skip.to_gear = 5;
+  EXPECT_THROW(simulate_gear_shift(v, skip), ParameterError);
+  fast.speed = 30.0;  // 108 km/h: beyond the engine's speed in 3rd gear
+  EXPECT_THROW(simulate_gear_shift(v, fast), ParameterError);
+  idle.pedal = 0.0;
+  EXPECT_THROW(simulate_gear_shift(v, idle), ParameterError);
+}
+
+}  // namespace
+}  // namespace hhv::transient
