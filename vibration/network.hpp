@@ -59,8 +59,8 @@ struct Clutch {
   std::string to;
   bool engaged = true;
   double ratio = 1.0;  // ω_from / ω_to of the rigid connection (1 for a clutch)
-  bool gearbox_ratio = false;  // ratio is the selected gear's (TOML ratio = "gearbox": a synchronizer)
   std::string description;
+  bool gearbox_ratio = false;  // ratio is the selected gear's (TOML ratio = "gearbox": a synchronizer)
 };
 
 /// A driveline description. Built in code or loaded from TOML (load_network).

@@ -8,11 +8,13 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "controllers/transient/gear_shift.hpp"
+#include "controllers/transient/shift_estimator.hpp"
 #include "core/error.hpp"
 #include "core/result_file.hpp"
 #include "core/units.hpp"
@@ -33,6 +35,9 @@ struct GearShiftCommand {
   double pedal = kShiftDefaults.pedal;
   double pressure_MPa = units::Pa_to_MPa(kShiftDefaults.hpa_pressure);
   bool compare = false;
+  std::string estimator = "none";
+  int runs = transient::EstimatorOptions{}.runs;
+  std::uint64_t seed = transient::EstimatorOptions{}.seed;
 };
 
 nlohmann::ordered_json run_json(const std::string& vehicle, const transient::GearShiftRun& run) {
@@ -83,12 +88,42 @@ void run_gearshift(const GearShiftCommand& c) {
   }
   for (const auto& r : runs)
     if (!r.completed) throw InfeasibleError(r.message);
+  std::optional<transient::EstimationResult> ekf, consistency;
+  if (c.estimator == "ekf") {
+    transient::EstimatorOptions eo;
+    eo.runs = c.runs;
+    eo.seed = c.seed;
+    ekf = transient::estimate_engagement(vehicles[0].second, runs[0], eo);
+    consistency = transient::model_consistency(vehicles[0].second, runs[0], eo);
+  }
+  auto first_json = [&] {
+    nlohmann::ordered_json j = run_json(vehicles[0].first, runs[0]);
+    if (ekf) {
+      j["ekf_runs"] = ekf->runs;
+      j["ekf_rms_clutch_speed_rad_s"] = ekf->rms_clutch_speed;
+      j["ekf_rms_clutch_torque_Nm"] = ekf->rms_clutch_torque;
+      j["open_loop_rms_clutch_speed_rad_s"] = ekf->open_loop_rms_clutch_speed;
+      j["open_loop_rms_clutch_torque_Nm"] = ekf->open_loop_rms_clutch_torque;
+      j["nees_mean"] = ekf->nees_mean;
+      j["nis_mean"] = ekf->nis_mean;
+      j["nees_in_bounds_share"] = ekf->nees_in_bounds;
+      j["nis_in_bounds_share"] = ekf->nis_in_bounds;
+      j["model_consistency"] = {{"nees_mean", consistency->nees_mean},
+                                {"nis_mean", consistency->nis_mean},
+                                {"nees_in_bounds_share", consistency->nees_in_bounds},
+                                {"nis_in_bounds_share", consistency->nis_in_bounds},
+                                {"nees_bounds", {consistency->nees_bounds.low, consistency->nees_bounds.high}},
+                                {"nis_bounds", {consistency->nis_bounds.low, consistency->nis_bounds.high}}};
+    }
+    return j;
+  };
   if (c.out.json) {
     if (runs.size() == 1) {
-      std::cout << run_json(vehicles[0].first, runs[0]).dump(2) << "\n";
+      std::cout << first_json().dump(2) << "\n";
     } else {
       nlohmann::ordered_json list = nlohmann::ordered_json::array();
-      for (std::size_t k = 0; k < runs.size(); ++k) list.push_back(run_json(vehicles[k].first, runs[k]));
+      list.push_back(first_json());
+      for (std::size_t k = 1; k < runs.size(); ++k) list.push_back(run_json(vehicles[k].first, runs[k]));
       std::cout << list.dump(2) << "\n";
     }
   } else {
@@ -100,6 +135,11 @@ void run_gearshift(const GearShiftCommand& c) {
                   m.accel_drop, units::mps_to_kmh(m.speed_change), m.duration, m.max_abs_jerk, m.clutch_work,
                   m.synchronizer_work, m.hydraulic_energy / 1e3);
     }
+    if (ekf)
+      std::printf("EKF over the engagement (%d runs): clutch speed RMS %.3f rad/s (model alone %.3f), clutch torque "
+                  "RMS %.2f N·m (model alone %.2f); NEES %.2f, NIS %.2f\n",
+                  ekf->runs, ekf->rms_clutch_speed, ekf->open_loop_rms_clutch_speed, ekf->rms_clutch_torque,
+                  ekf->open_loop_rms_clutch_torque, ekf->nees_mean, ekf->nis_mean);
   }
   if (!c.out.output.empty()) {
     ResultFile file(c.out.output, command_line(), to_toml(vehicles[0].second));
@@ -113,6 +153,18 @@ void run_gearshift(const GearShiftCommand& c) {
       }
       file.write_attribute(runs.size() == 1 ? "/summary" : "/runs/" + vehicles[k].first + "/summary", "json",
                            run_json(vehicles[k].first, runs[k]).dump());
+    }
+    if (ekf) {
+      file.write_dataset("/ekf/time_s", ekf->time, {ekf->time.size()}, "s");
+      auto put = [&](const char* name, const std::vector<double>& v, const char* unit) {
+        file.write_dataset(std::string("/ekf/") + name, v, {v.size()}, unit);
+      };
+      put("clutch_speed_estimate_rad_per_s", ekf->clutch_speed_estimate, "rad/s");
+      put("clutch_speed_sigma_rad_per_s", ekf->clutch_speed_sigma, "rad/s");
+      put("clutch_torque_estimate_Nm", ekf->clutch_torque_estimate, "N*m");
+      put("clutch_torque_sigma_Nm", ekf->clutch_torque_sigma, "N*m");
+      put("open_loop_clutch_speed_rad_per_s", ekf->open_loop_clutch_speed, "rad/s");
+      put("open_loop_clutch_torque_Nm", ekf->open_loop_clutch_torque, "N*m");
     }
     file.commit();
   }
@@ -130,6 +182,11 @@ void add_gearshift_command(CLI::App& app) {
   sub->add_option("--pedal", c->pedal, "pedal α of eq (2.17): engine torque / full-load torque")->capture_default_str();
   sub->add_option("--pressure-MPa", c->pressure_MPa, "HPA pressure at the start [MPa]")->capture_default_str();
   sub->add_flag("--compare", c->compare, "also run the original truck at the same operating point");
+  sub->add_option("--estimator", c->estimator, "none, or ekf: estimate the clutch speed and torque (thesis 6.3)")
+      ->check(CLI::IsMember({"none", "ekf"}))
+      ->capture_default_str();
+  sub->add_option("--runs", c->runs, "Monte-Carlo runs of the EKF (noise seeds seed, seed+1, ...)")->capture_default_str();
+  sub->add_option("--seed", c->seed, "first noise seed")->capture_default_str();
   c->vehicle.add_to(*sub);
   c->out.add_to(*sub);
   sub->callback([c] { run_gearshift(*c); });

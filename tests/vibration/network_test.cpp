@@ -79,7 +79,7 @@ TEST(Network, GearedNetworkEqualsHandReflectedEquivalent) {
 TEST(Network, EngagedClutchMergesInertiasDisengagedSeparates) {
   Network n = chain({1.0, 2.0}, {1.0e4});
   n.inertias.push_back({"disc", 0.25, {}, {}, {}});
-  n.clutches.push_back({"c", "disc", "n0", true, 1.0, {}});
+  n.clutches.push_back({"c", "disc", "n0", true, 1.0, {}, false});
   System s = assemble(n);
   ASSERT_EQ(s.size(), 2);
   EXPECT_DOUBLE_EQ(s.J(s.dof_of("disc"), s.dof_of("disc")), 1.25);
