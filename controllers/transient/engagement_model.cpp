@@ -1,0 +1,155 @@
+#include "controllers/transient/engagement_model.hpp"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/units.hpp"
+#include "vibration/network.hpp"
+
+namespace hhv::transient {
+
+void EstimatorOptions::validate() const {
+  auto positive = [](const char* name, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) throw ParameterError(name, format_printf("%s = %g must be > 0", name, v));
+  };
+  positive("noise.engine_speed", noise.engine_speed);
+  positive("noise.input_speed", noise.input_speed);
+  positive("noise.hpm_speed", noise.hpm_speed);
+  positive("noise.wheel_speed", noise.wheel_speed);
+  positive("noise.engine_torque", noise.engine_torque);
+  positive("noise.hpm_torque", noise.hpm_torque);
+  positive("engine_torque_noise", engine_torque_noise);
+  positive("clutch_torque_noise", clutch_torque_noise);
+  positive("hpm_torque_noise", hpm_torque_noise);
+  positive("speed_noise", speed_noise);
+  positive("engine_torque_lag", engine_torque_lag);
+  positive("clutch_torque_lag", clutch_torque_lag);
+  positive("hpm_torque_lag", hpm_torque_lag);
+  if (!(std::abs(clutch_model_error) < 1.0))
+    throw ParameterError("clutch_model_error", format_printf("clutch_model_error = %g must be in (-1, 1)", clutch_model_error));
+  if (runs < 1) throw ParameterError("runs", format_printf("runs = %d must be >= 1", runs));
+}
+
+Eigen::VectorXd EngagementModel::f(const Eigen::VectorXd& x, const Eigen::Vector3d& u) const {
+  Eigen::VectorXd d = A * x + Bu * u;
+  const double w = x(wheel);
+  d(wheel) -= (rolling + aero * w * std::abs(w)) / inertia_wheel;
+  return d;
+}
+
+Eigen::MatrixXd EngagementModel::jacobian(const Eigen::VectorXd& x) const {
+  Eigen::MatrixXd J = A;
+  J(wheel, wheel) -= 2.0 * aero * std::abs(x(wheel)) / inertia_wheel;  // eq (6.35)
+  return J;
+}
+
+EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string& driveline, int gear,
+                                 const EstimatorOptions& o) {
+  o.validate();
+  vibration::Network net = vibration::load_driveline(driveline);
+  vibration::set_gear(net, gear);
+  vibration::set_vehicle_mass(net, vehicle.vehicle.mass);
+  for (auto& c : net.clutches) c.engaged = c.name != "engine_clutch";  // the engagement: only the engine clutch slips
+  const vibration::System sys = vibration::assemble(net);
+  EngagementModel m;
+  m.dofs = sys.size();
+  m.shafts = static_cast<int>(sys.elements.size());
+  m.n = m.dofs + m.shafts + EngagementModel::kTorques;
+  m.te = m.dofs + m.shafts;
+  m.tc = m.te + 1;
+  m.th = m.te + 2;
+  m.engine = sys.dof_of("engine");
+  m.clutch = sys.dof_of("clutch");
+  m.input = sys.dof_of("input");
+  m.hpm = sys.dof_of("hpm");
+  m.wheel = sys.dof_of(net.vehicle_node);
+  for (int d = 0; d < m.dofs; ++d) {
+    HHV_THROW_UNLESS(sys.member_scale[d][0] == 1.0, "estimator: DOF '" + sys.dof_names[d] + "' is scaled");
+    m.dof_node.push_back(sys.members[d][0]);
+  }
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(m.shafts, m.dofs);
+  Eigen::VectorXd k(m.shafts), c(m.shafts);
+  for (int e = 0; e < m.shafts; ++e) {
+    const auto& el = sys.elements[e];
+    if (el.a >= 0) G(e, el.a) = el.ga;
+    if (el.b >= 0) G(e, el.b) = el.gb;
+    k(e) = el.stiffness;
+    c(e) = el.damping;
+    m.shaft.push_back(el.name);
+  }
+  const Eigen::VectorXd Jinv = sys.J.diagonal().cwiseInverse();
+  m.inertia_wheel = sys.J(m.wheel, m.wheel);
+  m.A = Eigen::MatrixXd::Zero(m.n, m.n);
+  // J ω̇ = −Gᵀ(K δ + C G ω) + torques
+  m.A.block(0, 0, m.dofs, m.dofs) = -(Jinv.asDiagonal() * (G.transpose() * c.asDiagonal() * G));
+  m.A.block(0, m.dofs, m.dofs, m.shafts) = -(Jinv.asDiagonal() * (G.transpose() * k.asDiagonal()));
+  m.A.block(m.dofs, 0, m.shafts, m.dofs) = G;
+  m.A(m.engine, m.te) += Jinv(m.engine);
+  m.A(m.engine, m.tc) -= Jinv(m.engine);
+  m.A(m.clutch, m.tc) += Jinv(m.clutch);
+  m.A(m.hpm, m.th) += Jinv(m.hpm);
+  m.A(m.te, m.te) = -1.0 / o.engine_torque_lag;
+  m.A(m.tc, m.tc) = -1.0 / o.clutch_torque_lag;
+  m.A(m.th, m.th) = -1.0 / o.hpm_torque_lag;
+  m.Bu = Eigen::MatrixXd::Zero(m.n, EngagementModel::kTorques);
+  m.Bu(m.te, 0) = 1.0 / o.engine_torque_lag;
+  m.Bu(m.tc, 1) = (1.0 + o.clutch_model_error) / o.clutch_torque_lag;
+  m.Bu(m.th, 2) = 1.0 / o.hpm_torque_lag;
+  const auto& v = vehicle.vehicle;
+  m.rolling = v.mass * units::kGravity * v.rolling_resistance * v.wheel_radius;
+  m.aero = 0.5 * v.air_density * v.frontal_area * v.drag_coefficient * std::pow(v.wheel_radius, 3);
+  // Measurements, eq (6.30).
+  m.H = Eigen::MatrixXd::Zero(EngagementModel::kMeasurements, m.n);
+  m.H(0, m.engine) = m.H(1, m.input) = m.H(2, m.hpm) = m.H(3, m.wheel) = m.H(4, m.te) = m.H(5, m.th) = 1.0;
+  const auto& s = o.noise;
+  Eigen::VectorXd r(EngagementModel::kMeasurements);
+  r << s.engine_speed, s.input_speed, s.hpm_speed, s.wheel_speed, s.engine_torque, s.hpm_torque;
+  m.R = r.cwiseAbs2().asDiagonal();
+  m.Qc = Eigen::MatrixXd::Zero(m.n, m.n);
+  for (int d = 0; d < m.dofs; ++d) m.Qc(d, d) = o.speed_noise * o.speed_noise;
+  m.Qc(m.te, m.te) = o.engine_torque_noise * o.engine_torque_noise;
+  m.Qc(m.tc, m.tc) = o.clutch_torque_noise * o.clutch_torque_noise;
+  m.Qc(m.th, m.th) = o.hpm_torque_noise * o.hpm_torque_noise;
+  return m;
+}
+
+// One step of the discretized model: x⁺ and F (header).
+void EngagementModel::step(const Eigen::VectorXd& x, const Eigen::Vector3d& u, double dt, Eigen::VectorXd& x_next,
+                           Eigen::MatrixXd& F) const {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  M.topLeftCorner(n, n) = jacobian(x) * dt;
+  M.topRightCorner(n, 1) = f(x, u) * dt;
+  const Eigen::MatrixXd E = M.exp();
+  F = E.topLeftCorner(n, n);
+  x_next = x + E.topRightCorner(n, 1);
+}
+
+// Van Loan: Q_d = F₂₂ᵀ F₁₂ of expm([[−A, Q_c], [0, Aᵀ]] Δt).
+Eigen::MatrixXd EngagementModel::discrete_noise(const Eigen::MatrixXd& A_lin, double dt) const {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  M.topLeftCorner(n, n) = -A_lin * dt;
+  M.topRightCorner(n, n) = Qc * dt;
+  M.bottomRightCorner(n, n) = A_lin.transpose() * dt;
+  const Eigen::MatrixXd E = M.exp();
+  Eigen::MatrixXd Q = E.bottomRightCorner(n, n).transpose() * E.topRightCorner(n, n);
+  return 0.5 * (Q + Q.transpose());
+}
+
+Eigen::MatrixXd EngagementModel::initial_covariance() const {
+  Eigen::VectorXd s(n);
+  for (int d = 0; d < dofs; ++d) s(d) = 2.0;                 // rad/s
+  for (int e = 0; e < shafts; ++e) s(dofs + e) = 2e-4;       // rad
+  s(te) = s(tc) = s(th) = 30.0;                              // N·m
+  return s.cwiseAbs2().asDiagonal();
+}
+
+Eigen::VectorXd gaussian(control::NormalNoise& noise, const Eigen::MatrixXd& L) {
+  Eigen::VectorXd v(L.cols());
+  for (Eigen::Index i = 0; i < v.size(); ++i) v(i) = noise();
+  return L * v;
+}
+
+}  // namespace hhv::transient
