@@ -88,6 +88,10 @@ GearShiftOptions GearShiftOptions::resolved(const VehicleConfig& vehicle) const 
     throw ParameterError("hpa_pressure", format_printf("hpa_pressure = %g MPa must lie in [%g, %g] MPa", o.hpa_pressure / 1e6,
                                                        vehicle.hpa.pressure_min / 1e6, vehicle.hpa.pressure_max / 1e6));
   o.engine_speed_pid.validate();
+  if (o.estimated_feedback) {
+    o.estimator.validate();
+    positive("estimator_interval", o.estimator_interval);
+  }
   o.powertrain.validate();
   o.integrator.validate();
   return o;
@@ -116,6 +120,10 @@ class GearShiftSystem final : public HybridSystem {
     r_w_ = vehicle.vehicle.wheel_radius;
     clutch_max_ = plant_.engine_clutch_gain() * vehicle.clutch.max_normal_force;
     phases_.push_back({ShiftPhase::kDriving, 0.0, 0.0});
+    if (o.estimated_feedback) {
+      HHV_THROW_UNLESS(plant_.has_hpm(), "gear shift: the engagement EKF measures the HPM; the vehicle has none");
+      model_.emplace(engagement_model(vehicle, o.powertrain.driveline, o.to_gear, o.estimator));
+    }
   }
 
   std::vector<double> initial_state() {
@@ -149,8 +157,9 @@ class GearShiftSystem final : public HybridSystem {
     ydot[pid_state_ + 1] = d.filter;
   }
 
-  // Events: the plant's friction elements, the phase's own end, the HPA's minimum, the phase's time limit.
-  int event_count() const override { return plant_.event_count() + 3; }
+  // Events: the plant's friction elements, the phase's own end, the HPA's minimum, the phase's time
+  // limit, the estimator's next sample.
+  int event_count() const override { return plant_.event_count() + 4; }
   void event_functions(double t, std::span<const double> y, std::span<double> g) override {
     const Control c = control(t, y);
     const int nf = plant_.event_count();
@@ -170,10 +179,11 @@ class GearShiftSystem final : public HybridSystem {
     const bool limited = phase_ == ShiftPhase::kSynchronizing || phase_ == ShiftPhase::kEngineSpeed ||
                          phase_ == ShiftPhase::kClutchEngagement;
     g[nf + 2] = limited ? phase_start_ + o_.max_phase_time - t : 1.0;
+    g[nf + 3] = ekf_ && phase_ == ShiftPhase::kClutchEngagement ? next_sample_ - t : 1.0;
   }
   int event_direction(int i) const override {
     const int nf = plant_.event_count();
-    return i < nf ? plant_.event_direction(i) : -1;
+    return i < nf ? plant_.event_direction(i) : -1;  // the sample event falls too: next − t
   }
 
   bool handle_events(double t, std::span<double> y, std::span<const int> found) override {
@@ -185,6 +195,7 @@ class GearShiftSystem final : public HybridSystem {
     if (found[nf + 2])
       return stop(t, format_printf("%s does not end within %g s (t = %.3f s)", shift_phase_name(phase_),
                                    o_.max_phase_time, t));
+    if (found[nf + 3]) estimator_sample(t, y);
     if (found[nf]) {
       if (phase_ == ShiftPhase::kSynchronizing) {
         select_target_gear(t);
@@ -304,7 +315,9 @@ class GearShiftSystem final : public HybridSystem {
         break;
       case ShiftPhase::kClutchEngagement: {
         const double te = y[te_], tc = y[tc_];
-        const Eigen::Vector4d z(m.engine_speed - m.clutch_speed, te, tc, 1.0);
+        const double slip = ekf_ ? ekf_->state()(model_->engine) - ekf_->state()(model_->clutch)
+                                 : m.engine_speed - m.clutch_speed;
+        const Eigen::Vector4d z(slip, te, tc, 1.0);
         const Eigen::Vector2d u = -(gains_->gain(t - phase_start_) * z);  // eq (6.21)
         c.engine_torque_rate = u(0);
         c.clutch_torque_rate = (tc <= 0.0 && u(1) < 0.0) || (tc >= clutch_max_ && u(1) > 0.0) ? 0.0 : u(1);
@@ -412,6 +425,46 @@ class GearShiftSystem final : public HybridSystem {
                                         o_.lqr_window);
     if (!gains_->ok()) throw InfeasibleError("gear shift: the engagement LQR is ill posed over its window: " + gains_->message);
     enter(ShiftPhase::kClutchEngagement, t);
+    if (model_) start_estimator(t, y);
+  }
+
+  // The true state in the estimator's coordinates (its DOFs are nodes of the plant's network).
+  Eigen::VectorXd model_state(std::span<const double> y, const PowertrainMeasurement& m) const {
+    const auto& d = plant_.driveline();
+    Eigen::VectorXd x(model_->n);
+    for (int i = 0; i < model_->dofs; ++i) x(i) = y[d.node(model_->dof_node[i])];
+    for (int e = 0; e < model_->shafts; ++e)
+      for (int s = 0; s < d.shafts(); ++s)
+        if (d.shaft_name(s) == model_->shaft[e]) x(model_->dofs + e) = y[d.nodes() + s];
+    x(model_->te) = m.engine_torque;
+    x(model_->tc) = m.engine_clutch_torque;
+    x(model_->th) = m.hpm_torque;
+    return x;
+  }
+
+  void start_estimator(double t, std::span<double> y) {
+    const Control c = control(t, y);
+    noise_.emplace(o_.estimator.seed);
+    const Eigen::MatrixXd P0 = model_->initial_covariance();
+    const Eigen::VectorXd x_true = model_state(y, c.m);
+    ekf_.emplace(x_true + gaussian(*noise_, P0.llt().matrixL()), P0);
+    Qd_ = model_->discrete_noise(model_->jacobian(x_true), o_.estimator_interval);
+    R_chol_ = model_->R.llt().matrixL();
+    u_ = Eigen::Vector3d(c.cmd.engine_torque, y[tc_], c.hpm_torque_ref);
+    next_sample_ = t + o_.estimator_interval;
+  }
+
+  // One EKF sample: predict over the interval with the commands held, update with the measurements.
+  void estimator_sample(double t, std::span<const double> y) {
+    const Control c = control(t, y);
+    Eigen::VectorXd x_pred;
+    Eigen::MatrixXd F;
+    model_->step(ekf_->state(), u_, o_.estimator_interval, x_pred, F);
+    ekf_->predict(x_pred, F, Qd_);
+    const Eigen::VectorXd z = model_->H * model_state(y, c.m) + gaussian(*noise_, R_chol_);
+    ekf_->update(z, model_->H * ekf_->state(), model_->H, model_->R);
+    u_ = Eigen::Vector3d(c.cmd.engine_torque, y[tc_], c.hpm_torque_ref);
+    next_sample_ += o_.estimator_interval;
   }
 
   bool stop(double t, std::string message) {
@@ -429,6 +482,12 @@ class GearShiftSystem final : public HybridSystem {
   double phase_start_ = 0.0, te0_ = 0.0, te7_ = 0.0, th7_ = 0.0;
   bool selected_ = false;
   std::optional<control::FiniteHorizonGains> gains_;
+  std::optional<EngagementModel> model_;  // with estimated_feedback
+  std::optional<control::Ekf> ekf_;
+  std::optional<control::NormalNoise> noise_;
+  Eigen::MatrixXd Qd_, R_chol_;
+  Eigen::Vector3d u_ = Eigen::Vector3d::Zero();
+  double next_sample_ = 0.0;
   std::vector<ShiftPhaseRecord> phases_;
   std::vector<EventRecord> events_;
   std::vector<int> fired_;

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "controllers/control/pid.hpp"
+#include "controllers/transient/engagement_model.hpp"
 #include "controllers/transient/hybrid_system.hpp"
 #include "controllers/transient/powertrain.hpp"
 
@@ -72,6 +73,11 @@ struct GearShiftOptions {
   double lqr_window = 1.0;  ///< s
   control::PidParams engine_speed_pid = default_shift_engine_pid();  ///< phase 5 (downshift)
   double engage_slip = 3.141592653589793;  ///< rad/s (30 rpm) that ends phase 5
+  /// true: the engagement's LQR is fed the EKF's estimate of the slip ω_e − ω_c (engagement_model.hpp,
+  /// sampled every `estimator_interval` from noisy measurements) instead of the true one.
+  bool estimated_feedback = false;
+  EstimatorOptions estimator;
+  double estimator_interval = 1e-3;  ///< s (1 kHz)
   IntegratorOptions integrator;
   /// @throws ParameterError naming the field (impossible gear pairs, a speed beyond the gear's range…)
   GearShiftOptions resolved(const VehicleConfig& vehicle) const;

@@ -89,12 +89,18 @@ void run_gearshift(const GearShiftCommand& c) {
   for (const auto& r : runs)
     if (!r.completed) throw InfeasibleError(r.message);
   std::optional<transient::EstimationResult> ekf, consistency;
+  std::optional<transient::GearShiftRun> closed_loop;
   if (c.estimator == "ekf") {
     transient::EstimatorOptions eo;
     eo.runs = c.runs;
     eo.seed = c.seed;
     ekf = transient::estimate_engagement(vehicles[0].second, runs[0], eo);
     consistency = transient::model_consistency(vehicles[0].second, runs[0], eo);
+    transient::GearShiftOptions o = runs[0].options;
+    o.estimated_feedback = true;
+    o.estimator = eo;
+    closed_loop = transient::simulate_gear_shift(vehicles[0].second, o);
+    if (!closed_loop->completed) throw InfeasibleError("with the EKF in the loop: " + closed_loop->message);
   }
   auto first_json = [&] {
     nlohmann::ordered_json j = run_json(vehicles[0].first, runs[0]);
@@ -114,6 +120,8 @@ void run_gearshift(const GearShiftCommand& c) {
                                 {"nis_in_bounds_share", consistency->nis_in_bounds},
                                 {"nees_bounds", {consistency->nees_bounds.low, consistency->nees_bounds.high}},
                                 {"nis_bounds", {consistency->nis_bounds.low, consistency->nis_bounds.high}}};
+      j["closed_loop"] = run_json(vehicles[0].first + " (LQR fed by the EKF)", *closed_loop);
+      j["closed_loop"].erase("events");
     }
     return j;
   };

@@ -58,6 +58,20 @@ TEST(GearShift, InputWorkBalancesStoredEnergyDampingAndFrictionToOnePartPerMilli
   EXPECT_LT(std::abs(run.metrics.energy_residual_relative), 1e-6);
 }
 
+TEST(GearShift, TheLqrFedByTheEkfShiftsAsWellAsWithTheTrueState) {
+  // Thesis §6.3: the clutch speed is not measured; the engagement's LQR runs on the EKF's estimate.
+  GearShiftOptions truth_fed, ekf_fed;
+  ekf_fed.estimated_feedback = true;
+  const VehicleConfig v = load_vehicle("phhv");
+  const GearShiftRun a = simulate_gear_shift(v, truth_fed), b = simulate_gear_shift(v, ekf_fed);
+  ASSERT_TRUE(a.completed) << a.message;
+  ASSERT_TRUE(b.completed) << b.message;
+  EXPECT_NEAR(b.metrics.duration, a.metrics.duration, 0.05 * a.metrics.duration);
+  EXPECT_NEAR(b.metrics.clutch_work, a.metrics.clutch_work, 0.10 * a.metrics.clutch_work);
+  EXPECT_NEAR(b.metrics.accel_drop, a.metrics.accel_drop, 0.05);
+  EXPECT_NEAR(b.metrics.speed_change, a.metrics.speed_change, 0.05 / 3.6);
+}
+
 TEST(GearShift, RefusesGearsThatAreNotNeighboursASpeedOutsideTheGearsAndNoPedal) {
   const VehicleConfig v = load_vehicle("phhv");
   GearShiftOptions skip, fast, idle;
