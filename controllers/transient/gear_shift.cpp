@@ -320,7 +320,9 @@ class GearShiftSystem final : public HybridSystem {
         const Eigen::Vector4d z(slip, te, tc, 1.0);
         const Eigen::Vector2d u = -(gains_->gain(t - phase_start_) * z);  // eq (6.21)
         c.engine_torque_rate = u(0);
-        c.clutch_torque_rate = (tc <= 0.0 && u(1) < 0.0) || (tc >= clutch_max_ && u(1) > 0.0) ? 0.0 : u(1);
+        // Unclamped below zero (a command below 0 is an open clutch): a clamp there would make the
+        // right-hand side switch where the LQR asks to open the clutch, and the integrator chatter.
+        c.clutch_torque_rate = tc >= clutch_max_ && u(1) > 0.0 ? 0.0 : u(1);
         c.cmd.engine_torque = te;
         c.cmd.engine_clutch_force = std::max(tc, 0.0) / plant_.engine_clutch_gain();
         // Eq (6.13): the driver's torque less the clutch's, reflected to the HPM.

@@ -316,7 +316,8 @@ class ModeSwitchSystem final : public HybridSystem {
       case Phase::kCranking: {
         const Eigen::Vector4d z(o_.ignition_speed - m.engine_speed, m.clutch_speed - m.engine_speed, tc, 1.0);
         c.lqr_input = -(gains_->gain(t - t2_) * z)(0);  // eq (5.21)
-        c.clutch_torque_rate = (tc <= 0.0 && c.lqr_input < 0.0) || (tc >= clutch_max_ && c.lqr_input > 0.0) ? 0.0 : c.lqr_input;
+        // Unclamped below zero (a command below 0 is an open clutch), see gear_shift.cpp.
+        c.clutch_torque_rate = tc >= clutch_max_ && c.lqr_input > 0.0 ? 0.0 : c.lqr_input;
         c.hpm_torque_ref = hpm_ff + compensation + c.speed_feedback;
         break;
       }
