@@ -72,6 +72,18 @@ TEST(GearShift, TheLqrFedByTheEkfShiftsAsWellAsWithTheTrueState) {
   EXPECT_NEAR(b.metrics.speed_change, a.metrics.speed_change, 0.05 / 3.6);
 }
 
+TEST(GearShift, CompletesWhateverTheSettlingTimeBeforeIt) {
+  // After 1 s of settling the engagement's LQR asks to open the clutch near lock-up; a command
+  // clamped at zero made CVODE fail there.
+  const VehicleConfig v = load_vehicle("phhv");
+  for (double settle : {0.3, 1.0, 1.5}) {
+    GearShiftOptions o;
+    o.settle_time = settle;
+    const GearShiftRun run = simulate_gear_shift(v, o);
+    EXPECT_TRUE(run.completed) << settle << " s: " << run.message;
+  }
+}
+
 TEST(GearShift, RefusesGearsThatAreNotNeighboursASpeedOutsideTheGearsAndNoPedal) {
   const VehicleConfig v = load_vehicle("phhv");
   GearShiftOptions skip, fast, idle;
