@@ -36,6 +36,21 @@ void BM_GearShiftUpshift3To4(benchmark::State& state) {
 }
 BENCHMARK(BM_GearShiftUpshift3To4)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+// The same shift with the engagement's LQR fed by the EKF (1 kHz samples, each an event).
+void BM_GearShiftUpshift3To4WithEkf(benchmark::State& state) {
+  const hhv::VehicleConfig vehicle = hhv::load_vehicle("phhv");
+  hhv::transient::GearShiftOptions options;
+  options.estimated_feedback = true;
+  double simulated = 0.0;
+  for (auto _ : state) {
+    const auto run = hhv::transient::simulate_gear_shift(vehicle, options);
+    simulated = run.trajectory.end_time;
+    benchmark::DoNotOptimize(run.metrics.accel_drop);
+  }
+  state.counters["simulated_s"] = simulated;
+}
+BENCHMARK(BM_GearShiftUpshift3To4WithEkf)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -6,8 +6,8 @@
 
 Fig. 5.7: (a) engine, clutch-disc speeds; (b) engine clutch torque and its capacity; (c) engine and
 HPM torque; (d) vehicle acceleration; (e) HPA pressure; (f) vehicle speed and its target, with the
-phase boundaries. Fig. 5.10: jerk, clutch work, switch time, hydraulic energy, peak clutch torque and
-speed error against r. Needs Debian's python3-h5py and python3-matplotlib (/usr/bin/python3).
+phase boundaries. Fig. 5.10: the cranking's jerk and peak clutch torque (the phase the LQR controls), the switch's
+RMS jerk, clutch work, switch time, hydraulic energy and speed error against r. Needs Debian's python3-h5py and python3-matplotlib (/usr/bin/python3).
 """
 import argparse
 import json
@@ -69,10 +69,13 @@ def plot_sweep(f, out):
     runs = sorted(f["runs"].keys(), key=int)
     rows = [json.loads(f["runs"][k]["summary"].attrs["json"]) for k in runs]
     r = [row["r"] for row in rows]
-    keys = [("max_abs_jerk_m_per_s3", "max |jerk| [m/s³]"), ("rms_jerk_m_per_s3", "RMS jerk [m/s³]"),
+    keys = [("cranking_max_abs_jerk_m_per_s3", "cranking max |jerk| [m/s³]"),
+            ("cranking_rms_jerk_m_per_s3", "cranking RMS jerk [m/s³]"),
+            ("cranking_peak_clutch_torque_Nm", "cranking peak clutch torque [N·m]"),
+            ("rms_jerk_m_per_s3", "switch RMS jerk [m/s³]"),
             ("clutch_work_J", "clutch work [J]"), ("duration_s", "switch time [s]"),
             ("hydraulic_energy_kJ", "hydraulic energy [kJ]"), ("max_speed_error_kmh", "max speed error [km/h]")]
-    fig, ax = plt.subplots(2, 3, figsize=(12, 7))
+    fig, ax = plt.subplots(2, 4, figsize=(15, 7))
     for a, (k, label) in zip(ax.ravel(), keys):
         a.plot(r, [row[k] for row in rows], "o-")
         a.set_xscale("log")
