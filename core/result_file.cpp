@@ -1,8 +1,12 @@
 #include "core/result_file.hpp"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <ctime>
 #include <stdexcept>
 #include <variant>
@@ -62,6 +66,10 @@ void check_output_path(const std::filesystem::path& path) {
   std::error_code ec;
   HHV_THROW_UNLESS(!path.empty(), "output path is empty");
   HHV_THROW_UNLESS(!std::filesystem::is_directory(path, ec), path.string() + ": output path is a directory");
+  // Renaming the finished file onto a device node or a FIFO would replace it (as root, /dev/null).
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw InputError(path.string() + ": output path exists and is not a regular file (a device, FIFO or socket)");
   const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   HHV_THROW_UNLESS(std::filesystem::is_directory(dir, ec),
                    path.string() + ": output directory '" + dir.string() + "' does not exist");
@@ -214,13 +222,29 @@ void ResultFile::write_summary(const Summary& summary) {
   H5Gclose(g);
 }
 
+namespace {
+
+// fsync of a file or a directory, so that a completed result survives a crash of the machine.
+void sync_path(const std::filesystem::path& p, bool directory) {
+  const int fd = ::open(p.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) throw std::runtime_error(p.string() + ": cannot open to sync: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error(p.string() + ": cannot sync: " + std::strerror(err));
+}
+
+}  // namespace
+
 void ResultFile::commit() {
   HHV_ASSERT(file_ >= 0);
   checked_status(H5Fflush(static_cast<hid_t>(file_), H5F_SCOPE_GLOBAL), "flush " + temp_path_.string());
   close();
+  sync_path(temp_path_, false);  // the data on disk before the name points at it
   std::error_code ec;
   std::filesystem::rename(temp_path_, path_, ec);
   if (ec) throw std::runtime_error(path_.string() + ": cannot rename result file into place: " + ec.message());
+  sync_path(path_.has_parent_path() ? path_.parent_path() : std::filesystem::path("."), true);  // and the rename
 }
 
 }  // namespace hhv

@@ -17,6 +17,7 @@
 #include "core/summary.hpp"
 #include "core/vehicle_config.hpp"
 #include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/cli/vibration_options.hpp"
 #include "vibration/excitation.hpp"
@@ -133,7 +134,7 @@ void add_excitation_commands(CLI::App& app) {
         ->required();
     sub->add_option("--max-order", c->max_order, "highest order listed (default 12 engine, 72 HPM)");
     c->excitation.add_to(*sub, source);
-    sub->add_option("-o,--output", c->output, "write results to this HDF5 file");
+    add_output_option(*sub, c->output, "write results to this HDF5 file");
     sub->add_flag("--json", c->json, "print the summary as JSON");
     sub->callback([c] { run_excitation(*c); });
   }

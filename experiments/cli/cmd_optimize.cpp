@@ -24,6 +24,7 @@
 #include "design/optimize_result.hpp"
 #include "design/study.hpp"
 #include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
@@ -83,7 +84,7 @@ void add_optimize_command(CLI::App& app) {
                                "Design optimization with the DP inside: NLopt, Ipopt, Pareto front (thesis §2.3)");
   auto cmd = std::make_shared<OptimizeCommand>();
   c->add_option("study", cmd->study, "study TOML with [[variable]]s and [optimize] (data/studies/*.toml)")->required();
-  c->add_option("-o,--output", cmd->output, "result file (HDF5): /history, /rounds (ipopt), /front (pareto)")
+  add_output_option(*c, cmd->output, "result file (HDF5): /history, /rounds (ipopt), /front (pareto)")
       ->required();
   c->add_option("--threads", cmd->threads, "cores (0 = study.threads or all)")->capture_default_str();
   c->add_flag("--json", cmd->json, "print the summary as JSON");

@@ -17,6 +17,7 @@
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
 #include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/cli/vibration_options.hpp"
 #include "vibration/modal.hpp"
@@ -125,7 +126,7 @@ void add_quarter_car_commands(CLI::App& app) {
   sub->add_option("--f-max", c->f_max, "highest FRF frequency [Hz]")->capture_default_str();
   sub->add_option("--points", c->points, "number of FRF frequencies")->capture_default_str();
   sub->add_flag("--frf", c->frf_json, "include the FRF amplitudes in the JSON");
-  sub->add_option("-o,--output", c->output, "write results to this HDF5 file");
+  add_output_option(*sub, c->output, "write results to this HDF5 file");
   sub->add_flag("--json", c->json, "print the summary as JSON");
   sub->callback([c] { run_quarter_car(*c); });
 }

@@ -21,6 +21,7 @@
 #include "design/sweep.hpp"
 #include "design/sweep_table.hpp"
 #include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/cli/sweep_files.hpp"
 
@@ -118,7 +119,7 @@ void add_sweep_command(CLI::App& app) {
   auto* c = app.add_subcommand("sweep", "Design sweep with the DP inside (thesis §2.3, Fig. 2.8); resumes when killed");
   auto cmd = std::make_shared<SweepCommand>();
   c->add_option("study", cmd->study, "study TOML (data/studies/*.toml)")->required();
-  c->add_option("-o,--output", cmd->output, "result file (HDF5); its checkpoint is OUT.checkpoint")->required();
+  add_output_option(*c, cmd->output, "result file (HDF5); its checkpoint is OUT.checkpoint")->required();
   c->add_option("--threads", cmd->threads, "cores of this process/rank (0 = study.threads or all)")
       ->capture_default_str();
   c->add_flag("--json", cmd->json, "print the summary as JSON");

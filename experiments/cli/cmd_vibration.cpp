@@ -28,6 +28,7 @@
 #include "core/summary.hpp"
 #include "core/vehicle_config.hpp"
 #include "experiments/cli/cli.hpp"
+#include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/cli/vibration_options.hpp"
 #include "vibration/calibrate.hpp"
@@ -45,7 +46,7 @@ struct Output {
   std::string output;
   bool json = false;
   void add_to(CLI::App& c) {
-    c.add_option("-o,--output", output, "write results to this HDF5 file");
+    add_output_option(c, output, "write results to this HDF5 file");
     c.add_flag("--json", json, "print the summary as JSON");
   }
 };
@@ -458,7 +459,7 @@ void add_vibration_command(CLI::App& app) {
   cal->add_option("--write", co->write, "write the calibrated network as TOML here");
   cal->add_option("--restarts", co->restarts, "perturbed restarts after the start from the prior")
       ->capture_default_str();
-  cal->add_option("-o,--output", co->output, "write the frequencies to this HDF5 file");
+  add_output_option(*cal, co->output, "write the frequencies to this HDF5 file");
   cal->add_flag("--json", co->json, "print the summary as JSON");
   cal->callback([co] { run_calibrate(*co); });
 

@@ -47,8 +47,14 @@ DriveCycle CycleOptions::load(const std::string& data_dir) const {
   return uniform ? c : c.resampled(step_s);
 }
 
+CLI::Option* add_output_option(CLI::App& command, std::string& target, const std::string& description) {
+  return command.add_option("-o,--output", target, description)
+      ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
+                             "FILE", "non-empty"));
+}
+
 void OutputOptions::add_to(CLI::App& command, bool output_required) {
-  auto* o = command.add_option("-o,--output", output, "write results to this HDF5 file");
+  auto* o = add_output_option(command, output, "write results to this HDF5 file");
   if (output_required) o->required();
   command.add_flag("--json", json, "print the summary as JSON");
 }

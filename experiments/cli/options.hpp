@@ -14,6 +14,7 @@
 
 namespace CLI {
 class App;
+class Option;
 }
 
 namespace hhv::cli {
@@ -39,6 +40,10 @@ struct CycleOptions {
   /// The cycle resampled to the step (a 1 Hz cycle at the default step is left as it is).
   DriveCycle load(const std::string& data_dir) const;
 };
+
+/// Adds `-o,--output` (an HDF5 result file) bound to `target`; an empty value is refused (exit 2), as
+/// `-o ''` would otherwise mean "no output" without a word.
+CLI::Option* add_output_option(CLI::App& command, std::string& target, const std::string& description);
 
 struct OutputOptions {
   std::string output;  // -o FILE.h5; empty for none

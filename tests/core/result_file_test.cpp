@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
 
 #include "core/error.hpp"
@@ -91,6 +93,16 @@ TEST(ResultFile, OutputInMissingDirectoryIsAnInputError) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("does not exist"));
   }
   EXPECT_THROW(check_output_path(dir.path()), InputError);
+}
+
+TEST(ResultFile, AnOutputThatIsADeviceOrAFifoIsRefusedAndLeftAlone) {
+  // Renaming the result onto /dev/null would replace the device node (as root).
+  EXPECT_THROW(check_output_path("/dev/null"), InputError);
+  test::TempDir dir;
+  const auto fifo = dir.path() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(ResultFile(fifo, "test", ""), InputError);
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
 }
 
 }  // namespace
