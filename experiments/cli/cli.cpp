@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -59,6 +60,31 @@ std::string in_flag_terms(std::string message) {
   return message;
 }
 
+// An output file that is one of the run's inputs (the same file, by device and inode: a symlink or a
+// hard link too) would be overwritten by the result: refuse it, for every command, before it runs.
+void refuse_output_among_inputs(const CLI::App& command) {
+  const CLI::Option* out = command.get_option_no_throw("--output");
+  if (out == nullptr || out->count() == 0) return;
+  const std::string output = out->as<std::string>();
+  std::error_code ec;
+  if (!std::filesystem::exists(output, ec)) return;
+  for (const CLI::Option* o : command.get_options()) {
+    if (o == out) continue;
+    for (const std::string& value : o->results()) {
+      if (value.empty() || !std::filesystem::is_regular_file(value, ec)) continue;
+      if (std::filesystem::equivalent(value, output, ec))
+        throw InputError(output + ": the output is the run's input " + o->get_name() + ": refusing to overwrite it");
+    }
+  }
+}
+
+void install_output_checks(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    sub->parse_complete_callback([sub] { refuse_output_among_inputs(*sub); });
+    install_output_checks(*sub);
+  }
+}
+
 }  // namespace
 
 const std::string& command_line() { return g_command_line; }
@@ -85,6 +111,7 @@ int run(int argc, char** argv) {
   add_experiments_command(app);
   add_transient_commands(app);
   add_gearshift_command(app);
+  install_output_checks(app);
 
   try {
     app.parse(argc, argv);

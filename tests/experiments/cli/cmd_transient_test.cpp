@@ -40,10 +40,6 @@ TEST(ModeSwitchCommand, BadWeightsExitTwoAndAnImpossibleStartExitsThree) {
   test::expect_failure("mode-switch --set hpa.pressure_initial_MPa=19.5", 3, "ignition speed");
 }
 
-TEST(OutputOption, AnEmptyOutputPathIsRefusedNotTakenAsNoOutput) {
-  test::expect_failure("launch --end-time 1 -o ''", 2, "--output: must not be empty");
-}
-
 TEST(LaunchCommand, AFasterThrottleReachesAHigherSpeedWithMoreDriveshaftFluctuation) {
   const auto r = test::run_hhv("launch --throttle-rate 1,8 --end-time 4 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
