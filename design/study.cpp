@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "controllers/shift_schedule.hpp"
+#include "core/limits.hpp"
 #include "core/config.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/error.hpp"
@@ -158,10 +159,10 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   s.objective = objective == "rule"   ? ObjectiveKind::Rule
                 : objective == "both" ? ObjectiveKind::Both
                                       : ObjectiveKind::Dp;
-  r.integer("study.threads", s.threads, 0, 4096);
+  r.integer("study.threads", s.threads, 0, kMaxThreads);
   int gp = static_cast<int>(s.dp.grid_pressure), gd = static_cast<int>(s.dp.grid_displacement);
-  r.integer("dp.grid_pressure", gp, 2, 100000);
-  r.integer("dp.grid_displacement", gd, 2, 100000);
+  r.integer("dp.grid_pressure", gp, 2, static_cast<int>(kMaxGridPoints));
+  r.integer("dp.grid_displacement", gd, 2, static_cast<int>(kMaxGridPoints));
   s.dp.grid_pressure = static_cast<std::size_t>(gp);
   s.dp.grid_displacement = static_cast<std::size_t>(gd);
   r.number("dp.final_tolerance_MPa", s.dp.final_tolerance_MPa, 1.0, config::positive());
@@ -257,7 +258,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
                        where + ": axis " + a.key + " needs values = [...] or from, to and points");
       ar.number("from", from, 1.0, config::any_finite());
       ar.number("to", to, 1.0, config::any_finite());
-      ar.integer("points", points, 1, 100000);
+      ar.integer("points", points, 1, static_cast<int>(kMaxGridPoints));
       for (int i = 0; i < points; ++i) a.values.push_back(points == 1 ? from : from + (to - from) * i / (points - 1));
     }
     ar.finish();

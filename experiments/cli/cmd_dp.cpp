@@ -139,11 +139,13 @@ void add_dp_command(CLI::App& app) {
   dp->add_option("--p0-MPa", cmd->p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
   dp->add_option("--p-min-MPa", cmd->pmin_MPa, "lower end of the pressure grid [MPa] (default hpa.pressure_min_MPa)");
   dp->add_option("--p-max-MPa", cmd->pmax_MPa, "upper end of the pressure grid [MPa] (default hpa.pressure_max_MPa)");
-  dp->add_option("--grid-pressure", cmd->ems.problem.pressure_points, "pressure grid points")->capture_default_str();
-  dp->add_option("--grid-displacement", cmd->ems.problem.displacement_points,
-                 "HPM displacement grid points on [-1, 1] (odd: the grid holds x = 0)")
+  grid_points(dp->add_option("--grid-pressure", cmd->ems.problem.pressure_points, "pressure grid points"))
       ->capture_default_str();
-  dp->add_option("--threads", cmd->ems.threads, "OpenMP threads (0 = OpenMP default)")->capture_default_str();
+  grid_points(dp->add_option("--grid-displacement", cmd->ems.problem.displacement_points,
+                             "HPM displacement grid points on [-1, 1] (odd: the grid holds x = 0)"),
+              3)
+      ->capture_default_str();
+  thread_count(dp->add_option("--threads", cmd->ems.threads, "OpenMP threads (0 = OpenMP default)"))->capture_default_str();
   dp->add_option("--final-tolerance-MPa", cmd->final_tolerance_MPa, "final pressure window [p0, p0 + this] [MPa]")
       ->capture_default_str();
   dp->add_flag("--cap-demand", cmd->ems.plant.cap_demand,

@@ -112,13 +112,13 @@ void add_dp_example_command(CLI::App& app) {
   auto* hev = ex->add_subcommand(
       "dpm-hev", "DPM's standard HEV example (parallel HEV, JN1015 cycle, SoC state, torque-split control)");
   auto c = std::make_shared<DpmHevCommand>();
-  hev->add_option("--grid-soc", c->setup.soc_points, "SoC grid points on [0.4, 0.7]")->capture_default_str();
-  hev->add_option("--grid-u", c->setup.u_points, "torque-split grid points on [-1, 1]")->capture_default_str();
+  grid_points(hev->add_option("--grid-soc", c->setup.soc_points, "SoC grid points on [0.4, 0.7]"))->capture_default_str();
+  grid_points(hev->add_option("--grid-u", c->setup.u_points, "torque-split grid points on [-1, 1]"))->capture_default_str();
   hev->add_option("--final-state", c->final_state,
                   "final SoC in [0.55, 0.56]: line (boundary-line method), window (hard window, +inf outside), "
                   "myinf (DPM without boundary method: cost 1000 outside, interpolated), none")
       ->capture_default_str();
-  hev->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)")->capture_default_str();
+  thread_count(hev->add_option("--threads", c->threads, "OpenMP threads (0 = all cores)"))->capture_default_str();
   hev->add_option(
       "--data-dir", c->data_dir,
       "folder holding dpm_hev_example/ (or the folder itself); default: HHV_DATA_PATH, data/, ../shared/data");

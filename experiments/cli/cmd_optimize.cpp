@@ -86,7 +86,7 @@ void add_optimize_command(CLI::App& app) {
   c->add_option("study", cmd->study, "study TOML with [[variable]]s and [optimize] (data/studies/*.toml)")->required();
   add_output_option(*c, cmd->output, "result file (HDF5): /history, /rounds (ipopt), /front (pareto)")
       ->required();
-  c->add_option("--threads", cmd->threads, "cores (0 = study.threads or all)")->capture_default_str();
+  thread_count(c->add_option("--threads", cmd->threads, "cores (0 = study.threads or all)"))->capture_default_str();
   c->add_flag("--json", cmd->json, "print the summary as JSON");
   c->callback([cmd] {
     check_output_path(cmd->output);

@@ -124,7 +124,7 @@ void add_quarter_car_commands(CLI::App& app) {
   sub->add_option("--vehicle", c->vehicle, "cev, iev, ihv (Table 7.5) or a TOML file")->capture_default_str();
   sub->add_option("--f-min", c->f_min, "lowest FRF frequency [Hz]")->capture_default_str();
   sub->add_option("--f-max", c->f_max, "highest FRF frequency [Hz]")->capture_default_str();
-  sub->add_option("--points", c->points, "number of FRF frequencies")->capture_default_str();
+  grid_points(sub->add_option("--points", c->points, "number of FRF frequencies"))->capture_default_str();
   sub->add_flag("--frf", c->frf_json, "include the FRF amplitudes in the JSON");
   add_output_option(*sub, c->output, "write results to this HDF5 file");
   sub->add_flag("--json", c->json, "print the summary as JSON");

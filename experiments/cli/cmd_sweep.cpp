@@ -120,7 +120,7 @@ void add_sweep_command(CLI::App& app) {
   auto cmd = std::make_shared<SweepCommand>();
   c->add_option("study", cmd->study, "study TOML (data/studies/*.toml)")->required();
   add_output_option(*c, cmd->output, "result file (HDF5); its checkpoint is OUT.checkpoint")->required();
-  c->add_option("--threads", cmd->threads, "cores of this process/rank (0 = study.threads or all)")
+  thread_count(c->add_option("--threads", cmd->threads, "cores of this process/rank (0 = study.threads or all)"))
       ->capture_default_str();
   c->add_flag("--json", cmd->json, "print the summary as JSON");
   c->add_flag("--quiet", cmd->quiet, "no progress on stderr");

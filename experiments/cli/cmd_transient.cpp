@@ -181,7 +181,7 @@ void add_common(CLI::App* sub, const std::shared_ptr<TransientCommand>& c) {
       ->capture_default_str();
   sub->add_option("--rtol", c->relative_tolerance, "CVODE's relative tolerance")->capture_default_str();
   sub->add_option("--max-order", c->max_order, "CVODE's BDF order limit (1-5)")->capture_default_str();
-  sub->add_option("--threads", c->threads, "OpenMP threads over the runs of a sweep (0: all)");
+  thread_count(sub->add_option("--threads", c->threads, "OpenMP threads over the runs of a sweep (0: all)"));
   sub->callback([c] { run_transient(*c); });
 }
 

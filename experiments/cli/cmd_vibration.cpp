@@ -449,7 +449,7 @@ void add_vibration_command(CLI::App& app) {
   frf->add_option("--input", fo->input, "excited node (engine, hpm, or any node/DOF name)")->capture_default_str();
   frf->add_option("--f-min", fo->f_min, "lowest frequency [Hz]")->capture_default_str();
   frf->add_option("--f-max", fo->f_max, "highest frequency [Hz]")->capture_default_str();
-  frf->add_option("--points", fo->points, "number of frequencies")->capture_default_str();
+  grid_points(frf->add_option("--points", fo->points, "number of frequencies"))->capture_default_str();
   fout->add_to(*frf);
   frf->callback([fm, fo, fout] { run_frf(*fm, *fo, *fout); });
 
@@ -476,7 +476,7 @@ void add_vibration_command(CLI::App& app) {
   resp->add_option("--speed-min-rpm", ro->speed_min_rpm,
                    "lowest source speed [rpm] (default: engine idle, or its HPM equivalent)");
   resp->add_option("--speed-max-rpm", ro->speed_max_rpm, "highest source speed [rpm]");
-  resp->add_option("--points", ro->points, "speeds, geometrically spaced")->capture_default_str();
+  grid_points(resp->add_option("--points", ro->points, "speeds, geometrically spaced"))->capture_default_str();
   resp->add_option("--max-order", ro->max_order, "highest excitation order used (default 12 engine, 72 HPM)");
   re->add_to(*resp);
   rout->add_to(*resp);
@@ -497,7 +497,7 @@ void add_vibration_command(CLI::App& app) {
   sens->add_option("--input", sf->input, "excited node")->capture_default_str();
   sens->add_option("--f-min", sf->f_min, "lowest frequency [Hz]")->capture_default_str();
   sens->add_option("--f-max", sf->f_max, "highest frequency [Hz]")->capture_default_str();
-  sens->add_option("--points", sf->points, "number of frequencies")->capture_default_str();
+  grid_points(sens->add_option("--points", sf->points, "number of frequencies"))->capture_default_str();
   sout->add_to(*sens);
   sens->callback([sm, so, sf, sout] { run_sensitivity(*sm, *so, *sf, *sout); });
 

@@ -2,9 +2,12 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/limits.hpp"
 #include "core/units.hpp"
 #include "experiments/cli/progress_bar.hpp"
 
@@ -47,6 +50,25 @@ DriveCycle CycleOptions::load(const std::string& data_dir) const {
   return uniform ? c : c.resampled(step_s);
 }
 
+CLI::Option* limit_size(CLI::Option* option, double lo, double hi) {
+  return option->check(CLI::Validator(
+      [lo, hi](std::string& v) {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !(x >= lo && x <= hi) || x != std::floor(x))
+          return "= " + v + " must be a whole number in [" + format_number(lo, 12) + ", " + format_number(hi, 12) +
+                 "]";
+        return std::string();
+      },
+      "INT", "limit"));
+}
+
+CLI::Option* grid_points(CLI::Option* option, double lo) {
+  return limit_size(option, lo, static_cast<double>(kMaxGridPoints));
+}
+
+CLI::Option* thread_count(CLI::Option* option) { return limit_size(option, 0, kMaxThreads); }
+
 CLI::Option* add_output_option(CLI::App& command, std::string& target, const std::string& description) {
   return command.add_option("-o,--output", target, description)
       ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
@@ -74,10 +96,11 @@ void EmsCliOptions::add_to(CLI::App& command) {
   command.add_option("--p0-MPa", p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
   command.add_flag("--cap-demand", ems.plant.cap_demand,
                    "lower the acceleration of steps beyond the engine's capability (as hhv dp --cap-demand)");
-  command.add_option("--grid-pressure", ems.problem.pressure_points, "DP pressure grid")->capture_default_str();
-  command.add_option("--grid-displacement", ems.problem.displacement_points, "DP displacement grid (odd)")
+  grid_points(command.add_option("--grid-pressure", ems.problem.pressure_points, "DP pressure grid"))->capture_default_str();
+  grid_points(command.add_option("--grid-displacement", ems.problem.displacement_points, "DP displacement grid (odd)"), 3)
       ->capture_default_str();
-  command.add_option("--threads", ems.threads, "OpenMP threads of the DP (0 = OpenMP default)")->capture_default_str();
+  thread_count(command.add_option("--threads", ems.threads, "OpenMP threads of the DP (0 = OpenMP default)"))
+      ->capture_default_str();
 }
 
 ctl::EmsOptions EmsCliOptions::resolved() const {

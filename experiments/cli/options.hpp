@@ -41,6 +41,14 @@ struct CycleOptions {
   DriveCycle load(const std::string& data_dir) const;
 };
 
+/// The check of a size flag against hhv's limits (core/limits.hpp): a whole number in [lo, hi],
+/// parsed as a number first, so "-5" or "1e30" is refused with the range, not wrapped or allocated.
+CLI::Option* limit_size(CLI::Option* option, double lo, double hi);
+/// A grid's point count in [lo, kMaxGridPoints].
+CLI::Option* grid_points(CLI::Option* option, double lo = 2);
+/// A thread count in [0, kMaxThreads] (0: all cores).
+CLI::Option* thread_count(CLI::Option* option);
+
 /// Adds `-o,--output` (an HDF5 result file) bound to `target`; an empty value is refused (exit 2), as
 /// `-o ''` would otherwise mean "no output" without a word.
 CLI::Option* add_output_option(CLI::App& command, std::string& target, const std::string& description);

@@ -1,5 +1,6 @@
 // `-o` of every command: an empty path, a device node or an input of the run is refused (exit 2)
-// and nothing is overwritten (issue 19, "outputs must never destroy anything").
+// and nothing is overwritten; size flags beyond core/limits.hpp are refused before anything is
+// allocated (issue 19).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -53,6 +54,16 @@ TEST(OutputOption, AnInputOfTheRunIsRefusedAndLeftAsItWasThroughALinkToo) {
                 .exit_code,
             2);
   EXPECT_NE(read(vehicle).find("[vehicle]"), std::string::npos);
+}
+
+TEST(SizeFlags, GridsPointsAndThreadsBeyondTheLimitsExitTwoBeforeAnyAllocation) {
+  test::expect_failure("dp --cycle ece15 --grid-pressure -5", 2,
+                       "--grid-pressure: = -5 must be a whole number in [2, 100000]");
+  test::expect_failure("dp --cycle ece15 --grid-pressure 1000000000000", 2, "must be a whole number in [2, 100000]");
+  test::expect_failure("dp --cycle ece15 --threads 2147483647", 2,
+                       "--threads: = 2147483647 must be a whole number in [0, 4096]");
+  test::expect_failure("dp --cycle ece15 --threads -1", 2, "--threads: = -1");
+  test::expect_failure("frf --model phhv6 --points 2000000000", 2, "--points: = 2000000000");
 }
 
 }  // namespace
