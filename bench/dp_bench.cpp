@@ -22,6 +22,7 @@
 
 namespace {
 
+using hhv::Axis;
 using namespace hhv::dp;
 
 double peak_rss_mb() {

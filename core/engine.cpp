@@ -250,7 +250,7 @@ EngineModel::EngineModel(std::string name, double idle_speed, double max_speed, 
   for (double v : fuel_.values()) HHV_THROW_UNLESS(v >= 0.0, name_ + ": negative fuel rate in the fuel table");
   for (double v : drag_torque_.values()) HHV_THROW_UNLESS(v <= 0.0, name_ + ": positive drag torque");
   for (double v : max_torque_.values()) HHV_THROW_UNLESS(v >= 0.0, name_ + ": negative full-load torque");
-  HHV_THROW_UNLESS(fuel_.axis(1).front() <= 0.0, name_ + ": fuel table torque axis must start at 0 N·m or below");
+  HHV_THROW_UNLESS(fuel_.axis(1).lo() <= 0.0, name_ + ": fuel table torque axis must start at 0 N·m or below");
   idle_fuel_rate_ = fuel_(idle_speed_, 0.0);
   // Peak torque and rated power over [idle, max] on a 1 rpm scan (T_max is piecewise linear).
   // The rated speed is the highest speed within 0.1 % of the maximum power (a constant-power
@@ -474,8 +474,8 @@ void write_engine_csv(const EngineModel& model, const std::filesystem::path& fue
         << "(written by hhv::write_engine_csv; bsfc empty at 0 N·m)\n"
         << "speed_rpm,torque_Nm,fuel_g_per_s,bsfc_g_per_kWh,within_max_torque\n";
     const Table2& f = model.fuel_table();
-    const auto& ws = f.axis(0).points;
-    const auto& ts = f.axis(1).points;
+    const auto& ws = f.axis(0).points();
+    const auto& ts = f.axis(1).points();
     for (std::size_t i = 0; i < ws.size(); ++i) {
       for (std::size_t j = 0; j < ts.size(); ++j) {
         const double fuel = f.values()[i * ts.size() + j];
@@ -498,7 +498,7 @@ void write_engine_csv(const EngineModel& model, const std::filesystem::path& fue
         << "speed_rpm,max_torque_Nm,motoring_torque_Nm\n";
     const Table1& m = model.max_torque_table();
     const Table1& d = model.drag_torque_table();
-    const auto& ws = m.axis(0).points;
+    const auto& ws = m.axis(0).points();
     for (std::size_t i = 0; i < ws.size(); ++i) {
       std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g\n", rad_per_s_to_rpm(ws[i]), m.values()[i], d(ws[i]));
       out << buf;

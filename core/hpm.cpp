@@ -131,13 +131,13 @@ Table3 Hpm::efficiency_table(HpmEfficiency which, std::vector<double> x_axis, st
   std::array<Axis, 3> axes{Axis("displacement_fraction", std::move(x_axis)),
                            Axis("pressure_difference_Pa", std::move(dp_axis)),
                            Axis("speed_rad_per_s", std::move(speed_axis))};
-  HHV_THROW_UNLESS(axes[0].front() >= -1.0 && axes[0].back() <= 1.0,
+  HHV_THROW_UNLESS(axes[0].lo() >= -1.0 && axes[0].hi() <= 1.0,
                    std::string("table '") + name + "': displacement_fraction axis must lie in [-1, 1]");
   std::vector<double> values;
   values.reserve(axes[0].size() * axes[1].size() * axes[2].size());
-  for (double x : axes[0].points) {
-    for (double dp : axes[1].points) {
-      for (double w : axes[2].points) {
+  for (double x : axes[0].points()) {
+    for (double dp : axes[1].points()) {
+      for (double w : axes[2].points()) {
         const HpmPoint p = evaluate(x, dp, w);
         values.push_back(which == HpmEfficiency::Overall      ? p.eta
                          : which == HpmEfficiency::Mechanical ? p.eta_mech

@@ -8,8 +8,9 @@
 //  - infeasible is +inf; an interpolation that gives a non-zero weight to a +inf node returns +inf,
 //    never NaN. A node with weight exactly 0 is not touched (so a next state landing exactly on a
 //    feasible node next to an infeasible one is feasible).
-//  - points within kSnap cells of a node are snapped onto it, so that a next state computed as
-//    x0 + i dx with rounding error still lands on node i exactly (exact-on-grid problems stay exact).
+//  - the axes are core/axis.hpp's, located with Axis::locate_snapped: points within kSnap cells of a
+//    node are snapped onto it, so that a next state computed as x0 + i dx with rounding error still
+//    lands on node i exactly (exact-on-grid problems stay exact).
 #pragma once
 
 #include <algorithm>
@@ -22,72 +23,13 @@
 #include <string>
 #include <vector>
 
+#include "core/axis.hpp"
+
 namespace hhv::dp {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Largest number of state dimensions the engine handles.
 inline constexpr std::size_t kMaxStateDims = 4;
-/// Snap tolerance, in cells: a point this close to a node is treated as on it.
-inline constexpr double kSnap = 1e-9;
-
-/// One grid axis: strictly increasing points, uniform or rectilinear.
-class Axis {
- public:
-  Axis() = default;
-  /// n >= 2 evenly spaced points from lo to hi (lo < hi). @throws InputError
-  static Axis uniform(double lo, double hi, std::size_t n);
-  /// Strictly increasing finite points, at least 2. Detected as uniform when evenly spaced to
-  /// 1e-12 relative. @throws InputError
-  static Axis from_points(std::vector<double> points);
-
-  std::size_t size() const { return points_.size(); }
-  double operator[](std::size_t i) const { return points_[i]; }
-  const std::vector<double>& points() const { return points_; }
-  double lo() const { return points_.front(); }
-  double hi() const { return points_.back(); }
-  bool is_uniform() const { return uniform_; }
-  /// Spacing of a uniform axis (mean spacing otherwise).
-  double step() const { return step_; }
-  double inv_step() const { return inv_step_; }
-
-  /// Cell of x: i in [0, n-2] and fraction f in [0, 1] with x = (1-f) p[i] + f p[i+1]. Returns
-  /// false when x is NaN or outside [lo, hi] by more than kSnap cells.
-  bool locate(double x, std::size_t& i, double& f) const {
-    if (uniform_) return locate_uniform(x, points_.front(), inv_step_, points_.size(), i, f);
-    return locate_general(x, i, f);
-  }
-
-  /// Fast path for uniform axes, written for the hot loop (no member access).
-  [[gnu::always_inline]] static bool locate_uniform(double x, double lo, double inv_dx, std::size_t n, std::size_t& i,
-                                                    double& f) {
-    double t = (x - lo) * inv_dx;
-    const double last = static_cast<double>(n - 1);
-    if (!(t >= -kSnap && t <= last + kSnap)) return false;  // also rejects NaN
-    t = t < 0.0 ? 0.0 : (t > last ? last : t);
-    std::size_t c = static_cast<std::size_t>(t);  // floor (t >= 0); no libm call in the hot loop
-    double r = t - static_cast<double>(c);
-    if (r >= 1.0 - kSnap) {  // just below node c+1: snap onto it
-      c += 1;
-      r = 0.0;
-    } else if (r <= kSnap) {
-      r = 0.0;
-    }
-    if (c >= n - 1) {  // on the last node
-      c = n - 2;
-      r = 1.0;
-    }
-    i = c;
-    f = r;
-    return true;
-  }
-
- private:
-  bool locate_general(double x, std::size_t& i, double& f) const;
-  std::vector<double> points_;
-  bool uniform_ = false;
-  double step_ = 0.0;
-  double inv_step_ = 0.0;
-};
 
 /// Linear interpolation with the +inf rule: a zero-weight end is not touched.
 [[gnu::always_inline]] inline double lerp_inf(double a, double b, double f) {
@@ -123,7 +65,7 @@ class StateGrid {
     const std::size_t D = axes_.size();
     for (std::size_t d = 0; d < D; ++d) {
       std::size_t i = 0;
-      if (!axes_[d].locate(x[d], i, f[d])) return kInf;
+      if (!axes_[d].locate_snapped(x[d], i, f[d])) return kInf;
       base += i * strides_[d];
     }
     const std::size_t corners = std::size_t{1} << D;

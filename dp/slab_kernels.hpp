@@ -27,7 +27,7 @@ struct Uniform1 {
   [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
     std::size_t i;
     double f;
-    if (!Axis::locate_uniform(nx[0][idx], lo, inv, n, i, f)) return kInf;
+    if (!Axis::locate_snapped_uniform(nx[0][idx], lo, inv, n, i, f)) return kInf;
     return lerp_inf(J[i], J[i + 1], f);
   }
 };
@@ -40,8 +40,8 @@ struct Uniform2 {
   [[gnu::always_inline]] double operator()(const std::array<double*, kMaxStateDims>& nx, std::size_t idx) const {
     std::size_t i, j;
     double f, g;
-    if (!Axis::locate_uniform(nx[0][idx], lo0, inv0, n0, i, f)) return kInf;
-    if (!Axis::locate_uniform(nx[1][idx], lo1, inv1, n1, j, g)) return kInf;
+    if (!Axis::locate_snapped_uniform(nx[0][idx], lo0, inv0, n0, i, f)) return kInf;
+    if (!Axis::locate_snapped_uniform(nx[1][idx], lo1, inv1, n1, j, g)) return kInf;
     const T* p = J + i + n0 * j;
     const double r0 = lerp_inf(p[0], p[1], f);
     if (g == 0.0) return r0;
@@ -76,7 +76,7 @@ struct Line {
                                               double& f) {
   std::size_t i = 0;
   if (line == nullptr) {
-    if (!axis.locate(x, i, f)) {
+    if (!axis.locate_snapped(x, i, f)) {
       a = -1;
       return;
     }
@@ -115,9 +115,9 @@ struct Line {
     return;
   }
   if (axis.is_uniform())
-    Axis::locate_uniform(x, axis.lo(), axis.inv_step(), axis.size(), i, f);
+    Axis::locate_snapped_uniform(x, axis.lo(), axis.inv_step(), axis.size(), i, f);
   else
-    axis.locate(x, i, f);
+    axis.locate_snapped(x, i, f);
   a = static_cast<int>(i) + 1;
   b = a + 1;
 }

@@ -35,9 +35,9 @@ VehicleConfig without_accumulators(const VehicleConfig& v) {
 double best_bsfc(const EngineModel& e) {
   const Table2& fuel = e.fuel_table();
   double best = kInf;
-  for (double w : fuel.axis(0).points) {
+  for (double w : fuel.axis(0).points()) {
     if (w < e.idle_speed() || w > e.max_speed()) continue;
-    for (double T : fuel.axis(1).points)
+    for (double T : fuel.axis(1).points())
       if (T > 0.0 && T <= e.max_torque(w)) best = std::min(best, e.bsfc(w, T));
   }
   HHV_THROW_UNLESS(best < kInf, "engine " + e.name() + ": no fuel map node with torque > 0 in its speed range");
@@ -142,7 +142,7 @@ void VehiclePlant::build_pressure_table(std::size_t n) {
 // Fuel rows: on the map's torque axis when uniform from 0 (the lookup is then the map's bilinear
 // value), else on kMaxFuelPoints uniform points from 0 to the axis top.
 void VehiclePlant::build_fuel_torque_axis() {
-  const auto& ta = engine_.fuel_table().axis(1).points;
+  const auto& ta = engine_.fuel_table().axis(1).points();
   bool uniform = ta.size() <= kMaxFuelPoints && ta.front() == 0.0;
   const double dT = (ta.back() - ta.front()) / static_cast<double>(ta.size() - 1);
   for (std::size_t j = 0; uniform && j < ta.size(); ++j)

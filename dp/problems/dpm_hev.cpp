@@ -41,7 +41,7 @@ std::string fmt(double v) {
 }
 
 Table1 column_table(const CsvTable& csv, const std::string& x, const std::string& y, Extrapolate policy) {
-  return Table1(csv.source() + ":" + y, {hhv::Axis(x, csv.numeric_column(x))}, csv.numeric_column(y), policy);
+  return Table1(csv.source() + ":" + y, {Axis(x, csv.numeric_column(x))}, csv.numeric_column(y), policy);
 }
 
 // The motor map is stored long (one row per (ω, |T|) point, ω-major); rebuild its grid and check
@@ -63,7 +63,7 @@ Table2 motor_map(const CsvTable& csv) {
                          ", torque_abs_Nm = " + fmt(ts[i % ts.size()]) + " (full grid, speed-major)");
     HHV_THROW_UNLESS(e[i] > 0.0 && e[i] <= 1.0, csv.where(i) + ": efficiency = " + fmt(e[i]) + " must be in (0, 1]");
   }
-  return Table2(csv.source(), {hhv::Axis("speed_rad_s", ws), hhv::Axis("torque_abs_Nm", ts)}, e, Extrapolate::Clamp);
+  return Table2(csv.source(), {Axis("speed_rad_s", ws), Axis("torque_abs_Nm", ts)}, e, Extrapolate::Clamp);
 }
 
 // One control row of the hot loop: I = e (V − √(V² − 4 R P)) / (2 R) = 2 e P / (V + √(V² − 4 R P))
@@ -164,7 +164,7 @@ void DpmHevSetup::validate() const {
 
 DpmHevProblem::DpmHevProblem(const DpmHevData& data, const DpmHevSetup& setup) : data_(data), setup_(setup) {
   setup_.validate();
-  states_ = dp::StateGrid({dp::Axis::uniform(setup_.soc_min, setup_.soc_max, setup_.soc_points)});
+  states_ = dp::StateGrid({Axis::uniform(setup_.soc_min, setup_.soc_max, setup_.soc_points)});
   std::vector<double> u(setup_.u_points);
   for (std::size_t j = 0; j < u.size(); ++j)
     u[j] = -1.0 + 2.0 * static_cast<double>(j) / static_cast<double>(u.size() - 1);
@@ -208,11 +208,11 @@ DpmHevProblem::Drive DpmHevProblem::drive(std::size_t k, double u) const {
   if ((te > 0 && w < kEngineMinSpeed_rad_s) || (ttot < 0 && tm > 0)) r.feasible = false;
   if (te > data_.engine_max_torque_Nm(w)) r.feasible = false;
   r.fuel_rate_kg_s = te * w / (data_.engine_efficiency(w) * kFuelHeatingValue_J_kg);
-  const hhv::Axis& mw = data_.motor_efficiency.axis(0);
-  const hhv::Axis& mt = data_.motor_efficiency.axis(1);
+  const Axis& mw = data_.motor_efficiency.axis(0);
+  const Axis& mt = data_.motor_efficiency.axis(1);
   const double ta = std::abs(tm);
   double eta = 1.0;
-  if (w < mw.front() || w > mw.back() || ta < mt.front() || ta > mt.back())
+  if (w < mw.lo() || w > mw.hi() || ta < mt.lo() || ta > mt.hi())
     r.feasible = false;  // off the map
   else
     eta = data_.motor_efficiency(w, ta);

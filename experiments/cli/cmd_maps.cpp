@@ -32,8 +32,8 @@ std::vector<double> scaled(const std::vector<double>& v, double factor) {
 
 void write_engine(ResultFile& file, const EngineModel& engine) {
   const auto& fuel = engine.fuel_table();
-  const auto& speeds = fuel.axis(0).points;
-  const auto& torques = fuel.axis(1).points;
+  const auto& speeds = fuel.axis(0).points();
+  const auto& torques = fuel.axis(1).points();
   file.write_dataset("/engine/speed_rpm", scaled(speeds, 1.0 / units::kRpmToRadPerS), {speeds.size()}, "rpm");
   file.write_dataset("/engine/torque_Nm", torques, {torques.size()}, "N*m");
   file.write_dataset("/engine/fuel_g_per_s", scaled(fuel.values(), 1e3), {speeds.size(), torques.size()}, "g/s");
@@ -58,9 +58,9 @@ void write_hpm(ResultFile& file, const Hpm& hpm) {
   for (int i = 0; i < 3; ++i) {
     const Table3 t = hpm.efficiency_table(kinds[i]);
     if (i == 0) {
-      const auto& x = t.axis(0).points;
-      const auto& dp = t.axis(1).points;
-      const auto& w = t.axis(2).points;
+      const auto& x = t.axis(0).points();
+      const auto& dp = t.axis(1).points();
+      const auto& w = t.axis(2).points();
       file.write_dataset("/hpm/displacement_fraction", x, {x.size()}, "1");
       file.write_dataset("/hpm/pressure_difference_MPa", scaled(dp, 1.0 / units::kMPa), {dp.size()}, "MPa");
       file.write_dataset("/hpm/speed_rpm", scaled(w, 1.0 / units::kRpmToRadPerS), {w.size()}, "rpm");

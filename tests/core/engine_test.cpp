@@ -65,8 +65,8 @@ BsfcMin scan_min_bsfc(const EngineModel& m) {
 BsfcMin node_min_bsfc(const EngineModel& m) {
   BsfcMin best;
   const Table2& f = m.fuel_table();
-  const auto& ws = f.axis(0).points;
-  const auto& ts = f.axis(1).points;
+  const auto& ws = f.axis(0).points();
+  const auto& ts = f.axis(1).points();
   for (std::size_t i = 0; i < ws.size(); ++i) {
     for (std::size_t j = 0; j < ts.size(); ++j) {
       if (ts[j] <= 0.0 || ts[j] > m.max_torque(ws[i]) + 1e-9) continue;

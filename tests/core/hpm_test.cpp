@@ -350,9 +350,9 @@ TEST(Hpm, EfficiencyTableHoldsModelValuesOnItsGrid) {
   const Table3 table = hpm().efficiency_table(HpmEfficiency::Overall, {0.2, 0.6, 1.0},
                                               {MPa_to_Pa(10.0), MPa_to_Pa(20.0), MPa_to_Pa(40.0)},
                                               {rpm_to_rad_per_s(500.0), rpm_to_rad_per_s(1500.0)});
-  EXPECT_EQ(table.axis(0).name, "displacement_fraction");
-  EXPECT_EQ(table.axis(1).name, "pressure_difference_Pa");
-  EXPECT_EQ(table.axis(2).name, "speed_rad_per_s");
+  EXPECT_EQ(table.axis(0).name(), "displacement_fraction");
+  EXPECT_EQ(table.axis(1).name(), "pressure_difference_Pa");
+  EXPECT_EQ(table.axis(2).name(), "speed_rad_per_s");
   EXPECT_EQ(table.values().size(), 18u);
   EXPECT_DOUBLE_EQ(table(0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0)),
                    hpm().efficiency(0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0)));
@@ -368,8 +368,8 @@ TEST(Hpm, EfficiencyTableHoldsModelValuesOnItsGrid) {
   const Table3 vol = hpm().efficiency_table(HpmEfficiency::Volumetric);
   const Table3 all = hpm().efficiency_table();
   EXPECT_EQ(all.values().size(), 20u * 45u * 24u);
-  EXPECT_DOUBLE_EQ(all.axis(2).back(), HpmParams{}.speed_max);
-  EXPECT_DOUBLE_EQ(all.axis(1).back(), HpmParams{}.pressure_peak);
+  EXPECT_DOUBLE_EQ(all.axis(2).hi(), HpmParams{}.speed_max);
+  EXPECT_DOUBLE_EQ(all.axis(1).hi(), HpmParams{}.pressure_peak);
   for (std::size_t i = 0; i < all.values().size(); ++i) {
     EXPECT_NEAR(all.values()[i], mech.values()[i] * vol.values()[i], 1e-15);
   }

@@ -13,8 +13,8 @@ TEST(Table, BilinearInterpolationReproducesABilinearFunctionExactly) {
   const Axis x("x", {0.0, 1.0, 3.0});
   const Axis y("y", {-1.0, 2.0});
   std::vector<double> v;
-  for (double xi : x.points)
-    for (double yj : y.points) v.push_back(1 + 2 * xi + 3 * yj + 4 * xi * yj);
+  for (double xi : x.points())
+    for (double yj : y.points()) v.push_back(1 + 2 * xi + 3 * yj + 4 * xi * yj);
   const Table2 t("f", {x, y}, v);
   for (double xi : {0.0, 0.3, 1.0, 2.2, 3.0})
     for (double yj : {-1.0, 0.1, 2.0}) EXPECT_NEAR(t(xi, yj), 1 + 2 * xi + 3 * yj + 4 * xi * yj, 1e-12);
@@ -23,9 +23,9 @@ TEST(Table, BilinearInterpolationReproducesABilinearFunctionExactly) {
 TEST(Table, TrilinearMatchesTrilinearFunction) {
   const Axis a("a", {0, 1}), b("b", {0, 2, 4}), c("c", {1, 2});
   std::vector<double> v;
-  for (double i : a.points)
-    for (double j : b.points)
-      for (double k : c.points) v.push_back(i * j * k + j);
+  for (double i : a.points())
+    for (double j : b.points())
+      for (double k : c.points()) v.push_back(i * j * k + j);
   const Table3 t("g", {a, b, c}, v);
   EXPECT_NEAR(t(0.5, 3.0, 1.5), 0.5 * 3 * 1.5 + 3, 1e-12);
 }

@@ -21,17 +21,17 @@ TEST(DpGrid, UniformAxisLocatesAndSnaps) {
   EXPECT_TRUE(a.is_uniform());
   std::size_t i;
   double f;
-  ASSERT_TRUE(a.locate(17e6 + 0.1e6 * 57, i, f));
+  ASSERT_TRUE(a.locate_snapped(17e6 + 0.1e6 * 57, i, f));
   EXPECT_EQ(i, 57u);
   EXPECT_EQ(f, 0.0);
-  ASSERT_TRUE(a.locate(40e6, i, f));
+  ASSERT_TRUE(a.locate_snapped(40e6, i, f));
   EXPECT_EQ(i, 229u);
   EXPECT_EQ(f, 1.0);
-  ASSERT_TRUE(a.locate(17.25e6, i, f));
+  ASSERT_TRUE(a.locate_snapped(17.25e6, i, f));
   EXPECT_EQ(i, 2u);
   EXPECT_NEAR(f, 0.5, 1e-9);
-  EXPECT_FALSE(a.locate(16.9e6, i, f));
-  EXPECT_FALSE(a.locate(std::nan(""), i, f));
+  EXPECT_FALSE(a.locate_snapped(16.9e6, i, f));
+  EXPECT_FALSE(a.locate_snapped(std::nan(""), i, f));
 }
 
 // The middle node of a symmetric axis is exactly 0 (the HPM's closed valve, tested with x == 0),
@@ -48,16 +48,16 @@ TEST(DpGrid, SymmetricUniformAxisHoldsAnExactZero) {
 }
 
 TEST(DpGrid, RectilinearAxisLocates) {
-  const Axis a = Axis::from_points({0.0, 1.0, 3.0, 7.0});
+  const Axis a("x", {0.0, 1.0, 3.0, 7.0});
   EXPECT_FALSE(a.is_uniform());
   std::size_t i;
   double f;
-  ASSERT_TRUE(a.locate(5.0, i, f));
+  ASSERT_TRUE(a.locate_snapped(5.0, i, f));
   EXPECT_EQ(i, 2u);
   EXPECT_DOUBLE_EQ(f, 0.5);
-  ASSERT_TRUE(a.locate(3.0, i, f));
+  ASSERT_TRUE(a.locate_snapped(3.0, i, f));
   EXPECT_EQ(a[i] + f * (a[i + 1] - a[i]), 3.0);
-  EXPECT_TRUE(Axis::from_points({0.0, 0.5, 1.0}).is_uniform());
+  EXPECT_TRUE(Axis("x", {0.0, 0.5, 1.0}).is_uniform());
 }
 
 TEST(DpGrid, InterpolationTouchingInfiniteNodeIsInfiniteNeverNaN) {
@@ -80,7 +80,7 @@ TEST(DpGrid, InterpolationTouchingInfiniteNodeIsInfiniteNeverNaN) {
 TEST(DpGrid, BadGridsAreInputErrors) {
   EXPECT_THROW(Axis::uniform(0, 1, 1), InputError);
   EXPECT_THROW(Axis::uniform(1, 1, 5), InputError);
-  EXPECT_THROW(Axis::from_points({0.0, 0.0, 1.0}), InputError);
+  EXPECT_THROW(Axis("x", {0.0, 0.0, 1.0}), InputError);
   EXPECT_THROW(ControlGrid(std::vector<std::vector<double>>{}), InputError);
   EXPECT_THROW(ControlGrid(std::vector<std::vector<double>>{{1.0}, {}}), InputError);
   try {
