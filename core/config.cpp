@@ -167,6 +167,30 @@ void TomlReader::text(std::string_view key, std::string& value, const std::vecto
   value = v;
 }
 
+void TomlReader::texts(std::string_view key, std::vector<std::string>& values) {
+  const auto* node = find(key);
+  if (node == nullptr) return;
+  const auto* array = node->as_array();
+  HHV_THROW_UNLESS(array != nullptr, where(key, *node) + ": " + std::string(key) +
+                                         " must be an array of strings, got " + type_name(*node));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const auto& element = *array->get(i);
+    HHV_THROW_UNLESS(element.is_string(), where(key, *node) + ": " + std::string(key) + "[" + std::to_string(i) +
+                                              "] must be a string, got " + type_name(element));
+    out.push_back(*element.value<std::string>());
+  }
+  values = std::move(out);
+}
+
+void TomlReader::optional_number(std::string_view key, std::optional<double>& si_value, double to_si,
+                                 const Rule& rule) {
+  if (!has(key)) return;
+  double v = 0.0;
+  number(key, v, to_si, rule);
+  si_value = v;
+}
+
 void TomlReader::flag(std::string_view key, bool& value) {
   const auto* node = find(key);
   if (node == nullptr) return;
@@ -212,6 +236,7 @@ void TomlWriter::number(std::string_view key, const double& si_value, double to_
 }
 
 void TomlWriter::numbers(std::string_view key, const std::vector<double>& si_values, double to_si, const Rule&) {
+  if (si_values.empty()) return;
   std::string text = "[";
   for (std::size_t i = 0; i < si_values.size(); ++i) text += (i ? ", " : "") + format_number(si_values[i] / to_si);
   put(key, text + "]");
@@ -225,7 +250,19 @@ void TomlWriter::text(std::string_view key, const std::string& value, const std:
   put(key, quoted.str());
 }
 
+void TomlWriter::texts(std::string_view key, const std::vector<std::string>& values) {
+  std::ostringstream text;
+  text << "[";
+  for (std::size_t i = 0; i < values.size(); ++i) text << (i ? ", " : "") << toml::value<std::string>(values[i]);
+  put(key, text.str() + "]");
+}
+
 void TomlWriter::flag(std::string_view key, const bool& value) { put(key, value ? "true" : "false"); }
+
+void TomlWriter::optional_number(std::string_view key, const std::optional<double>& si_value, double to_si,
+                                 const Rule& rule) {
+  if (si_value) number(key, *si_value, to_si, rule);
+}
 
 std::string TomlWriter::str() const {
   std::string out;

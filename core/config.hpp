@@ -9,12 +9,16 @@
 // that break a rule are InputErrors naming file:line (or "override key=value") and the key.
 // A key bound without a rule only has to be a finite number (an int for integer()): for the fields
 // of a struct whose validate() holds their ranges, which the loader reports at where(key).
+// field_count<T>() in a static_assert beside a bind() list stops the build when the struct gains a
+// field the list does not know of.
 #pragma once
 
 #include <toml++/toml.h>
 
+#include <cstddef>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <string_view>
@@ -45,7 +49,12 @@ class TomlReader {
   void integer(std::string_view key, int& value, int min = std::numeric_limits<int>::min(),
                int max = std::numeric_limits<int>::max());
   void text(std::string_view key, std::string& value, const std::vector<std::string>& allowed = {});
+  /// An array of strings (possibly empty).
+  void texts(std::string_view key, std::vector<std::string>& values);
   void flag(std::string_view key, bool& value);
+  /// A number that may be absent: set when the key is given, left as it is otherwise.
+  void optional_number(std::string_view key, std::optional<double>& si_value, double to_si,
+                       const Rule& rule = any_finite());
   /// True if the document (or an override) sets the key.
   bool has(std::string_view key) const;
 
@@ -69,12 +78,17 @@ class TomlReader {
 class TomlWriter {
  public:
   void number(std::string_view key, const double& si_value, double to_si, const Rule& rule = any_finite());
+  /// Writes nothing for an empty array, which the reader refuses (absent, the key keeps its default).
   void numbers(std::string_view key, const std::vector<double>& si_values, double to_si,
                const Rule& rule = any_finite());
   void integer(std::string_view key, const int& value, int min = std::numeric_limits<int>::min(),
                int max = std::numeric_limits<int>::max());
   void text(std::string_view key, const std::string& value, const std::vector<std::string>& allowed = {});
+  void texts(std::string_view key, const std::vector<std::string>& values);
   void flag(std::string_view key, const bool& value);
+  /// Writes nothing for an absent value (which reads back as absent).
+  void optional_number(std::string_view key, const std::optional<double>& si_value, double to_si,
+                       const Rule& rule = any_finite());
   bool has(std::string_view) const { return true; }
 
   /// The document: sections in the order first written, keys in bind() order.
@@ -88,6 +102,24 @@ class TomlWriter {
   };
   std::vector<Section> sections_;
 };
+
+namespace detail {
+struct AnyField {  // converts to any field's type, in unevaluated contexts only
+  template <class T>
+  operator T() const;
+};
+}  // namespace detail
+
+/// Number of fields of an aggregate struct (the most initializers T{...} takes), for a
+/// static_assert beside a bind() list: a field added to the struct then stops the build until the
+/// list (or its note of the fields it leaves out) says what becomes of it.
+template <class T, class... Fields>
+constexpr std::size_t field_count() {
+  if constexpr (requires { T{Fields{}..., detail::AnyField{}}; })
+    return field_count<T, Fields..., detail::AnyField>();
+  else
+    return sizeof...(Fields);
+}
 
 /// Parses a TOML file. @throws InputError "file:line: TOML syntax error: ..." or a missing file.
 toml::table parse_toml_file(const std::string& path);

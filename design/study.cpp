@@ -3,7 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "controllers/shift_schedule.hpp"
 #include "core/config.hpp"
@@ -49,6 +52,120 @@ void check_vehicle_key(const VehicleConfig& base, const std::string& key, double
   } catch (const InputError& e) {
     throw InputError(where + ": " + key + " = " + format_number(value) + " does not make a valid vehicle: " + e.what());
   }
+}
+
+// Every key of a study file, listed once: parse_study reads them and to_toml writes them (and so
+// the fingerprint hashes them) by the same lines. Not listed: what parse_study derives or resolves
+// (a case's label, an axis's from/to/points as its values, a CSV schedule's gears and hash) and
+// where the study came from (source, text).
+template <class V>
+void bind(V& v, DpSettings& d) {
+  int grid_pressure = static_cast<int>(d.grid_pressure), grid_displacement = static_cast<int>(d.grid_displacement);
+  v.integer("dp.grid_pressure", grid_pressure, 2, 100000);
+  v.integer("dp.grid_displacement", grid_displacement, 2, 100000);
+  d.grid_pressure = static_cast<std::size_t>(grid_pressure);
+  d.grid_displacement = static_cast<std::size_t>(grid_displacement);
+  v.number("dp.final_tolerance_MPa", d.final_tolerance_MPa, 1.0, config::positive());
+  v.optional_number("dp.p0_MPa", d.p0_MPa, 1.0, config::positive());
+  v.flag("dp.cap_demand", d.cap_demand);
+}
+
+template <class V>
+void bind(V& v, RuleSettings& r) {
+  v.text("rule.schedule", r.schedule);
+  v.number("rule.hysteresis_kmh", r.hysteresis_kmh, 1.0, config::non_negative());
+  v.number("rule.pressure_reserve_MPa", r.pressure_reserve_MPa, 1.0, config::non_negative());
+}
+
+// An upper limit whose default, +inf, is none: a key present only when finite.
+template <class V>
+void limit(V& v, std::string_view key, double& value) {
+  std::optional<double> given;
+  if (std::isfinite(value)) given = value;
+  v.optional_number(key, given, 1.0, config::positive());
+  value = given.value_or(std::numeric_limits<double>::infinity());
+}
+
+template <class V>
+void bind(V& v, DesignConstraints& c) {
+  v.number("constraints.braking_intensity", c.braking_intensity, 1.0, Rule{0.0, 1.0, false, false});
+  v.number("constraints.braking_speed_kmh", c.braking_speed_kmh, 1.0, config::positive());
+  limit(v, "constraints.gas_volume_max_L", c.gas_volume_max_L);
+  limit(v, "constraints.accumulator_mass_max_kg", c.accumulator_mass_max_kg);
+}
+
+template <class V>
+void bind(V& v, OptimizeSettings& o) {
+  v.text("optimize.method", o.method, {"nlopt", "ipopt", "pareto"});
+  v.text("optimize.algorithm", o.algorithm,
+         {"LN_COBYLA", "LN_BOBYQA", "LN_SBPLX", "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES"});
+  v.integer("optimize.max_evaluations", o.max_evaluations, 1, 100000);
+  v.number("optimize.xtol_rel", o.xtol_rel, 1.0, config::positive());
+  v.number("optimize.penalty", o.penalty, 1.0, config::positive());
+  v.integer("optimize.surrogate_rounds", o.surrogate_rounds, 1, 100);
+  v.number("optimize.trust_radius", o.trust_radius, 1.0, Rule{0.0, 1.0, true, false});
+  v.numbers("optimize.front_gas_volume_max_L", o.front_gas_volume_max_L, 1.0, config::positive());
+}
+
+// The sections of the study's root table ([[case]], [[axis]] and [[variable]] are read one table each).
+template <class V>
+void bind(V& v, Study& s) {
+  v.text("study.name", s.name);
+  v.text("study.vehicle", s.vehicle);
+  v.texts("study.set", s.set);
+  v.text("study.data_dir", s.data_dir);
+  std::string objective = to_string(s.objective);
+  v.text("study.objective", objective, {"dp", "rule", "both"});
+  s.objective = objective == "rule"   ? ObjectiveKind::Rule
+                : objective == "both" ? ObjectiveKind::Both
+                                      : ObjectiveKind::Dp;
+  v.integer("study.threads", s.threads, 0, 4096);
+  bind(v, s.dp);
+  bind(v, s.rule);
+  bind(v, s.constraints);
+  bind(v, s.optimize);
+}
+
+template <class V>
+void bind(V& v, StudyCase& c) {
+  v.text("cycle", c.cycle);
+  v.number("mass_kg", c.mass_kg, 1.0, config::positive());
+  v.number("weight", c.weight, 1.0, config::positive());
+}
+
+template <class V>
+void bind(V& v, StudyAxis& a) {
+  v.text("key", a.key);
+  v.numbers("values", a.values, 1.0, config::any_finite());
+}
+
+template <class V>
+void bind(V& v, StudyVariable& x) {
+  v.text("key", x.key);
+  v.number("lower", x.lower, 1.0, config::any_finite());
+  v.number("upper", x.upper, 1.0, config::any_finite());
+  if (!v.has("start")) x.start = 0.5 * (x.lower + x.upper);  // (TomlWriter has every key: start stays)
+  v.number("start", x.start, 1.0, config::any_finite());
+}
+
+// Each field is in a bind() above or in its note of what is left out: a new one stops the build here
+// until it is listed (and so fingerprinted) or noted.
+using config::field_count;
+static_assert(field_count<Study>() == 15, "a Study field is neither bound nor noted as left out");
+static_assert(field_count<DpSettings>() == 5, "a DpSettings field is not bound");
+static_assert(field_count<RuleSettings>() == 5, "a RuleSettings field is neither bound nor noted as left out");
+static_assert(field_count<DesignConstraints>() == 4, "a DesignConstraints field is not bound");
+static_assert(field_count<OptimizeSettings>() == 8, "an OptimizeSettings field is not bound");
+static_assert(field_count<StudyCase>() == 4, "a StudyCase field is neither bound nor noted as left out");
+static_assert(field_count<StudyAxis>() == 2, "a StudyAxis field is not bound");
+static_assert(field_count<StudyVariable>() == 4, "a StudyVariable field is not bound");
+
+// One [[name]] table of to_toml.
+template <class T>
+std::string array_table(const char* name, T item) {
+  config::TomlWriter w;
+  bind(w, item);
+  return std::string("\n[[").append(name).append("]]\n").append(w.str());
 }
 
 }  // namespace
@@ -97,26 +214,31 @@ std::vector<std::string> Study::design_keys() const {
 }
 
 std::string Study::fingerprint() const {
-  std::ostringstream s;
-  // The build too: results of another hhv (other physics, perhaps) are never mixed into a sweep.
-  s << "build=" << git_commit() << "\n";
-  s << "vehicle=" << to_toml(load_vehicle(vehicle, set, data_dir)) << "\nobjective=" << to_string(objective) << "\n";
-  for (const auto& c : cases)
-    s << "case " << c.cycle << " " << format_number(c.mass_kg) << " " << format_number(c.weight) << "\n";
-  s << "dp " << dp.grid_pressure << " " << dp.grid_displacement << " " << format_number(dp.final_tolerance_MPa) << " "
-    << (dp.p0_MPa ? format_number(*dp.p0_MPa) : "-") << " " << dp.cap_demand << "\n";
-  if (objective != ObjectiveKind::Dp)
-    s << "rule " << rule.schedule << " " << rule.schedule_hash << " " << format_number(rule.hysteresis_kmh) << " "
-      << format_number(rule.pressure_reserve_MPa) << "\n";
-  for (const auto& a : axes) {
-    s << "axis " << a.key;
-    for (double v : a.values) s << " " << format_number(v);
-    s << "\n";
-  }
-  s << "constraints " << format_number(constraints.braking_intensity) << " "
-    << format_number(constraints.braking_speed_kmh) << " " << format_number(constraints.gas_volume_max_L) << " "
-    << format_number(constraints.accumulator_mass_max_kg) << "\n";
-  return fnv1a_hex(s.str());
+  // The whole resolved study but what cannot change a point's results: its name, the thread count,
+  // and the rule's settings while only the DP runs.
+  Study s = *this;
+  s.name = Study{}.name;
+  s.threads = Study{}.threads;
+  if (objective == ObjectiveKind::Dp) s.rule = RuleSettings{};
+  std::ostringstream f;
+  // With it what it names outside itself: the vehicle as resolved, the CSV schedule's contents, and
+  // the build (results of another hhv, other physics perhaps, are never mixed into a sweep).
+  f << "build=" << git_commit() << "\n";
+  f << "vehicle=" << to_toml(load_vehicle(vehicle, set, data_dir)) << "\n";
+  f << "schedule_hash=" << s.rule.schedule_hash << "\n";
+  f << "study=" << to_toml(s);
+  return fnv1a_hex(f.str());
+}
+
+std::string to_toml(const Study& study) {
+  config::TomlWriter w;
+  Study s = study;
+  bind(w, s);
+  std::string out = w.str();
+  for (const auto& c : s.cases) out += array_table("case", c);
+  for (const auto& a : s.axes) out += array_table("axis", a);
+  for (const auto& v : s.variables) out += array_table("variable", v);
+  return out;
 }
 
 Study load_study(const std::filesystem::path& file, const std::string& kind) {
@@ -135,46 +257,12 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   auto cases = take_tables(root, "case", source);
   auto axes = take_tables(root, "axis", source);
   auto vars = take_tables(root, "variable", source);
-  // study.set: an array of strings, read here (the reader has no string arrays).
-  if (auto* st = root.get("study"); st && st->is_table()) {
-    if (auto* set = st->as_table()->get("set")) {
-      const auto* arr = set->as_array();
-      HHV_THROW_UNLESS(arr != nullptr, line_of(*set, source) + ": study.set must be an array of \"key=value\" strings");
-      for (const auto& el : *arr) {
-        HHV_THROW_UNLESS(el.is_string(),
-                         line_of(*set, source) + ": study.set must be an array of \"key=value\" strings");
-        s.set.push_back(*el.value<std::string>());
-      }
-      st->as_table()->erase("set");
-    }
-  }
-
   config::TomlReader r(std::move(root), source);
-  r.text("study.name", s.name);
-  r.text("study.vehicle", s.vehicle);
-  r.text("study.data_dir", s.data_dir);
-  std::string objective = "dp";
-  r.text("study.objective", objective, {"dp", "rule", "both"});
-  s.objective = objective == "rule"   ? ObjectiveKind::Rule
-                : objective == "both" ? ObjectiveKind::Both
-                                      : ObjectiveKind::Dp;
-  r.integer("study.threads", s.threads, 0, 4096);
-  int gp = static_cast<int>(s.dp.grid_pressure), gd = static_cast<int>(s.dp.grid_displacement);
-  r.integer("dp.grid_pressure", gp, 2, 100000);
-  r.integer("dp.grid_displacement", gd, 2, 100000);
-  s.dp.grid_pressure = static_cast<std::size_t>(gp);
-  s.dp.grid_displacement = static_cast<std::size_t>(gd);
-  r.number("dp.final_tolerance_MPa", s.dp.final_tolerance_MPa, 1.0, config::positive());
-  if (r.has("dp.p0_MPa")) {
-    double p0 = 0;
-    r.number("dp.p0_MPa", p0, 1.0, config::positive());
-    s.dp.p0_MPa = p0;
-  }
-  r.flag("dp.cap_demand", s.dp.cap_demand);
+  bind(r, s);
   HHV_THROW_UNLESS(s.dp.grid_displacement % 2 == 1,
-                   r.where("dp.grid_displacement") + ": dp.grid_displacement = " + std::to_string(gd) +
+                   r.where("dp.grid_displacement") +
+                       ": dp.grid_displacement = " + std::to_string(s.dp.grid_displacement) +
                        " must be odd, so that the grid holds x = 0 (HPM valve closed)");
-  r.text("rule.schedule", s.rule.schedule);
   if (s.rule.schedule != "dp" && s.rule.schedule != "economic" && s.rule.schedule != "dynamic") {
     HHV_THROW_UNLESS(std::filesystem::is_regular_file(s.rule.schedule),
                      r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule +
@@ -189,21 +277,6 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     csv << in.rdbuf();
     s.rule.schedule_hash = fnv1a_hex(csv.str());
   }
-  r.number("rule.hysteresis_kmh", s.rule.hysteresis_kmh, 1.0, config::non_negative());
-  r.number("rule.pressure_reserve_MPa", s.rule.pressure_reserve_MPa, 1.0, config::non_negative());
-  r.number("constraints.braking_intensity", s.constraints.braking_intensity, 1.0, Rule{0.0, 1.0, false, false});
-  r.number("constraints.braking_speed_kmh", s.constraints.braking_speed_kmh, 1.0, config::positive());
-  r.number("constraints.gas_volume_max_L", s.constraints.gas_volume_max_L, 1.0, config::positive());
-  r.number("constraints.accumulator_mass_max_kg", s.constraints.accumulator_mass_max_kg, 1.0, config::positive());
-  r.text("optimize.method", s.optimize.method, {"nlopt", "ipopt", "pareto"});
-  r.text("optimize.algorithm", s.optimize.algorithm,
-         {"LN_COBYLA", "LN_BOBYQA", "LN_SBPLX", "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES"});
-  r.integer("optimize.max_evaluations", s.optimize.max_evaluations, 1, 100000);
-  r.number("optimize.xtol_rel", s.optimize.xtol_rel, 1.0, config::positive());
-  r.number("optimize.penalty", s.optimize.penalty, 1.0, config::positive());
-  r.integer("optimize.surrogate_rounds", s.optimize.surrogate_rounds, 1, 100);
-  r.number("optimize.trust_radius", s.optimize.trust_radius, 1.0, Rule{0.0, 1.0, true, false});
-  r.numbers("optimize.front_gas_volume_max_L", s.optimize.front_gas_volume_max_L, 1.0, config::positive());
   r.finish();
 
   // The base vehicle must load (fixed overrides included); every design key is checked against it.
@@ -221,9 +294,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   for (auto& [t, where] : cases) {
     config::TomlReader cr(std::move(t), source);
     StudyCase c;
-    cr.text("cycle", c.cycle);
-    cr.number("mass_kg", c.mass_kg, 1.0, config::positive());
-    cr.number("weight", c.weight, 1.0, config::positive());
+    bind(cr, c);
     cr.finish();
     HHV_THROW_UNLESS(!c.cycle.empty(), where + ": [[case]] needs cycle = \"NAME\"");
     try {
@@ -244,13 +315,12 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   for (auto& [t, where] : axes) {
     config::TomlReader ar(std::move(t), source);
     StudyAxis a;
-    ar.text("key", a.key);
+    bind(ar, a);
     HHV_THROW_UNLESS(!a.key.empty(), where + ": [[axis]] needs key = \"section.key\"");
     if (ar.has("values")) {
       HHV_THROW_UNLESS(!ar.has("from") && !ar.has("to") && !ar.has("points"),
                        where + ": axis " + a.key + ": give values = [...] or from/to/points, not both");
-      ar.numbers("values", a.values, 1.0, config::any_finite());
-    } else {
+    } else {  // resolved into values
       double from = NAN, to = NAN;
       int points = 0;
       HHV_THROW_UNLESS(ar.has("from") && ar.has("to") && ar.has("points"),
@@ -272,13 +342,9 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   for (auto& [t, where] : vars) {
     config::TomlReader vr(std::move(t), source);
     StudyVariable v;
-    vr.text("key", v.key);
+    bind(vr, v);
     HHV_THROW_UNLESS(!v.key.empty() && vr.has("lower") && vr.has("upper"),
                      where + ": [[variable]] needs key, lower and upper");
-    vr.number("lower", v.lower, 1.0, config::any_finite());
-    vr.number("upper", v.upper, 1.0, config::any_finite());
-    v.start = 0.5 * (v.lower + v.upper);
-    vr.number("start", v.start, 1.0, config::any_finite());
     vr.finish();
     HHV_THROW_UNLESS(v.lower < v.upper, vr.where("upper") + ": variable " + v.key + ": upper = " +
                                             format_number(v.upper) + " must be > lower = " + format_number(v.lower));

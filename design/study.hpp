@@ -116,9 +116,9 @@ struct Study {
   std::vector<double> point(std::size_t i) const;
   /// Keys of the design vector: the axes' (sweeps) or the variables' (optimizations).
   std::vector<std::string> design_keys() const;
-  /// 16 hex digits over everything that determines a point's results (vehicle, cases, DP and rule
-  /// settings, axes, objective, constraints, the hhv build's git commit; not threads): a checkpoint of another study is
-  /// refused.
+  /// 16 hex digits over the whole resolved study (to_toml) less what cannot change a point's
+  /// results (name, threads; the rule's settings while only the DP runs), the resolved vehicle, the
+  /// CSV schedule's contents and the hhv build's git commit: a checkpoint of another study is refused.
   std::string fingerprint() const;
 };
 
@@ -127,6 +127,10 @@ struct Study {
 Study load_study(const std::filesystem::path& file, const std::string& kind);
 /// The same from text (`source` names it in messages).
 Study parse_study(const std::string& text, const std::string& source, const std::string& kind);
+
+/// The resolved study as a study file: every key with its value, defaults included, axes as
+/// values lists; parse_study reads it back to the same study.
+std::string to_toml(const Study& study);
 
 /// 64-bit FNV-1a of a text, as 16 hex digits.
 std::string fnv1a_hex(const std::string& text);
