@@ -128,8 +128,8 @@ Study load_study(const std::filesystem::path& file, const std::string& kind);
 /// The same from text (`source` names it in messages).
 Study parse_study(const std::string& text, const std::string& source, const std::string& kind);
 
-/// The resolved study as a study file: every key with its value, defaults included, axes as
-/// values lists; parse_study reads it back to the same study.
+/// The resolved study as a study file: every key with its value, defaults included (but a limit of
+/// none and an empty list, absent), axes as values lists; parse_study reads it back to the same study.
 std::string to_toml(const Study& study);
 
 /// 64-bit FNV-1a of a text, as 16 hex digits.
