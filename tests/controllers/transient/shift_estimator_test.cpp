@@ -16,7 +16,8 @@ const VehicleConfig& phhv() {
 }
 
 const GearShiftRun& upshift() {
-  static const GearShiftRun run = simulate_gear_shift(phhv(), GearShiftOptions{});
+  static const GearShiftOptions defaults;
+  static const GearShiftRun run = simulate_gear_shift(phhv(), defaults);
   return run;
 }
 

@@ -41,7 +41,7 @@ TEST(DpmHevCommand, BadInputExitsTwoAndInfeasibleExitsThree) {
   EXPECT_THAT(bad.err, HasSubstr("must be one of line, window, myinf, none"));
   const auto grid = test::run_hhv("dp-example dpm-hev --grid-soc 1");
   EXPECT_EQ(grid.exit_code, 2);
-  EXPECT_THAT(grid.err, HasSubstr("grid-soc = 1"));
+  EXPECT_THAT(grid.err, HasSubstr("--grid-soc: = 1 must be a whole number in [2, 100000]"));
   test::TempDir dir;
   dir.write("jn1015_stages.csv", "stage,speed_mps,accel_mps2,gear\n0,0,0,1\n1,1,1,7\n");
   const auto table = test::run_hhv("dp-example dpm-hev --data-dir '" + dir.path().string() + "'");

@@ -170,8 +170,10 @@ TEST(CmdDp, CompareTablePrintsTheReduction) {
 }
 
 TEST(CmdDp, BadInputExitsTwoWithOneLine) {
-  expect_failure("dp --vehicle phhv --cycle ece15 --grid-pressure 1", 2, "--grid-pressure = 1 must be >= 2");
-  expect_failure("dp --vehicle phhv --cycle ece15 --grid-displacement 1", 2, "--grid-displacement = 1 must be >= 2");
+  expect_failure("dp --vehicle phhv --cycle ece15 --grid-pressure 1", 2,
+                 "--grid-pressure: = 1 must be a whole number in [2, 100000]");
+  expect_failure("dp --vehicle phhv --cycle ece15 --grid-displacement 1", 2,
+                 "--grid-displacement: = 1 must be a whole number in [3, 100000]");
   expect_failure("dp --vehicle phhv --cycle ece15 --p-min-MPa 40 --p-max-MPa 17", 2,
                  "--p-min-MPa = 40 MPa must be < --p-max-MPa = 17 MPa");
   expect_failure("dp --vehicle phhv --cycle ece15 --p0-MPa 45", 2, "--p0-MPa");
