@@ -46,11 +46,8 @@ std::optional<std::string> VehiclePlant::capability_check() const {
   for (std::size_t k = 0; k < steps_.size(); ++k) {
     step(k, c);
     if (c.standstill) continue;
-    double hpm_best = 0.0;  // best HPM wheel torque: full displacement at the highest pressure
-    if (c.hpm_can_engage) {
-      const double dp = pressure_difference(hpa_, lpa_, pressure_max_);
-      hpm_best = hpm_to_wheel(hpm_.evaluate(1.0, dp, c.hpm_speed).torque_shaft);
-    }
+    // best HPM wheel torque: full displacement at the highest pressure
+    const double hpm_best = c.hpm_can_engage ? hpm_full_wheel_torque(pressure_max_, c.speed) : 0.0;
     // engine declutched (the AMT in neutral: any speed)
     bool ok = c.wheel_demand(0, false, true) - hpm_best <= 0.0 || c.wheel_demand(0, false, false) <= 0.0;
     bool any_gear = false;

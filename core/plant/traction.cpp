@@ -67,6 +67,12 @@ double VehiclePlant::hpm_wheel_torque(const StepPhysics& d, double p, double x) 
   return hpm_to_wheel(hpm_step(d, p, x).torque.torque_shaft);
 }
 
+double VehiclePlant::hpm_full_wheel_torque(double p, double v) const {
+  const double w = hpm_.speed_from_driveshaft(config_.driveline.final_drive_ratio * v / config_.vehicle.wheel_radius);
+  if (!hydraulics_ || !hpm_.clutch_engaged(w)) return 0.0;
+  return hpm_to_wheel(hpm_.evaluate(1.0, pressure_difference(hpa_, lpa_, p), w).torque_shaft);
+}
+
 double VehiclePlant::displacement_for_wheel_torque(const StepPhysics& d, double p, double wheel_torque,
                                                    bool* saturated) const {
   if (saturated) *saturated = !d.hpm_can_engage;

@@ -230,6 +230,10 @@ class VehiclePlant {
   double pressure_after(const StepPhysics& step, double pressure, double x) const;
   /// HPM wheel torque at displacement x (0 while declutched).
   double hpm_wheel_torque(const StepPhysics& step, double pressure, double x) const;
+  /// N·m at the wheels, the most the HPM gives at vehicle speed v [m/s]: full displacement at the
+  /// working pressure Δp = P − P_LPA(P) of HPA pressure `pressure` [Pa], its losses included, through
+  /// i_h i_f; 0 above its maximum speed (its clutch opens) and without hydraulics.
+  double hpm_full_wheel_torque(double pressure, double v) const;
   /// Largest x ∈ [0, 1] whose step keeps the pressure ≥ floor (default pressure_min(); 0 if none).
   double max_motor_displacement(const StepPhysics& step, double pressure, double floor = -1.0) const;
   /// Most negative x ∈ [−1, 0] whose step keeps the pressure ≤ pressure_max() (0 if none).
