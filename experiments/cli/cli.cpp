@@ -35,6 +35,7 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"hysteresis_kmh", "--hysteresis-kmh"},
     {"pressure_reserve", "--pressure-reserve-MPa"},
     {"schedule", "--schedule"},
+    {"pressures", "--pressures-MPa"},
     {"override", "--set"},  // core/config: a key=value override of a vehicle
     // vibration/excitation.hpp, speed_response.hpp
     {"source", "--excitation"},
@@ -85,6 +86,7 @@ int run(int argc, char** argv) {
   add_experiments_command(app);
   add_transient_commands(app);
   add_gearshift_command(app);
+  add_shift_capability_command(app);
 
   try {
     app.parse(argc, argv);

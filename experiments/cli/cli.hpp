@@ -15,20 +15,21 @@ namespace hhv::cli {
 const std::string& command_line();
 
 // One registration function per command file (experiments/cli/cmd_*.cpp), called by run().
-void add_cycle_command(CLI::App& app);        // experiments/cli/cmd_cycle.cpp
-void add_vehicle_command(CLI::App& app);      // experiments/cli/cmd_vehicle.cpp
-void add_power_command(CLI::App& app);        // experiments/cli/cmd_power.cpp
-void add_dp_command(CLI::App& app);           // experiments/cli/cmd_dp.cpp
-void add_maps_command(CLI::App& app);         // experiments/cli/cmd_maps.cpp
-void add_vibration_command(CLI::App& app);    // experiments/cli/cmd_vibration.cpp
-void add_dp_example_command(CLI::App& app);   // experiments/cli/cmd_dp_example.cpp
-void add_simulate_command(CLI::App& app);     // experiments/cli/cmd_simulate.cpp
-void add_compare_command(CLI::App& app);      // experiments/cli/cmd_compare.cpp
-void add_sweep_command(CLI::App& app);        // experiments/cli/cmd_sweep.cpp
-void add_optimize_command(CLI::App& app);     // experiments/cli/cmd_optimize.cpp
-void add_experiments_command(CLI::App& app);  // experiments/cli/cmd_experiments.cpp
-void add_transient_commands(CLI::App& app);   // experiments/cli/cmd_transient.cpp
-void add_gearshift_command(CLI::App& app);    // experiments/cli/cmd_gearshift.cpp
+void add_cycle_command(CLI::App& app);             // experiments/cli/cmd_cycle.cpp
+void add_vehicle_command(CLI::App& app);           // experiments/cli/cmd_vehicle.cpp
+void add_power_command(CLI::App& app);             // experiments/cli/cmd_power.cpp
+void add_dp_command(CLI::App& app);                // experiments/cli/cmd_dp.cpp
+void add_maps_command(CLI::App& app);              // experiments/cli/cmd_maps.cpp
+void add_vibration_command(CLI::App& app);         // experiments/cli/cmd_vibration.cpp
+void add_dp_example_command(CLI::App& app);        // experiments/cli/cmd_dp_example.cpp
+void add_simulate_command(CLI::App& app);          // experiments/cli/cmd_simulate.cpp
+void add_compare_command(CLI::App& app);           // experiments/cli/cmd_compare.cpp
+void add_sweep_command(CLI::App& app);             // experiments/cli/cmd_sweep.cpp
+void add_optimize_command(CLI::App& app);          // experiments/cli/cmd_optimize.cpp
+void add_experiments_command(CLI::App& app);       // experiments/cli/cmd_experiments.cpp
+void add_transient_commands(CLI::App& app);        // experiments/cli/cmd_transient.cpp
+void add_gearshift_command(CLI::App& app);         // experiments/cli/cmd_gearshift.cpp
+void add_shift_capability_command(CLI::App& app);  // experiments/cli/cmd_shift_capability.cpp
 
 /// Parses argv, runs the chosen command and returns the process exit code.
 int run(int argc, char** argv);
