@@ -1,12 +1,14 @@
 #!/usr/bin/python3
-"""Plot of a power-on gear shift (thesis Fig. 6.6 / 6.7 analogue) from `hhv gearshift --compare -o F.h5`.
+"""Plots of a power-on gear shift from `hhv gearshift [--compare] [--estimator ekf] -o F.h5`.
 
-    tools/plot_gear_shift.py shift.h5 [--out fig6_6.png]
+    tools/plot_gear_shift.py shift.h5 [--out fig6_6.png]        the shift (Fig. 6.6 / 6.7 analogue)
+    tools/plot_gear_shift.py shift.h5 --ekf [--out fig6_10.png]  the EKF's clutch estimates (Fig. 6.10)
 
 (a) engine and HPM torque; (b) engine clutch and synchronizer torque; (c) engine, clutch disc and AMT
 input shaft speeds with the gears' speed in the old and new gear; (d) HPA pressure; (e) vehicle
 speed and (f) acceleration of the PHHV beside the original truck. Needs Debian's python3-h5py and
-python3-matplotlib (/usr/bin/python3).
+python3-matplotlib (/usr/bin/python3). With --ekf: the clutch disc's speed and the clutch torque during
+the engagement, true (simulated), estimated by the EKF (±2σ band) and predicted by the model alone.
 """
 import argparse
 
@@ -26,12 +28,43 @@ def runs(f):
     return {"phhv": f["series"]}
 
 
+def plot_ekf(f, out):
+    e = f["ekf"]
+    s = runs(f).get("phhv", next(iter(runs(f).values())))
+    t, te = s["time_s"][:], e["time_s"][:]
+    fig, ax = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    for a, true, est, sig, ol, label in (
+            (ax[0], s["speed_clutch_rad_per_s"][:] * RPM, e["clutch_speed_estimate_rad_per_s"][:] * RPM,
+             e["clutch_speed_sigma_rad_per_s"][:] * RPM, e["open_loop_clutch_speed_rad_per_s"][:] * RPM,
+             "clutch disc speed [rpm]"),
+            (ax[1], s["torque_engine_clutch_Nm"][:], e["clutch_torque_estimate_Nm"][:],
+             e["clutch_torque_sigma_Nm"][:], e["open_loop_clutch_torque_Nm"][:], "clutch torque [N·m]")):
+        a.plot(t, true, "k", lw=1.2, label="true (simulated)")
+        a.plot(te, est, label="EKF")
+        a.fill_between(te, est - 2 * sig, est + 2 * sig, alpha=0.25, label="EKF ±2σ")
+        a.plot(te, ol, "--", label="model alone")
+        a.set_ylabel(label)
+        a.set_xlim(te[0] - 0.02, te[-1] + 0.02)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8)
+    ax[1].set_xlabel("time [s]")
+    fig.suptitle("EKF estimates during the clutch engagement (thesis Fig. 6.8-6.10 analogue)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("file")
+    ap.add_argument("--ekf", action="store_true", help="plot the EKF's clutch estimates (needs --estimator ekf)")
     ap.add_argument("--out")
     args = ap.parse_args()
-    out = args.out or args.file.rsplit(".", 1)[0] + ".png"
+    out = args.out or args.file.rsplit(".", 1)[0] + ("_ekf" if args.ekf else "") + ".png"
+    if args.ekf:
+        with h5py.File(args.file, "r") as f:
+            plot_ekf(f, out)
+        print(out)
+        return
     with h5py.File(args.file, "r") as f:
         r = runs(f)
         s = r.get("phhv", next(iter(r.values())))
