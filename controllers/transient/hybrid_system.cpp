@@ -61,16 +61,25 @@ struct CvodeDeleter {
 std::span<const double> view(N_Vector v, int n) { return {N_VGetArrayPointer(v), static_cast<std::size_t>(n)}; }
 std::span<double> view_mut(N_Vector v, int n) { return {N_VGetArrayPointer(v), static_cast<std::size_t>(n)}; }
 
+bool finite(std::span<const double> v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// A Newton iterate of CVODE can leave the states' domain (a gas volume below zero): the models are
+// not asked to evaluate a non-finite state, and a non-finite result is a recoverable failure (return
+// 1), on which CVODE retries with a smaller step.
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto& sys = *static_cast<HybridSystem*>(user);
+  if (!finite(view(y, sys.size()))) return 1;
   sys.derivatives(t, view(y, sys.size()), view_mut(ydot, sys.size()));
-  return 0;
+  return finite(view(ydot, sys.size())) ? 0 : 1;
 }
 
 int quadrature_rhs(sunrealtype t, N_Vector y, N_Vector qdot, void* user) {
   auto& sys = *static_cast<HybridSystem*>(user);
+  if (!finite(view(y, sys.size()))) return 1;
   sys.quadratures(t, view(y, sys.size()), view_mut(qdot, sys.quadrature_count()));
-  return 0;
+  return finite(view(qdot, sys.quadrature_count())) ? 0 : 1;
 }
 
 int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
