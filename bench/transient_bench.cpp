@@ -23,24 +23,12 @@ void BM_ModeSwitchDefaultScenario(benchmark::State& state) {
 }
 BENCHMARK(BM_ModeSwitchDefaultScenario)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+// The PHHV's 3→4 upshift; argument 1: the engagement's LQR fed by the EKF (1 kHz samples, each an
+// event), 0: by the true state.
 void BM_GearShiftUpshift3To4(benchmark::State& state) {
   const hhv::VehicleConfig vehicle = hhv::load_vehicle("phhv");
-  const hhv::transient::GearShiftOptions options;
-  double simulated = 0.0;
-  for (auto _ : state) {
-    const auto run = hhv::transient::simulate_gear_shift(vehicle, options);
-    simulated = run.trajectory.end_time;
-    benchmark::DoNotOptimize(run.metrics.accel_drop);
-  }
-  state.counters["simulated_s"] = simulated;
-}
-BENCHMARK(BM_GearShiftUpshift3To4)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
-
-// The same shift with the engagement's LQR fed by the EKF (1 kHz samples, each an event).
-void BM_GearShiftUpshift3To4WithEkf(benchmark::State& state) {
-  const hhv::VehicleConfig vehicle = hhv::load_vehicle("phhv");
   hhv::transient::GearShiftOptions options;
-  options.estimated_feedback = true;
+  options.estimated_feedback = state.range(0) != 0;
   double simulated = 0.0;
   for (auto _ : state) {
     const auto run = hhv::transient::simulate_gear_shift(vehicle, options);
@@ -49,7 +37,8 @@ void BM_GearShiftUpshift3To4WithEkf(benchmark::State& state) {
   }
   state.counters["simulated_s"] = simulated;
 }
-BENCHMARK(BM_GearShiftUpshift3To4WithEkf)->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_GearShiftUpshift3To4)->ArgName("ekf")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)
+    ->ReportAggregatesOnly(true);
 
 }  // namespace
 

@@ -97,4 +97,12 @@ void write_braking_curves(ResultFile& f, const plant::VehiclePlant& plant, const
                         ", mass = " + format_number(g.mass) + " kg");
 }
 
+void write_trajectory(ResultFile& f, const transient::Trajectory& trajectory, const std::string& group) {
+  f.write_dataset(group + "/time_s", trajectory.time, {trajectory.time.size()}, "s");
+  for (const auto& s : trajectory.signals) {
+    const auto column = trajectory.column(s.name);
+    f.write_dataset(group + "/" + s.name, column, {column.size()}, s.unit);
+  }
+}
+
 }  // namespace hhv::experiments

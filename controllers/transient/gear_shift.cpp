@@ -219,11 +219,7 @@ class GearShiftSystem final : public HybridSystem {
   }
 
   std::vector<SignalInfo> signals() const override {
-    std::vector<SignalInfo> s;
-    const auto& d = plant_.driveline();
-    for (int n = 0; n < d.nodes(); ++n) s.push_back({"speed_" + d.node_name(n) + "_rad_per_s", "rad/s"});
-    for (int e = 0; e < d.shafts(); ++e) s.push_back({"twist_" + d.shaft_name(e) + "_rad", "rad"});
-    for (int f = 0; f < d.frictions(); ++f) s.push_back({"torque_" + d.friction_element(f).name + "_Nm", "N*m"});
+    std::vector<SignalInfo> s = plant_.driveline_signals();
     for (auto [name, unit] : std::initializer_list<std::pair<const char*, const char*>>{
              {"phase", "1"},
              {"gear", "1"},
@@ -249,9 +245,7 @@ class GearShiftSystem final : public HybridSystem {
     const Control c = control(t, y);
     const auto& m = c.m;
     const auto& d = plant_.driveline();
-    std::size_t k = 0;
-    for (int i = 0; i < d.state_size(); ++i) v[k++] = y[i];
-    for (int f = 0; f < d.frictions(); ++f) v[k++] = m.friction_torque[f];
+    std::size_t k = plant_.sample_driveline(y, m, v);
     v[k++] = static_cast<double>(phase_);
     v[k++] = d.gear();
     v[k++] = m.vehicle_speed;
@@ -499,12 +493,7 @@ class GearShiftSystem final : public HybridSystem {
 GearShiftMetrics metrics_of(const Trajectory& tr, const GearShiftSystem& sys, const std::vector<double>& y0) {
   GearShiftMetrics m;
   const auto& plant = sys.plant();
-  const auto& q = tr.final_quadratures;
-  const double input = q[Powertrain::kCombustion] + q[Powertrain::kHpmShaft];
-  double losses = q[Powertrain::kAero] + q[Powertrain::kDamping];
-  for (int f = 0; f < plant.driveline().frictions(); ++f) losses += q[Powertrain::kFriction0 + f];
-  const double stored = plant.stored_energy(tr.final_state) - plant.stored_energy(y0);
-  m.energy_residual_relative = input != 0.0 ? (input - losses - stored) / std::abs(input) : 0.0;
+  m.energy_residual_relative = plant.energy_residual_relative(y0, tr.final_state, tr.final_quadratures);
   double t0 = -1.0, t1 = tr.end_time;
   for (const auto& p : sys.phases()) {
     if (p.phase == ShiftPhase::kTorqueToHpm) t0 = p.start;

@@ -215,13 +215,7 @@ class ModeSwitchSystem final : public HybridSystem {
   }
 
   std::vector<SignalInfo> signals() const override {
-    std::vector<SignalInfo> s;
-    const auto& d = plant_.driveline();
-    for (int n = 0; n < d.nodes(); ++n) s.push_back({"speed_" + d.node_name(n) + "_rad_per_s", "rad/s"});
-    for (int e = 0; e < d.shafts(); ++e) s.push_back({"twist_" + d.shaft_name(e) + "_rad", "rad"});
-    // Friction elements: the torque the b side receives (the clutch disc from the engine, the ground
-    // from the engine, the HPM rotor or the wheels).
-    for (int f = 0; f < d.frictions(); ++f) s.push_back({"torque_" + d.friction_element(f).name + "_Nm", "N*m"});
+    std::vector<SignalInfo> s = plant_.driveline_signals();
     const char* actuator[] = {"hpm_spool_position_m", "hpm_spool_velocity_m_per_s", "hpm_control_pressure_1_Pa",
                               "hpm_control_pressure_2_Pa", "hpm_swashplate_angle_rad", "hpm_swashplate_rate_rad_per_s"};
     const char* actuator_units[] = {"m", "m/s", "Pa", "Pa", "rad", "rad/s"};
@@ -257,10 +251,7 @@ class ModeSwitchSystem final : public HybridSystem {
   void sample(double t, std::span<const double> y, std::span<const double> q, std::span<double> v) override {
     const Control c = control(t, y);
     const auto& m = c.m;
-    const auto& d = plant_.driveline();
-    std::size_t k = 0;
-    for (int i = 0; i < d.state_size(); ++i) v[k++] = y[i];
-    for (int f = 0; f < d.frictions(); ++f) v[k++] = m.friction_torque[f];
+    std::size_t k = plant_.sample_driveline(y, m, v);
     for (int i = 0; i < HpmActuator::kStates; ++i) v[k++] = y[plant_.actuator_state() + i];
     v[k++] = static_cast<double>(phase_);
     v[k++] = m.vehicle_speed;
@@ -431,14 +422,8 @@ class ModeSwitchSystem final : public HybridSystem {
 ModeSwitchMetrics metrics_of(const Trajectory& tr, const ModeSwitchSystem& sys, const std::vector<double>& y0) {
   ModeSwitchMetrics m;
   const auto& plant = sys.plant();
-  const auto& y = tr.final_state;
   const auto& q = tr.final_quadratures;
-  // Mechanical energy balance from independent integrals (powertrain.hpp).
-  const double input = q[Powertrain::kCombustion] + q[Powertrain::kHpmShaft];
-  double losses = q[Powertrain::kAero] + q[Powertrain::kDamping];
-  for (int f = 0; f < plant.driveline().frictions(); ++f) losses += q[Powertrain::kFriction0 + f];
-  const double stored = plant.stored_energy(y) - plant.stored_energy(y0);
-  m.energy_residual_relative = input != 0.0 ? (input - losses - stored) / std::abs(input) : 0.0;
+  m.energy_residual_relative = plant.energy_residual_relative(y0, tr.final_state, q);
   m.fuel = q[Powertrain::kFuel];
 
   // The switch: from the start of phase 2 to the end of phase 4 (or the end of the run).

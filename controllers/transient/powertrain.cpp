@@ -124,18 +124,19 @@ std::vector<double> Powertrain::initial_state(const InitialCondition& start) {
                      format_printf("initial HPA pressure %g MPa lies outside [%g, %g] MPa", start.hpa_pressure / 1e6,
                                    vehicle_.hpa.pressure_min / 1e6, vehicle_.hpa.pressure_max / 1e6));
   std::vector<double> y(size(), 0.0);
-  // Every node turning with the vehicle (speed ratios of the locked network).
+  // Every node turning with the vehicle: the speed ratios of the network with every clutch engaged.
+  vibration::Network locked = driveline_.network();
+  for (auto& c : locked.clutches) c.engaged = true;
+  const vibration::System sys = vibration::assemble(locked);
+  const Eigen::VectorXd ratio = vibration::speed_ratios(sys, sys.dof_of(locked.vehicle_node));
   const double wheel = start.speed / vehicle_.vehicle.wheel_radius;
-  const double i_f = vehicle_.driveline.final_drive_ratio, i_h = vehicle_.hpm.gear_ratio;
   for (int n = 0; n < driveline_.nodes(); ++n) {
-    const std::string& name = driveline_.node_name(n);
-    double w = wheel * i_f;  // gears, output and final drive
-    if (name == "engine") w = start.engine_coupled ? wheel * i_f * gear_ratio() : 0.0;
-    else if (name == "clutch" || name == "input") w = wheel * i_f * gear_ratio();
-    else if (name == "hpm" || name == "hpm_clutch") w = wheel * i_f * i_h;
-    else if (n == vehicle_node_) w = wheel;
-    y[n] = w;
+    const int d = sys.dof_of(driveline_.node_name(n));
+    const auto& members = sys.members[d];
+    const auto at = std::find(members.begin(), members.end(), driveline_.node_name(n)) - members.begin();
+    y[n] = wheel * ratio(d) * sys.member_scale[d][at];  // θ_member = scale θ_dof
   }
+  if (!start.engine_coupled) y[engine_node_] = 0.0;
   actuator_model_.rest_state(std::span<double>(y).subspan(actuator_, HpmActuator::kStates));
   y[hpa_oil_] = has_hpm() ? hpa_.oil_volume(start.hpa_pressure) : 0.0;
   y[engine_clutch_force_] = start.engine_coupled ? vehicle_.clutch.max_normal_force : 0.0;
@@ -168,6 +169,34 @@ double Powertrain::hpa_energy(std::span<const double> y) const { return has_hpm(
 double Powertrain::stored_energy(std::span<const double> y) const {
   const auto mech = y.first(driveline_.state_size());
   return driveline_.kinetic_energy(mech) + driveline_.spring_energy(mech);
+}
+
+double Powertrain::energy_residual_relative(std::span<const double> y_start, std::span<const double> y_end,
+                                            std::span<const double> q) const {
+  const double input = q[kCombustion] + q[kHpmShaft];
+  double losses = q[kAero] + q[kDamping];
+  for (int f = 0; f < driveline_.frictions(); ++f) losses += q[kFriction0 + f];
+  const double stored = stored_energy(y_end) - stored_energy(y_start);
+  return input != 0.0 ? (input - losses - stored) / std::abs(input) : 0.0;
+}
+
+std::vector<SignalInfo> Powertrain::driveline_signals() const {
+  std::vector<SignalInfo> s;
+  for (int n = 0; n < driveline_.nodes(); ++n) s.push_back({"speed_" + driveline_.node_name(n) + "_rad_per_s", "rad/s"});
+  for (int e = 0; e < driveline_.shafts(); ++e) s.push_back({"twist_" + driveline_.shaft_name(e) + "_rad", "rad"});
+  // Friction elements: the torque the b side receives (the clutch disc from the engine, the ground
+  // from the engine, the HPM rotor or the wheels).
+  for (int f = 0; f < driveline_.frictions(); ++f)
+    s.push_back({"torque_" + driveline_.friction_element(f).name + "_Nm", "N*m"});
+  return s;
+}
+
+std::size_t Powertrain::sample_driveline(std::span<const double> y, const PowertrainMeasurement& m,
+                                         std::span<double> values) const {
+  std::size_t k = 0;
+  for (int i = 0; i < driveline_.state_size(); ++i) values[k++] = y[i];
+  for (int f = 0; f < driveline_.frictions(); ++f) values[k++] = m.friction_torque[f];
+  return k;
 }
 
 void Powertrain::loads(std::span<const double> y, std::span<double> torque, std::span<double> capacity) {

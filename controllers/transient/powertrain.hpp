@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "controllers/transient/driveline.hpp"
+#include "controllers/transient/hybrid_system.hpp"
 #include "controllers/transient/hpm_actuator.hpp"
 #include "core/accumulator.hpp"
 #include "core/engine.hpp"
@@ -141,6 +142,17 @@ class Powertrain {
 
   /// Mechanical energy stored (kinetic + springs), J.
   double stored_energy(std::span<const double> y) const;
+  /// The run's mechanical energy balance from independent quantities: (combustion + HPM work −
+  /// aerodynamic, damping and friction work − Δ stored energy) / input work, from the start and end
+  /// states and the end quadratures.
+  double energy_residual_relative(std::span<const double> y_start, std::span<const double> y_end,
+                                  std::span<const double> q_end) const;
+  /// The driveline's recorded signals (node speeds, shaft twists, friction torques) and their values,
+  /// the first entries of every scenario's series.
+  std::vector<SignalInfo> driveline_signals() const;
+  /// Writes driveline_signals()' values at (y, m) from values[0]; returns how many.
+  std::size_t sample_driveline(std::span<const double> y, const PowertrainMeasurement& m,
+                               std::span<double> values) const;
   /// HPA energy, eq (2.16), J, at the state's oil volume.
   double hpa_energy(std::span<const double> y) const;
   double hpa_pressure(std::span<const double> y) const;

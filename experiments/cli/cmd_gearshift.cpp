@@ -21,6 +21,7 @@
 #include "core/vehicle_config.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/run_output.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -152,13 +153,8 @@ void run_gearshift(const GearShiftCommand& c) {
   if (!c.out.output.empty()) {
     ResultFile file(c.out.output, command_line(), to_toml(vehicles[0].second));
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      const auto& tr = runs[k].trajectory;
-      const std::string prefix = runs.size() == 1 ? "/series/" : "/runs/" + vehicles[k].first + "/series/";
-      file.write_dataset(prefix + "time_s", tr.time, {tr.time.size()}, "s");
-      for (const auto& s : tr.signals) {
-        const auto col = tr.column(s.name);
-        file.write_dataset(prefix + s.name, col, {col.size()}, s.unit);
-      }
+      experiments::write_trajectory(file, runs[k].trajectory,
+                                    runs.size() == 1 ? "/series" : "/runs/" + vehicles[k].first + "/series");
       file.write_attribute(runs.size() == 1 ? "/summary" : "/runs/" + vehicles[k].first + "/summary", "json",
                            run_json(vehicles[k].first, runs[k]).dump());
     }

@@ -24,6 +24,7 @@
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/run_output.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -103,13 +104,8 @@ void print_run(const transient::ModeSwitchRun& run) {
 void write_runs(const TransientCommand& c, const std::vector<transient::ModeSwitchRun>& runs, const VehicleConfig& v) {
   ResultFile file(c.out.output, command_line(), to_toml(v));
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const auto& tr = runs[k].trajectory;
-    const std::string prefix = runs.size() == 1 ? "/series/" : "/runs/" + std::to_string(k) + "/series/";
-    file.write_dataset(prefix + "time_s", tr.time, {tr.time.size()}, "s");
-    for (const auto& s : tr.signals) {
-      const auto col = tr.column(s.name);
-      file.write_dataset(prefix + s.name, col, {col.size()}, s.unit);
-    }
+    experiments::write_trajectory(file, runs[k].trajectory,
+                                  runs.size() == 1 ? "/series" : "/runs/" + std::to_string(k) + "/series");
     const std::string group = runs.size() == 1 ? "/summary" : "/runs/" + std::to_string(k) + "/summary";
     file.write_attribute(group, "json", run_json(runs[k]).dump());
   }
