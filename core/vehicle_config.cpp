@@ -4,6 +4,7 @@
 #include <limits>
 #include <optional>
 
+#include "core/component_bind.hpp"
 #include "core/config.hpp"
 #include "core/data_path.hpp"
 #include "core/error.hpp"
@@ -15,21 +16,10 @@ namespace {
 using config::efficiency;
 using config::positive;
 
-// Every field of every section, listed once: read and written by the same lines. Sections whose
+// Every field of every section, listed once: read and written by the same lines ([vehicle], [hpm],
+// [hpa] and [lpa] in core/component_bind.hpp, shared with core/ev_config.cpp). Sections whose
 // parameter struct has validate() (braking, engine, hpm, hpa, lpa) bind without rules: validate()
 // holds each of their ranges, the one rule per key, and read_vehicle() reports it at the key's line.
-template <class V>
-void bind(V& v, VehicleParams& p) {
-  v.number("vehicle.mass_kg", p.mass, 1.0, config::between(500.0, 60000.0));
-  v.number("vehicle.rolling_resistance", p.rolling_resistance, 1.0, config::between(0.0, 0.1));
-  v.number("vehicle.frontal_area_m2", p.frontal_area, 1.0, config::between(0.5, 20.0));
-  v.number("vehicle.drag_coefficient", p.drag_coefficient, 1.0, config::between(0.05, 2.0));
-  v.number("vehicle.air_density_kg_per_m3", p.air_density, 1.0, config::between(0.5, 2.0));
-  v.number("vehicle.wheel_radius_m", p.wheel_radius, 1.0, config::between(0.1, 1.5));
-  v.number("vehicle.wheelbase_m", p.wheelbase, 1.0, config::between(1.0, 10.0));
-  v.number("vehicle.wheels_inertia_kgm2", p.wheels_inertia, 1.0, config::non_negative());
-}
-
 template <class V>
 void bind(V& v, DrivelineParams& p) {
   v.numbers("driveline.gear_ratios", p.gear_ratios, 1.0, config::between(0.2, 20.0));
@@ -93,44 +83,6 @@ void bind(V& v, EngineParams& p) {
   v.number("engine.fuel_lhv_MJ_per_kg", p.fuel_lhv, units::kMJPerKg);
   v.integer("engine.grid_speeds", p.grid_speeds);
   v.integer("engine.grid_torques", p.grid_torques);
-}
-
-template <class V>
-void bind(V& v, HpmParams& p) {
-  v.number("hpm.displacement_cc", p.displacement, units::kCubicCm);
-  v.number("hpm.pressure_nominal_MPa", p.pressure_nominal, units::kMPa);
-  v.number("hpm.pressure_peak_MPa", p.pressure_peak, units::kMPa);
-  v.number("hpm.speed_max_rpm", p.speed_max, units::kRpmToRadPerS);
-  v.number("hpm.gear_ratio", p.gear_ratio, 1.0);
-  v.number("hpm.gear_efficiency", p.gear_efficiency, 1.0);
-  v.flag("hpm.isolate_at_zero_displacement", p.isolate_at_zero_displacement);
-  v.number("hpm.loss_laminar_leak_Cs", p.coeff_laminar_leak, 1.0);
-  v.number("hpm.loss_turbulent_leak_Cst", p.coeff_turbulent_leak, 1.0);
-  v.number("hpm.loss_viscous_Cv", p.coeff_viscous, 1.0);
-  v.number("hpm.loss_coulomb_Cf", p.coeff_coulomb, 1.0);
-  v.number("hpm.loss_hydrodynamic_Ch", p.coeff_hydrodynamic, 1.0);
-  v.number("hpm.oil_viscosity_cSt", p.oil_kinematic_viscosity, units::kCentistokes);
-  v.number("hpm.oil_density", p.oil_density, 1.0);
-  v.number("hpm.oil_bulk_modulus_GPa", p.oil_bulk_modulus, units::kGPa);
-}
-
-template <class V>
-void bind(V& v, AccumulatorParams& p) {
-  v.number("hpa.pressure_min_MPa", p.pressure_min, units::kMPa);
-  v.number("hpa.gas_volume_L", p.gas_volume, units::kLitre);
-  v.number("hpa.pressure_max_MPa", p.pressure_max, units::kMPa);
-  v.number("hpa.polytropic_index", p.polytropic_index, 1.0);
-  v.number("hpa.pressure_initial_MPa", p.pressure_initial, units::kMPa);
-}
-
-template <class V>
-void bind(V& v, LpaParams& p) {
-  std::string model = p.model == LpaModel::Polytropic ? "polytropic" : "constant";
-  v.text("lpa.model", model, {"polytropic", "constant"});
-  p.model = model == "polytropic" ? LpaModel::Polytropic : LpaModel::Constant;
-  v.number("lpa.pressure_precharge_MPa", p.pressure_precharge, units::kMPa);
-  v.number("lpa.gas_volume_L", p.gas_volume, units::kLitre);
-  v.number("lpa.polytropic_index", p.polytropic_index, 1.0);
 }
 
 template <class V>
