@@ -175,9 +175,8 @@ BatteryStep BatteryPack::evaluate(double soc, double power) const noexcept {
   const bool charging = power < 0.0;
   const double u = open_circuit_voltage(soc);
   const double r = resistance(soc, charging);
-  const double disc = u * u - 4.0 * r * power;
-  if (disc < 0.0) return s;
-  const double i = 2.0 * power / (u + std::sqrt(disc));  // = (U − √(U² − 4RP)) / (2R), cancellation-free
+  double i = 0.0;
+  if (!battery_current(u, r, power, i)) return s;
   const double eta = charging ? module_.coulombic_efficiency : 1.0;
   s.feasible = true;
   s.current_A = i;

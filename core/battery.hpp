@@ -27,6 +27,7 @@
 // one with capacity and coulombic efficiency per temperature (load_battery_module).
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -88,6 +89,17 @@ struct BatteryStep {
 };
 
 /// The pack model: immutable, every member a pure function (thread-safe).
+/// Eq (7.2): the current (+ discharge) for terminal power p at open-circuit voltage u and resistance
+/// r, I = (U − √(U² − 4RP))/(2R) in its cancellation-free form 2P/(U + √(U² − 4RP)); false (and I
+/// untouched) when U² < 4RP, the power beyond the pack. The one definition BatteryPack::evaluate()
+/// and the DP's hot loop (dp/problems/ev_problem.hpp) share.
+inline bool battery_current(double u, double r, double p, double& i) noexcept {
+  const double disc = u * u - 4.0 * r * p;
+  if (!(disc >= 0.0)) return false;
+  i = 2.0 * p / (u + std::sqrt(disc));
+  return true;
+}
+
 class BatteryPack {
  public:
   /// @throws InputError if module.validate() or params.validate() fails.

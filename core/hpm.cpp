@@ -82,6 +82,33 @@ HpmDisplacement Hpm::displacement_for_torque(double torque, double dp, double om
   return r;
 }
 
+HpmDisplacement Hpm::displacement_for_flow(double flow, double dp, double omega) const noexcept {
+  HpmDisplacement r;
+  const double abs_dp = std::abs(dp);
+  const double sgn_dp = dp > 0.0 ? 1.0 : (dp < 0.0 ? -1.0 : 0.0);
+  const double leak = sgn_dp * (k_lam_ * abs_dp + k_turb_ * std::sqrt(abs_dp));  // flow at x → 0
+  const double rhs = flow - leak;
+  if (rhs == 0.0) return r;
+  const double dw = d_ * omega;
+  if (dw == 0.0) {
+    r.saturated = true;
+    return r;
+  }
+  // x·dw + sgn_dp·|x·dw|·|Δp|/B = rhs: on the side where x·dw has the sign of rhs the factor is
+  // (1 + sgn_dp·|Δp|/B) (the compressibility term adds to |flow| when it has the sign of Δp).
+  const double factor = 1.0 + (rhs > 0.0 ? sgn_dp : -sgn_dp) * abs_dp * inv_bulk_;
+  r.x = rhs / (dw * factor);
+  constexpr double kRoundOff = 1e-12;
+  if (r.x > 1.0) {
+    r.saturated = r.x > 1.0 + kRoundOff;
+    r.x = 1.0;
+  } else if (r.x < -1.0) {
+    r.saturated = r.x < -1.0 - kRoundOff;
+    r.x = -1.0;
+  }
+  return r;
+}
+
 void Hpm::torque_shaft(std::span<const double> x, std::span<const double> dp, std::span<const double> omega,
                        std::span<double> out) const noexcept {
   HHV_ASSERT(x.size() == out.size() && dp.size() == out.size() && omega.size() == out.size());

@@ -159,6 +159,12 @@ class Hpm {
   /// (the isolated x = 0 state is a separate choice for the caller).
   HpmDisplacement displacement_for_torque(double torque, double dp, double omega) const noexcept;
 
+  /// Displacement fraction that makes the flow from the HPA `flow` [m³/s] at (dp, omega), the
+  /// inverse of flow_from_hpa() for the connected unit (exact: on each side of x = 0 the flow is
+  /// x·d·ω·(1 ± Δp/B) plus the x-independent leakage). ω = 0 or a flow beyond x = ±1 gives the
+  /// nearest reachable x with saturated = true.
+  HpmDisplacement displacement_for_flow(double flow, double dp, double omega) const noexcept;
+
   /// HPM shaft speed [rad/s] from driveshaft speed (gear ratio of §2.3.2).
   double speed_from_driveshaft(double omega_driveshaft) const noexcept { return params_.gear_ratio * omega_driveshaft; }
   /// Driveshaft torque [N·m] from HPM shaft torque (ideal gear).

@@ -35,6 +35,7 @@ Experiment mass_sweep_fig3_19();
 Experiment hpa_design_fig2_8();
 Experiment hpa_sizing_optimum();
 Experiment driveline_modes_table4_3();
+Experiment ihv_energy_table7_4();
 Experiment dpm_hev_crosscheck();
 
 /// Every experiment, in thesis order (cross-checks last).

@@ -45,6 +45,11 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"speed_max_rpm", "--speed-max-rpm"},
     {"points", "--points"},
     {"max_order", "--max-order"},
+    // dp/problems/ev_problem.hpp, controllers/ev_run.hpp
+    {"soc_points", "--grid-soc"},
+    {"oil_volume_points", "--oil-volume-points"},
+    {"split_points", "--split-points"},
+    {"pressure_final_tolerance_MPa", "--pressure-tolerance-MPa"},
 };
 
 // The message with every library option named as its flag ("pressure_points = 1 must be >= 2" →
@@ -113,6 +118,7 @@ int run(int argc, char** argv) {
   add_transient_commands(app);
   add_gearshift_command(app);
   add_shift_capability_command(app);
+  add_ihv_study_command(app);
   install_output_checks(app);
 
   try {

@@ -30,6 +30,7 @@ void add_experiments_command(CLI::App& app);       // experiments/cli/cmd_experi
 void add_transient_commands(CLI::App& app);        // experiments/cli/cmd_transient.cpp
 void add_gearshift_command(CLI::App& app);         // experiments/cli/cmd_gearshift.cpp
 void add_shift_capability_command(CLI::App& app);  // experiments/cli/cmd_shift_capability.cpp
+void add_ihv_study_command(CLI::App& app);         // experiments/cli/cmd_ihv_study.cpp
 
 /// Parses argv, runs the chosen command and returns the process exit code.
 int run(int argc, char** argv);

@@ -77,6 +77,23 @@ TEST(HpmParams, ValidateNamesKeyValueAndRule) {
 
 // Reference values from generate_hpm_reference.py: the loss terms as written in
 // ../shared/data/hydraulics/pump_motor_loss_coefficients.csv, evaluated in NumPy.
+TEST(Hpm, DisplacementForFlowInvertsTheFlowOnBothSidesOfZero) {
+  const Hpm h(HpmParams{});
+  for (double dp : {2e6, 17e6, 40e6})
+    for (double w : {50.0, 150.0, 370.0})
+      for (double x : {-1.0, -0.63, -0.05, 0.02, 0.4, 1.0}) {
+        const double q = h.flow_from_hpa(x, dp, w);
+        const HpmDisplacement d = h.displacement_for_flow(q, dp, w);
+        EXPECT_FALSE(d.saturated);
+        EXPECT_NEAR(d.x, x, 1e-12) << dp << " " << w;
+      }
+  // beyond full displacement: saturated at x = ±1; no speed, no displaced flow
+  const double q_max = h.flow_from_hpa(1.0, 20e6, 200.0);
+  EXPECT_TRUE(h.displacement_for_flow(1.5 * q_max, 20e6, 200.0).saturated);
+  EXPECT_EQ(h.displacement_for_flow(1.5 * q_max, 20e6, 200.0).x, 1.0);
+  EXPECT_TRUE(h.displacement_for_flow(1e-3, 20e6, 0.0).saturated);
+}
+
 TEST(Hpm, MotorPointMatchesLossTerms) {
   const HpmPoint p = hpm().evaluate(0.6, MPa_to_Pa(20.0), rpm_to_rad_per_s(1500.0));
   EXPECT_EQ(p.mode, HpmMode::Motor);
