@@ -71,3 +71,4 @@ void BM_CevWltc(benchmark::State& st) {
 BENCHMARK(BM_CevWltc)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+BENCHMARK_MAIN();

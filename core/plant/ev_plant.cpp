@@ -302,31 +302,28 @@ double EvPlant::chm_drive(double q_from_hpa, double dp, int only_speed, IhvPoint
 }
 
 IhvPoint EvPlant::ihv_step(std::size_t k, double p, double dv, const IhvChoice& choice) const {
+  const double p_next = hpa_.pressure_after_oil_flow(p, dv);
+  if (!(p_next < kInfinity)) return IhvPoint{};
+  return ihv_step_given(k, dv, p_next, mean_pressure_difference(hpa_, lpa_, p, dv), choice);
+}
+
+IhvPoint EvPlant::ihv_step_given(std::size_t k, double dv, double p_next, double dp, const IhvChoice& choice) const {
   HHV_ASSERT(config_.kind == EvKind::Ihv);
   const EvStep& st = steps_[k];
   IhvPoint best;
-  const double p_next = hpa_.pressure_after_oil_flow(p, dv);
-  if (!(p_next < kInfinity)) return best;
-  const double dp = mean_pressure_difference(hpa_, lpa_, p, dv);
-  // Every IHM split at this ΔV leads to the same next pressure: the one of least battery power wins
-  // (the CHM delivers the rest of the flow at the speed that costs the CEM least).
-  double best_power = kInfinity;
-  for (int split = 0; split < 3; ++split) {
-    if (choice.split >= 0 && split != choice.split) continue;
-    if (st.standstill && split > 0) break;
-    IhvPoint r;
-    r.oil_volume_in = dv;
-    r.pressure_next = p_next;
-    r.pressure_difference = dp;
-    const double flow = ihm_drive(st, dp, split, r);
-    if (!(flow < kInfinity)) continue;
-    const double pe = chm_drive(-(dv / st.dt + flow), dp, choice.chm_speed, r);
-    if (!(pe < best_power)) continue;
-    best_power = pe;
-    r.battery_power = pe + config_.auxiliary_power;
-    r.feasible = true;
-    best = r;
-  }
+  // Every IHM split at this ΔV leads to the same next pressure; the one of least IHM flow leaves the
+  // CHM the least flow into the HPA, which costs the CEM least (its power rises with that flow at
+  // every CHM speed: more displacement, more torque), so it is the split of least battery power.
+  // The CHM delivers the rest of the flow at the speed that costs the CEM least.
+  best.oil_volume_in = dv;
+  best.pressure_next = p_next;
+  best.pressure_difference = dp;
+  const double flow = ihm_drive(st, dp, choice.split, best);
+  if (!(flow < kInfinity)) return best;
+  const double pe = chm_drive(-(dv / st.dt + flow), dp, choice.chm_speed, best);
+  if (!(pe < kInfinity)) return best;
+  best.battery_power = pe + config_.auxiliary_power;
+  best.feasible = true;
   return best;
 }
 

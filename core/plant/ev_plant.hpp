@@ -25,10 +25,11 @@
 //              regeneration first, §7.3); the CHM delivers the rest of the flow,
 //              q_CHM = ΔV/Δt + Σ q_IHM (+ into the HPA), at the CHM speed that minimizes the CEM's
 //              electric power (an exact minimum over the speed grid). The IHM split is the
-//              candidate of least battery power among: rear only, equal on both axles, rear at full
+//              candidate of least HPA flow among: rear only, equal on both axles, rear at full
 //              displacement with the front taking the rest (the HPM's efficiency grows with |x|, so
-//              concentrating the torque is what pays). With the CHM off the IHMs' flow alone sets
-//              ΔV; there the split of least HPA flow is the plant's choice (the DP keeps all three).
+//              concentrating the torque is what pays); at a given ΔV the least IHM flow leaves the
+//              CHM the least flow into the HPA, the least CEM power. With the CHM off the IHMs' flow
+//              alone sets ΔV, so there the split changes the next pressure (the DP keeps all three).
 //
 // The IHV's minimum over the CHM speeds and the IHM split is exact for the DP: at a given
 // (P, ΔV) neither changes the next pressure, and the battery's cost and next SoC are monotone in
@@ -150,6 +151,9 @@ class EvPlant {
   double oil_volume_step_max() const;
   /// The IHV's step from HPA pressure p with net oil volume dv into the HPA (see the header).
   IhvPoint ihv_step(std::size_t k, double p, double dv, const IhvChoice& choice = {}) const;
+  /// The same with the accumulators' part of the step given: P' and Δp_eff of (p, dv), which do
+  /// not depend on the step (the DP computes them once per pressure node and level).
+  IhvPoint ihv_step_given(std::size_t k, double dv, double p_next, double dp, const IhvChoice& choice = {}) const;
   /// The IHV's step with the CHM off (valve closed, CEM at rest): the IHMs alone move the oil,
   /// ΔV = −Σ q_IHM Δt at that ΔV's own Δp_eff (a fixed point).
   IhvPoint ihv_step_chm_off(std::size_t k, double p, const IhvChoice& choice = {}) const;

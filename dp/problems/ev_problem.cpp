@@ -125,12 +125,23 @@ IhvProblem::IhvProblem(const plant::EvPlant& plant, const IhvProblemOptions& opt
   power_.assign(n * np * nc, kInf);
   next_p_.assign(n * np * nc, kInf);
   const std::vector<double>& p_nodes = grid_.axis(1).points();
+  // the accumulators' part of each (node, level), the same at every step
+  std::vector<double> level_p_next(np * nc, kInf), level_dp(np * nc, 0.0);
+  for (std::size_t i = 0; i < np; ++i)
+    for (std::size_t c = kChmOffControls; c < nc; ++c) {
+      level_p_next[i * nc + c] = plant.hpa().pressure_after_oil_flow(p_nodes[i], dv_[c]);
+      level_dp[i * nc + c] = mean_pressure_difference(plant.hpa(), plant.lpa(), p_nodes[i], dv_[c]);
+    }
   const int threads = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
   for (std::size_t k = 0; k < n; ++k)
     for (std::size_t i = 0; i < np; ++i)
       for (std::size_t c = 0; c < nc; ++c) {
-        const plant::IhvPoint r = step(k, p_nodes[i], c);
+        const std::size_t j = i * nc + c;
+        const plant::IhvPoint r =
+            c < kChmOffControls
+                ? step(k, p_nodes[i], c)
+                : (level_p_next[j] < kInf ? plant.ihv_step_given(k, dv_[c], level_p_next[j], level_dp[j]) : plant::IhvPoint{});
         if (!r.feasible) continue;
         power_[(k * np + i) * nc + c] = r.battery_power;
         next_p_[(k * np + i) * nc + c] = r.pressure_next;
@@ -147,16 +158,45 @@ void IhvProblem::evaluate(std::size_t k, const StepCache&, const SlabView& v) co
   const double dt = plant_.step(k).dt;
   const double p_lo = grid_.axis(1).points().front(), p_hi = grid_.axis(1).points().back();
   if (v.on_grid) {
+    // Row segments of one pressure node: P_b and P' are constant along each, the SoC nodes
+    // consecutive, so the battery loop runs over contiguous tables without a division per point.
     const double* pk = power_.data() + k * np * nc;
     const double* nk = next_p_.data() + k * np * nc;
-    battery_slab(plant_.battery(), nodes_, grid_.axis(0), dt, v, [&](std::size_t s, std::size_t c) {
-      return pk[((v.first_node + s) / n_soc) * nc + c];
-    });
-    for (std::size_t c = 0; c < nc; ++c) {
-      double* next = v.next_row(1, c);
-      double* cost = v.cost_row(c);
-      for (std::size_t s = 0; s < v.num_states; ++s)
-        next[s] = keep_within_bounds(nk[((v.first_node + s) / n_soc) * nc + c], p_lo, p_hi, cost[s]);
+    const std::vector<double>& soc_nodes = grid_.axis(0).points();
+    const double soc_lo = soc_nodes.front(), soc_hi = soc_nodes.back();
+    const BatteryNodes& b = nodes_;
+    for (std::size_t s0 = 0; s0 < v.num_states;) {
+      const std::size_t node = v.first_node + s0;
+      const std::size_t ip = node / n_soc, is0 = node % n_soc;
+      const std::size_t len = std::min(v.num_states - s0, n_soc - is0);
+      const double* u = b.u_oc.data() + is0;
+      const double* soc = soc_nodes.data() + is0;
+      for (std::size_t c = 0; c < nc; ++c) {
+        const double p = pk[ip * nc + c];
+        const bool charging = p < 0.0;
+        const double* r = (charging ? b.r_charge.data() : b.r_discharge.data()) + is0;
+        const double eta = charging ? b.coulombic_efficiency : 1.0;
+        double penalty = 0.0;
+        const double p_next = keep_within_bounds(nk[ip * nc + c], p_lo, p_hi, penalty);
+        double* cost = v.cost_row(c) + s0;
+        double* next_soc = v.next_row(0, c) + s0;
+        double* next_p = v.next_row(1, c) + s0;
+        if (!(p <= b.power_discharge_max && p >= -b.power_charge_max) || !(penalty < kInf)) {
+          for (std::size_t j = 0; j < len; ++j) cost[j] = kInf;
+          continue;
+        }
+        const double ke = eta * dt, kq = eta * dt / b.capacity_As;
+        for (std::size_t j = 0; j < len; ++j) {
+          const double disc = u[j] * u[j] - 4.0 * r[j] * p;
+          const double i = 2.0 * p / (u[j] + std::sqrt(disc));  // battery_current(); NaN when disc < 0
+          double c_j = ke * u[j] * i + penalty;
+          const double x = soc[j] - kq * i;
+          next_soc[j] = x < soc_lo || x > soc_hi ? keep_within_bounds(x, soc_lo, soc_hi, c_j) : x;
+          cost[j] = disc >= 0.0 ? c_j : kInf;
+          next_p[j] = p_next;
+        }
+      }
+      s0 += len;
     }
     return;
   }
