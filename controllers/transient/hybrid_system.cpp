@@ -3,9 +3,13 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_linearsolver.h>
+
+#include <Eigen/Dense>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <memory>
@@ -57,6 +61,58 @@ struct SolverDeleter {
 struct CvodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
+
+// The Newton systems' dense LU by Eigen (partial pivoting, as SUNLinSol_Dense, but blocked and
+// vectorized): SUNDIALS' own dense back-substitution was a fifth of a run's time on 30-40 states.
+struct EigenLu {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  long last_flag = 0;
+};
+
+EigenLu& eigen_lu(SUNLinearSolver s) { return *static_cast<EigenLu*>(s->content); }
+
+Eigen::Map<const Eigen::MatrixXd> dense_map(SUNMatrix a) {
+  return {SUNDenseMatrix_Data(a), SUNDenseMatrix_Rows(a), SUNDenseMatrix_Columns(a)};  // column-major
+}
+
+SUNLinearSolver make_eigen_lu(SUNContext ctx) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
+  if (!s) return nullptr;
+  s->content = new EigenLu;
+  s->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  s->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+  s->ops->initialize = [](SUNLinearSolver) { return 0; };
+  s->ops->setup = [](SUNLinearSolver ls, SUNMatrix a) {
+    auto& e = eigen_lu(ls);
+    e.lu.compute(dense_map(a));
+    // A singular pivot: a recoverable failure (CVODE retries with a smaller step), as SUNLinSol_Dense.
+    const bool singular = (e.lu.matrixLU().diagonal().array() == 0.0).any();
+    e.last_flag = singular ? 1 : 0;
+    return singular ? SUNLS_LUFACT_FAIL : 0;
+  };
+  s->ops->solve = [](SUNLinearSolver ls, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+    auto& e = eigen_lu(ls);
+    const Eigen::Index n = e.lu.rows();
+    Eigen::Map<Eigen::VectorXd> xs(N_VGetArrayPointer(x), n);
+    const Eigen::Map<const Eigen::VectorXd> bs(N_VGetArrayPointer(b), n);
+    if (xs.data() == bs.data()) {
+      const Eigen::VectorXd copy = bs;
+      xs = e.lu.solve(copy);
+    } else {
+      xs = e.lu.solve(bs);
+    }
+    return 0;
+  };
+  s->ops->lastflag = [](SUNLinearSolver ls) -> sunindextype { return eigen_lu(ls).last_flag; };
+  s->ops->free = [](SUNLinearSolver ls) {
+    if (!ls) return 0;
+    delete static_cast<EigenLu*>(ls->content);
+    ls->content = nullptr;
+    SUNLinSolFreeEmpty(ls);
+    return 0;
+  };
+  return s;
+}
 
 std::span<const double> view(N_Vector v, int n) { return {N_VGetArrayPointer(v), static_cast<std::size_t>(n)}; }
 std::span<double> view_mut(N_Vector v, int n) { return {N_VGetArrayPointer(v), static_cast<std::size_t>(n)}; }
@@ -113,7 +169,7 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> y(N_VNew_Serial(n, ctx.get()));
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> atol(N_VNew_Serial(n, ctx.get()));
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> jac(SUNDenseMatrix(n, n, ctx.get()));
-  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter> ls(SUNLinSol_Dense(y.get(), jac.get(), ctx.get()));
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter> ls(make_eigen_lu(ctx.get()));
   std::unique_ptr<void, CvodeDeleter> mem(CVodeCreate(CV_BDF, ctx.get()));
   if (!y || !atol || !jac || !ls || !mem) throw std::runtime_error("CVODE: out of memory");
 
@@ -170,23 +226,49 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   double t = t0;
   // CVodeReInit resets CVODE's counters: add them up before every restart.
   auto add_stats = [&] {
-    long nst = 0, nfe = 0, nje = 0, netf = 0;
+    long nst = 0, nfe = 0, nje = 0, netf = 0, nni = 0, nsetups = 0, nfels = 0, nge = 0;
     CVodeGetNumSteps(mem.get(), &nst);
     CVodeGetNumRhsEvals(mem.get(), &nfe);
     CVodeGetNumJacEvals(mem.get(), &nje);
     CVodeGetNumErrTestFails(mem.get(), &netf);
+    CVodeGetNumNonlinSolvIters(mem.get(), &nni);
+    CVodeGetNumLinSolvSetups(mem.get(), &nsetups);
+    CVodeGetNumLinRhsEvals(mem.get(), &nfels);
+    CVodeGetNumGEvals(mem.get(), &nge);
     out.stats.steps += nst;
     out.stats.rhs_evaluations += nfe;
     out.stats.jacobian_evaluations += nje;
     out.stats.error_test_failures += netf;
+    out.stats.nonlinear_iterations += nni;
+    out.stats.linear_setups += nsetups;
+    out.stats.jacobian_rhs_evaluations += nfels;
+    out.stats.root_evaluations += nge;
+    if (std::getenv("HHV_TRACE_STEPS")) std::fprintf(stderr, "restart at t=%.6f steps=%ld rhs=%ld jac=%ld\n", t, out.stats.steps, out.stats.rhs_evaluations, out.stats.jacobian_evaluations);
+  };
+  // CVODE steps one at a time (CV_ONE_STEP) and the samples within each step come from its
+  // interpolant (CVodeGetDky, CVodeGetQuadDky): the same values CV_NORMAL returns at an output time,
+  // but the root finding checks each step once instead of splitting it at every output time (which
+  // cost an event-function evaluation per sample).
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> ys(N_VNew_Serial(n, ctx.get()));
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> qs(N_VNew_Serial(std::max(nq, 1), ctx.get()));
+  if (!ys || !qs) throw std::runtime_error("CVODE: out of memory");
+  N_VConst(0.0, qs.get());
+  auto record_interpolated = [&](double ts) {
+    check(CVodeGetDky(mem.get(), ts, 0, ys.get()), "CVodeGetDky");
+    if (nq > 0) check(CVodeGetQuadDky(mem.get(), ts, 0, qs.get()), "CVodeGetQuadDky");
+    system.sample(ts, view(ys.get(), n), view(qs.get(), nq), row);
+    out.time.push_back(ts);
+    out.values.insert(out.values.end(), row.begin(), row.end());
   };
   bool running = true;
   while (running && next <= samples) {
-    const double t_sample = t0 + next * dt;
-    const int flag = CVode(mem.get(), t_sample, y.get(), &t, CV_NORMAL);
+    const int flag = CVode(mem.get(), t_end, y.get(), &t, CV_ONE_STEP);
     check(flag, "CVode");
+    const bool root = flag == CV_ROOT_RETURN;
+    // The samples the step passed (before a root: those strictly before it, with the old equations).
+    while (next <= samples && (root ? t0 + next * dt < t : t0 + next * dt <= t)) record_interpolated(t0 + next++ * dt);
     read_quadratures();
-    if (flag == CV_ROOT_RETURN) {
+    if (root) {
       check(CVodeGetRootInfo(mem.get(), found.data()), "CVodeGetRootInfo");
       if (++out.stats.events > options.max_events)
         throw std::runtime_error(format_printf("more than %d events by t = %.6f s: the hybrid system chatters", options.max_events, t));
@@ -194,20 +276,22 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
       if (running) {
         system.settle(t, view_mut(y.get(), n));
         add_stats();
+        ++out.stats.restarts;
         check(CVodeReInit(mem.get(), t, y.get()), "CVodeReInit");
         if (nq > 0) check(CVodeQuadReInit(mem.get(), q.get()), "CVodeQuadReInit");
         set_directions();
-        // An event on a sample time: CVODE cannot be asked for a time it has reached.
-        if (t >= t_sample - 1e-12 * std::max(1.0, std::abs(t))) {
-          record(t_sample, y.get());
+        // An event on a sample time: the sample shows the state after the event.
+        if (next <= samples && t >= t0 + next * dt - 1e-12 * std::max(1.0, std::abs(t))) {
+          record(t0 + next * dt, y.get());
           ++next;
         }
       }
       continue;
     }
-    record(t_sample, y.get());
-    ++next;
+    if (t >= t_end) break;
   }
+  // A last sample time that rounding puts beyond t_end shows the state at t_end.
+  while (running && next <= samples) record(t0 + next++ * dt, y.get());
   out.end_time = running ? t_end : t;
   if (!running && (out.time.empty() || out.time.back() < t)) record(t, y.get());
   out.final_state.assign(N_VGetArrayPointer(y.get()), N_VGetArrayPointer(y.get()) + n);

@@ -81,6 +81,11 @@ struct IntegratorStats {
   long rhs_evaluations = 0;
   long jacobian_evaluations = 0;
   long error_test_failures = 0;
+  long nonlinear_iterations = 0;
+  long linear_setups = 0;        ///< Jacobian updates and LU factorizations of the Newton matrix
+  long jacobian_rhs_evaluations = 0;  ///< right-hand sides spent on difference-quotient Jacobians
+  long root_evaluations = 0;     ///< event-function evaluations
+  long restarts = 0;             ///< CVodeReInit calls (events that change the equations)
   int events = 0;
 };
 

@@ -157,6 +157,7 @@ std::vector<double> Powertrain::initial_state(const InitialCondition& start) {
     rolling(hpm_friction_);
   }
   rolling(rolling_);
+  invalidate();
   return y;
 }
 
@@ -204,14 +205,15 @@ void Powertrain::loads(std::span<const double> y, std::span<double> torque, std:
   const double we = y[engine_node_];
   torque[engine_node_] = y[engine_torque_];
   if (has_hpm()) {
-    const double x = actuator_model_.displacement(y.subspan(actuator_, HpmActuator::kStates));
-    const double dp = pressure_difference(hpa_, lpa_, hpa_pressure(y));
+    x_ = actuator_model_.displacement(y.subspan(actuator_, HpmActuator::kStates));
+    p_hpa_ = hpa_pressure(y);
+    dp_ = pressure_difference(hpa_, lpa_, p_hpa_);
     // The HPM's ideal torque drives its rotor; its friction losses are the rotor's ground friction
     // (kinetic at the rotor's speed; Coulomb's part alone at rest), so a declutched rotor comes to rest.
     const double wh = y[hpm_node_];
-    const HpmPoint hp = hpm_.evaluate(x, dp, wh != 0.0 ? wh : 1e-300);
-    torque[hpm_node_] = hp.torque_ideal;
-    capacity[hpm_friction_] = hp.torque_loss;
+    hp_ = hpm_.evaluate(x_, dp_, wh != 0.0 ? wh : 1e-300);
+    torque[hpm_node_] = hp_.torque_ideal;
+    capacity[hpm_friction_] = hp_.torque_loss;
     capacity[hpm_clutch_] = hpm_clutch_gain() * std::max(y[hpm_clutch_force_], 0.0);
   }
   // Synchronizing, the cone's friction torque; engaged, the dog teeth hold whatever the gear carries.
@@ -224,18 +226,29 @@ void Powertrain::loads(std::span<const double> y, std::span<double> torque, std:
   torque[vehicle_node_] = -0.5 * v.air_density * v.frontal_area * v.drag_coefficient * speed * std::abs(speed) *
                           v.wheel_radius;
   capacity[engine_clutch_] = engine_clutch_gain() * std::max(y[engine_clutch_force_], 0.0);
-  capacity[engine_friction_] = -engine_.drag_torque(std::abs(we));
+  drag_ = engine_.drag_torque(std::abs(we));
+  capacity[engine_friction_] = -drag_;
   capacity[rolling_] = v.mass * units::kGravity * v.rolling_resistance * v.wheel_radius;
+}
+
+void Powertrain::evaluate(std::span<const double> y) {
+  const std::size_t n = static_cast<std::size_t>(size());
+  if (cached_ && std::equal(y.begin(), y.begin() + n, cache_key_.begin())) return;
+  loads(y, torque_, capacity_);
+  const int m = driveline_.state_size();
+  driveline_.evaluate(y.first(m), torque_, capacity_, mech_dot_, forces_);
+  cache_key_.assign(y.begin(), y.begin() + n);
+  cached_ = true;
 }
 
 void Powertrain::derivatives(double, std::span<const double> y, const PowertrainCommand& cmd,
                                  std::span<double> ydot) {
-  loads(y, torque_, capacity_);
+  evaluate(y);
   const int m = driveline_.state_size();
-  driveline_.evaluate(y.first(m), torque_, capacity_, ydot.first(m), forces_);
+  std::copy(mech_dot_.begin(), mech_dot_.end(), ydot.begin());
   const double we = y[engine_node_];
   // Combustion torque: the brake torque wanted less the friction it must overcome, after the lag.
-  const double drag = engine_.drag_torque(std::abs(we));
+  const double drag = drag_;
   const double combustion_cmd =
       cmd.engine_fuelled ? std::clamp(cmd.engine_torque, drag, engine_.max_torque(we)) - drag : 0.0;
   ydot[engine_torque_] = (combustion_cmd - y[engine_torque_]) / options_.engine_torque_lag;
@@ -253,43 +266,36 @@ void Powertrain::derivatives(double, std::span<const double> y, const Powertrain
     std::fill(hpm_dot.begin(), hpm_dot.end(), 0.0);
     return;
   }
+  (void)m;
   ydot[hpm_clutch_force_] =
       (std::clamp(cmd.hpm_clutch_force, 0.0, options_.hpm_clutch_max_normal_force) - y[hpm_clutch_force_]) /
       options_.clutch_actuator_lag;
   const auto act = y.subspan(actuator_, HpmActuator::kStates);
   actuator_model_.derivatives(act, std::clamp(cmd.hpm_displacement, -1.0, 1.0), hpm_dot);
-  const double x = actuator_model_.displacement(act);
-  const double dp = pressure_difference(hpa_, lpa_, hpa_pressure(y));
-  const HpmPoint hp = hpm_.evaluate(x, dp, y[hpm_node_]);
-  ydot[hpa_oil_] = -hp.flow_from_hpa;
+  // The flow at the rotor's own speed (0 at rest, not loads()' 1e-300).
+  const double wh = y[hpm_node_];
+  ydot[hpa_oil_] = -(wh != 0.0 ? hp_ : hpm_.evaluate(x_, dp_, wh)).flow_from_hpa;
 }
 
 void Powertrain::quadratures(std::span<const double> y, const PowertrainCommand& cmd, std::span<double> q) {
-  loads(y, torque_, capacity_);
-  const int m = driveline_.state_size();
-  driveline_.evaluate(y.first(m), torque_, capacity_, mech_dot_, forces_);
+  evaluate(y);
   const double we = y[engine_node_];
   q[kCombustion] = y[engine_torque_] * we;
   q[kHpmShaft] = q[kHydraulic] = 0.0;
   if (has_hpm()) {
     const double wh = y[hpm_node_];
-    const double x = actuator_model_.displacement(y.subspan(actuator_, HpmActuator::kStates));
-    const double dp = pressure_difference(hpa_, lpa_, hpa_pressure(y));
-    const HpmPoint hp = hpm_.evaluate(x, dp, wh != 0.0 ? wh : 1e-300);
-    q[kHpmShaft] = hp.torque_ideal * wh;
-    q[kHydraulic] = dp * hp.flow_from_hpa;
+    q[kHpmShaft] = hp_.torque_ideal * wh;
+    q[kHydraulic] = dp_ * hp_.flow_from_hpa;
   }
   q[kAero] = -torque_[vehicle_node_] * y[vehicle_node_];
   q[kDamping] = forces_.damping_power;
-  const double brake = y[engine_torque_] + engine_.drag_torque(std::abs(we));
+  const double brake = y[engine_torque_] + drag_;
   q[kFuel] = cmd.engine_fuelled && we > 0.0 ? engine_.fuel_rate(we, brake) : 0.0;
   for (int f = 0; f < driveline_.frictions(); ++f) q[kFriction0 + f] = forces_.friction_power[f];
 }
 
 PowertrainMeasurement Powertrain::measure(std::span<const double> y) {
-  loads(y, torque_, capacity_);
-  const int n = driveline_.state_size();
-  driveline_.evaluate(y.first(n), torque_, capacity_, mech_dot_, forces_);
+  evaluate(y);
   const auto& dot = mech_dot_;
   PowertrainMeasurement m;
   const double r = vehicle_.vehicle.wheel_radius;
@@ -300,7 +306,7 @@ PowertrainMeasurement Powertrain::measure(std::span<const double> y) {
   m.driveshaft_speed = y[output_node_];
   m.vehicle_speed = y[vehicle_node_] * r;
   m.vehicle_acceleration = dot[vehicle_node_] * r;
-  m.engine_torque = y[engine_torque_] + engine_.drag_torque(std::abs(m.engine_speed));
+  m.engine_torque = y[engine_torque_] + drag_;
   m.engine_clutch_torque = forces_.transmitted[engine_clutch_];
   m.engine_clutch_capacity = capacity_[engine_clutch_];
   std::copy(forces_.transmitted.begin(), forces_.transmitted.end(), m.friction_torque.begin());
@@ -309,9 +315,9 @@ PowertrainMeasurement Powertrain::measure(std::span<const double> y) {
     m.hpm_speed = y[hpm_node_];
     m.hpm_clutch_torque = forces_.transmitted[hpm_clutch_];
     m.hpm_torque = torque_[hpm_node_] - forces_.transmitted[hpm_friction_];
-    m.hpm_displacement = actuator_model_.displacement(y.subspan(actuator_, HpmActuator::kStates));
-    m.hpa_pressure = hpa_pressure(y);
-    m.pressure_difference = pressure_difference(hpa_, lpa_, m.hpa_pressure);
+    m.hpm_displacement = x_;
+    m.hpa_pressure = p_hpa_;
+    m.pressure_difference = dp_;
     m.hpm_clutch_stuck = driveline_.contact(hpm_clutch_) == Contact::kStuck;
   }
   const auto& shaft_stiffness = driveline_.network().shafts;
@@ -322,16 +328,16 @@ PowertrainMeasurement Powertrain::measure(std::span<const double> y) {
 }
 
 void Powertrain::event_functions(double, std::span<const double> y, const PowertrainCommand&, std::span<double> g) {
-  loads(y, torque_, capacity_);
-  const int m = driveline_.state_size();
-  driveline_.evaluate(y.first(m), torque_, capacity_, mech_dot_, forces_);
+  evaluate(y);
   for (int f = 0; f < driveline_.frictions(); ++f) g[f] = driveline_.event_function(f, forces_, capacity_);
 }
 
 std::vector<std::string> Powertrain::settle(double, std::span<double> y, const PowertrainCommand&,
                                                 std::span<const int> fired) {
   loads(y, torque_, capacity_);
-  return driveline_.settle(y.first(driveline_.state_size()), torque_, capacity_, fired);
+  auto changes = driveline_.settle(y.first(driveline_.state_size()), torque_, capacity_, fired);
+  invalidate();  // the contacts and the speeds (a lock) may have changed
+  return changes;
 }
 
 }  // namespace hhv::transient

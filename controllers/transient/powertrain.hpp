@@ -165,10 +165,14 @@ class Powertrain {
   bool has_hpm() const { return hpm_node_ >= 0; }
   bool has_synchronizer() const { return synchronizer_ >= 0; }
   /// Selects the AMT gear (the synchronizer must be slipping). @throws InputError.
-  void select_gear(int gear) { driveline_.set_gear(gear); }
+  void select_gear(int gear) {
+    driveline_.set_gear(gear);
+    invalidate();
+  }
   /// Lets a stuck friction element slip (its direction is decided at the next settle()).
   void release(int friction) {
     if (driveline_.contact(friction) == Contact::kStuck) driveline_.set_contact(friction, Contact::kSlipping, 0);
+    invalidate();
   }
   const PowertrainOptions& options() const { return options_; }
   double gear_ratio() const;
@@ -190,6 +194,17 @@ class Powertrain {
  private:
   static constexpr double kDogClutchCapacity = 1e7;  // N·m: a form fit, never slips
   void loads(std::span<const double> y, std::span<double> torque, std::span<double> capacity);
+  // Every function of the state alone (loads, the driveline's evaluation, the HPM's operating point,
+  // the accumulators' pressures) is evaluated once per state: the integrator asks the measurements,
+  // the derivatives, the quadratures and the event functions at the same state, and each of them
+  // used to repeat it. Cached on the state's values and invalidated by every change of the discrete
+  // state (contacts, gear); the values are the same bits as an evaluation from scratch.
+  void evaluate(std::span<const double> y);
+  void invalidate() { cached_ = false; }
+  bool cached_ = false;
+  std::vector<double> cache_key_;
+  double drag_ = 0.0, p_hpa_ = 0.0, dp_ = 0.0, x_ = 0.0;
+  HpmPoint hp_{};  // at the rotor's speed, or 1e-300 rad/s at rest (loads())
 
   VehicleConfig vehicle_;
   PowertrainOptions options_;
