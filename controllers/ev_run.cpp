@@ -75,6 +75,7 @@ template <class Problem>
 void solve_and_replay(const Problem& problem, const plant::EvPlant& plant, const EvRunOptions& o,
                       const std::vector<double>& x0, dp::DpOptions dpo, EvRun& run) {
   dpo.threads = o.threads;
+  dpo.progress = o.progress;
   const auto t0 = std::chrono::steady_clock::now();
   dp::DpSolver<Problem> solver(problem, dpo);
   const dp::DpResult& r = solver.solve(x0);

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,8 @@ struct EvRunOptions {
   double pressure_final_tolerance = 0.2e6;  ///< Pa: the HPA ends within ± this of its start (hard window;
                                             ///< widened to one pressure grid spacing if smaller)
   int threads = 0;                    ///< OpenMP threads (0 = default); results do not depend on it
+  /// The DP's progress callback (dp::DpOptions::progress); empty for none.
+  std::function<void(std::size_t, std::size_t)> progress;
   void validate() const;
 };
 

@@ -22,6 +22,7 @@
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/cli/progress_bar.hpp"
 #include "vibration/quarter_car.hpp"
 
 namespace hhv::cli {
@@ -146,12 +147,10 @@ void run_ihv_study(const IhvStudyCommand& c) {
   std::vector<ctl::EvRun> runs;
   for (std::size_t i = 0; i < 3; ++i) {
     const plant::EvPlant plant(configs[i], cycle, c.data_dir);
-    std::cerr << "ihv-study: " << kKinds[i] << " (" << configs[i].name << ") on " << cycle.name() << " ..."
-              << std::flush;
+    auto bar = std::make_shared<ProgressBar>("hhv ihv-study " + std::string(kKinds[i]));
+    o.progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
     runs.push_back(ctl::run_ev_dp(plant, o));
-    const ctl::EvRun& r = runs.back();
-    std::cerr << " " << format_number(r.setup_seconds + r.solve_seconds) << " s\n";
-    if (!r.completed()) throw InfeasibleError(r.message);
+    if (!runs.back().completed()) throw InfeasibleError(runs.back().message);
   }
   const double e_cev = runs[0].energy, e_iev = runs[1].energy, e_ihv = runs[2].energy;
   Json j;

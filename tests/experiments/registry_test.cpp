@@ -35,7 +35,7 @@ const nlohmann::json* lookup(const nlohmann::json& j, const std::string& dotted)
 
 TEST(Registry, NamesAreUniqueAndEveryCommandNamesExistingInputs) {
   std::set<std::string> names;
-  const std::set<std::string> commands{"compare", "sweep", "optimize", "modal", "dp-example", "dp", "simulate"};
+  const std::set<std::string> commands{"compare", "sweep", "optimize", "modal", "dp-example", "dp", "simulate", "ihv-study"};
   for (const Experiment& e : all_experiments()) {
     EXPECT_TRUE(names.insert(e.name).second) << e.name;
     EXPECT_EQ(find_experiment(e.name), &e);
