@@ -63,7 +63,9 @@ std::vector<double> EvPlant::split_grid(std::size_t points) {
   HHV_THROW_UNLESS(points >= 1, "split_points = 0 must be >= 1");
   std::vector<double> s;
   if (points == 1) return {1.0};
-  for (std::size_t i = 0; i < points; ++i) s.push_back(static_cast<double>(i) / static_cast<double>(points - 1));
+  // rear first: the axles' drives are alike, and on a tie the lowest index wins, so the rear axle
+  // drives alone where one axle suffices (as the thesis's CEV and IEV mostly do, §7.4)
+  for (std::size_t i = points; i-- > 0;) s.push_back(static_cast<double>(i) / static_cast<double>(points - 1));
   return s;
 }
 

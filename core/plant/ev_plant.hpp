@@ -132,7 +132,7 @@ class EvPlant {
   double cycle_speed(std::size_t k) const { return speeds_[k]; }
 
   // ---- CEV and IEV ----------------------------------------------------------------------------
-  /// The rear-share grid of the split (s ∈ [0, 1], `points` values).
+  /// The rear-share grid of the split (s from 1 down to 0, `points` values).
   static std::vector<double> split_grid(std::size_t points);
   TractionPoint traction(std::size_t k, double rear_share) const;
   /// A braking step on the friction brakes alone, the machines idling (infeasible while driving):
