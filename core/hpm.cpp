@@ -44,6 +44,21 @@ Hpm::Hpm(const HpmParams& params) : params_(params) {
   inv_bulk_ = 1.0 / params_.oil_bulk_modulus;
 }
 
+namespace {
+// x limited to [−1, 1], saturated beyond it; rounding of a value computed at x = ±1 does not count.
+HpmDisplacement clamped_to_full_displacement(HpmDisplacement r) {
+  constexpr double kRoundOff = 1e-12;
+  if (r.x > 1.0) {
+    r.saturated = r.x > 1.0 + kRoundOff;
+    r.x = 1.0;
+  } else if (r.x < -1.0) {
+    r.saturated = r.x < -1.0 - kRoundOff;
+    r.x = -1.0;
+  }
+  return r;
+}
+}  // namespace
+
 HpmDisplacement Hpm::displacement_for_torque(double torque, double dp, double omega) const noexcept {
   HpmDisplacement r;
   const double a = d_ * dp;  // ideal torque per unit x
@@ -70,16 +85,7 @@ HpmDisplacement Hpm::displacement_for_torque(double torque, double dp, double om
     }
     r.x = rhs / slope;
   }
-  // Rounding of a torque computed at x = ±1 must not count as saturation.
-  constexpr double kRoundOff = 1e-12;
-  if (r.x > 1.0) {
-    r.saturated = r.x > 1.0 + kRoundOff;
-    r.x = 1.0;
-  } else if (r.x < -1.0) {
-    r.saturated = r.x < -1.0 - kRoundOff;
-    r.x = -1.0;
-  }
-  return r;
+  return clamped_to_full_displacement(r);
 }
 
 HpmDisplacement Hpm::displacement_for_flow(double flow, double dp, double omega) const noexcept {
@@ -98,15 +104,7 @@ HpmDisplacement Hpm::displacement_for_flow(double flow, double dp, double omega)
   // (1 + sgn_dp·|Δp|/B) (the compressibility term adds to |flow| when it has the sign of Δp).
   const double factor = 1.0 + (rhs > 0.0 ? sgn_dp : -sgn_dp) * abs_dp * inv_bulk_;
   r.x = rhs / (dw * factor);
-  constexpr double kRoundOff = 1e-12;
-  if (r.x > 1.0) {
-    r.saturated = r.x > 1.0 + kRoundOff;
-    r.x = 1.0;
-  } else if (r.x < -1.0) {
-    r.saturated = r.x < -1.0 - kRoundOff;
-    r.x = -1.0;
-  }
-  return r;
+  return clamped_to_full_displacement(r);
 }
 
 void Hpm::torque_shaft(std::span<const double> x, std::span<const double> dp, std::span<const double> omega,
