@@ -118,9 +118,8 @@ ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const EvaluatedRun*
   return ShiftSchedule::read_csv(name);
 }
 
-EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule& schedule) {
-  o.rule.validate();
-  RuleBasedStrategy strategy(schedule, RegenBrakingRule{}, o.rule.pressure_reserve);
+namespace {
+EvaluatedRun simulate_evaluated(EmsCase& c, Strategy& strategy) {
   SimOptions so;
   if (c.plant.has_hydraulics()) so.initial_pressure = c.p0;
   EvaluatedRun e;
@@ -129,6 +128,27 @@ EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule&
   e.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (e.run.ok()) e.metrics = evaluate_run(c.plant, e.run);
   return e;
+}
+}  // namespace
+
+EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule& schedule) {
+  o.rule.validate();
+  RuleBasedStrategy strategy(schedule, RegenBrakingRule{}, o.rule.pressure_reserve);
+  return simulate_evaluated(c, strategy);
+}
+
+EvaluatedRun simulate_strategy(EmsCase& c, const EmsOptions& o, const std::string& strategy,
+                               const ShiftSchedule* schedule) {
+  if (strategy == "rule") {
+    HHV_THROW_UNLESS(schedule != nullptr, "strategy rule needs a shift schedule");
+    return simulate_rule(c, o, *schedule);
+  }
+  HHV_THROW_UNLESS(strategy == "ecms" || strategy == "aecms",
+                   "strategy = " + strategy + " must be one of rule, ecms, aecms");
+  EcmsOptions eo = o.ecms;
+  eo.adaptive = strategy == "aecms";
+  EcmsStrategy s(eo);
+  return simulate_evaluated(c, s);
 }
 
 }  // namespace hhv::ctl

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/ecms.hpp"
 #include "controllers/rule_based.hpp"
 #include "controllers/run_evaluation.hpp"
 #include "controllers/simulator.hpp"
@@ -39,6 +40,7 @@ struct EmsOptions {
   plant::PlantOptions plant;
   dp::VehicleProblemOptions problem;
   RuleOptions rule;
+  EcmsOptions ecms;              ///< the ECMS and A-ECMS strategies
   int threads = 0;               ///< OpenMP threads of the DP (0 = OpenMP default)
   std::optional<double> p0;      ///< Pa, initial HPA pressure; default hpa.pressure_initial
   bool keep_cost_to_go = false;  ///< solve_dp: return J_k at every node (DpRun::cost_to_go)
@@ -87,5 +89,14 @@ inline bool schedule_needs_dp(const EmsOptions& o) { return o.rule.schedule == "
 ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const EvaluatedRun* dp_run);
 /// The rule-based EMS (RuleBasedStrategy) with `schedule` from p0.
 EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule& schedule);
+/// The strategies by name: "rule" (needs `schedule`), "ecms", "aecms".
+inline const std::vector<std::string>& strategy_names() {
+  static const std::vector<std::string> names{"rule", "ecms", "aecms"};
+  return names;
+}
+/// The named strategy in the forward simulator from p0, evaluated. @throws InputError for an
+/// unknown name or bad options.
+EvaluatedRun simulate_strategy(EmsCase& c, const EmsOptions& o, const std::string& strategy,
+                               const ShiftSchedule* schedule);
 
 }  // namespace hhv::ctl

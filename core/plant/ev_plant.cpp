@@ -253,7 +253,9 @@ IhvPoint EvPlant::ihv_step_chm_off(std::size_t k, double p, const IhvChoice& cho
   double flow = kInfinity;
   for (int i = 0; i < 60; ++i) {
     IhvPoint t;
-    flow = ihm_drive(st, mean_pressure_difference(hpa_, lpa_, p, dv), choice.split, t);
+    const double dp = mean_pressure_difference(hpa_, lpa_, p, dv);
+    if (!(dp > 0.0 && dp < kInfinity)) return IhvPoint{};  // ΔV beyond the accumulators (NaN too)
+    flow = ihm_drive(st, dp, choice.split, t);
     if (!(flow < kInfinity)) return r;
     const double next = -flow * st.dt;
     r = t;
@@ -313,6 +315,7 @@ IhvPoint EvPlant::ihv_step_given(std::size_t k, double dv, double p_next, double
   HHV_ASSERT(config_.kind == EvKind::Ihv);
   const EvStep& st = steps_[k];
   IhvPoint best;
+  if (!(dp > 0.0 && dp < kInfinity && p_next < kInfinity)) return best;  // ΔV beyond the accumulators
   // Every IHM split at this ΔV leads to the same next pressure; the one of least IHM flow leaves the
   // CHM the least flow into the HPA, which costs the CEM least (its power rises with that flow at
   // every CHM speed: more displacement, more torque), so it is the split of least battery power.

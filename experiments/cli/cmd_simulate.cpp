@@ -1,4 +1,4 @@
-// `hhv simulate --strategy rule --vehicle phhv|original|FILE --cycle X [--mass KG]
+// `hhv simulate --strategy rule|ecms|aecms --vehicle phhv|original|FILE --cycle X [--mass KG]
 // [--schedule economic|dynamic|dp|FILE] [--schedule-out F.csv] [-o FILE.h5] [--json]`: a practical
 // strategy over a cycle in the forward simulator on the DP's plant (thesis §3.3–3.5,
 // controllers/ems_case.hpp). `--schedule dp` (default) extracts the two-parameter schedule of
@@ -36,7 +36,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->vehicle.add_to(*sc);
   cmd->cycle.add_to(*sc);
   cmd->output.add_to(*sc);
-  sc->add_option("--strategy", cmd->strategy, "strategy")->check(CLI::IsMember({"rule"}))->capture_default_str();
+  sc->add_option("--strategy", cmd->strategy, "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp)")
+      ->check(CLI::IsMember(ctl::strategy_names()))
+      ->capture_default_str();
   cmd->ems.add_to(*sc);
   sc->add_option("--schedule-out", cmd->schedule_out, "write the shift schedule used to this CSV file");
   sc->callback([cmd] {
@@ -45,20 +47,26 @@ void add_simulate_command(CLI::App& app) {
     const VehicleConfig vehicle = cmd->vehicle.load();
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
     ctl::EmsCase c(vehicle, cycle, ems);
-    std::optional<ctl::EvaluatedRun> dp_run;
-    if (ctl::schedule_needs_dp(ems)) dp_run = require_completed(ctl::solve_dp(c, ems));
-    const ctl::ShiftSchedule schedule = ctl::make_schedule(c, ems, dp_run ? &*dp_run : nullptr);
-    const ctl::EvaluatedRun r = require_completed(ctl::simulate_rule(c, ems, schedule));
+    std::optional<ctl::ShiftSchedule> schedule;  // the rule's; the ECMS choose their gears themselves
+    if (cmd->strategy == "rule") {
+      std::optional<ctl::EvaluatedRun> dp_run;
+      if (ctl::schedule_needs_dp(ems)) dp_run = require_completed(ctl::solve_dp(c, ems));
+      schedule = ctl::make_schedule(c, ems, dp_run ? &*dp_run : nullptr);
+    }
+    HHV_THROW_UNLESS(cmd->schedule_out.empty() || schedule, "--schedule-out needs --strategy rule");
+    const ctl::EvaluatedRun r =
+        require_completed(ctl::simulate_strategy(c, ems, cmd->strategy, schedule ? &*schedule : nullptr));
     Summary s("simulate");
     s.add("vehicle", vehicle.name).add("cycle", cycle.name()).add("mass_kg", vehicle.vehicle.mass, "kg");
-    s.add("strategy", cmd->strategy).add("schedule", schedule.name());
+    s.add("strategy", cmd->strategy);
+    if (schedule) s.add("schedule", schedule->name());
     ctl::add_run_summary(s, r.metrics, c.plant.has_hydraulics());
     s.add("seconds", r.solve_seconds, "s");
-    if (!cmd->schedule_out.empty()) schedule.write_csv(cmd->schedule_out);
+    if (!cmd->schedule_out.empty()) schedule->write_csv(cmd->schedule_out);
     if (!cmd->output.output.empty()) {
       ResultFile f(cmd->output.output, command_line(), to_toml(vehicle));
       experiments::write_run(f, c.plant, r.run, cycle, "");
-      experiments::write_schedule(f, schedule, "/schedule");
+      if (schedule) experiments::write_schedule(f, *schedule, "/schedule");
       experiments::write_braking_curves(f, c.plant, "/braking_rule");
       f.write_summary(s);
       f.commit();

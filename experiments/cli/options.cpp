@@ -101,12 +101,22 @@ void EmsCliOptions::add_to(CLI::App& command) {
       ->capture_default_str();
   thread_count(command.add_option("--threads", ems.threads, "OpenMP threads of the DP (0 = OpenMP default)"))
       ->capture_default_str();
+  command
+      .add_option("--ecms-factor-g-per-kWh", ecms_factor_g_per_kWh,
+                  "ECMS equivalence factor: fuel worth of 1 kWh of HPA energy [g/kWh] (0: 0.85 x the engine's best BSFC)")
+      ->capture_default_str();
+  command.add_option("--aecms-gain", ems.ecms.adaptation_gain, "A-ECMS feedback gain on the HPA energy error")
+      ->capture_default_str();
+  command.add_option("--ecms-shift-penalty-g", ecms_shift_penalty_g, "ECMS cost of a gear change [g]")
+      ->capture_default_str();
 }
 
 ctl::EmsOptions EmsCliOptions::resolved() const {
   ctl::EmsOptions o = ems;
   if (p0_MPa) o.p0 = units::MPa_to_Pa(*p0_MPa);
   o.rule.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
+  o.ecms.equivalence_factor = ecms_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
+  o.ecms.shift_penalty = ecms_shift_penalty_g * 1e-3;
   auto bar = std::make_shared<ProgressBar>("hhv dp");
   o.dp_progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
   return o;

@@ -1,0 +1,65 @@
+// The equivalent consumption minimization strategy (ECMS) and its adaptive form (A-ECMS) for the
+// PHHV, as Strategies of the forward simulator (controllers/simulator.hpp) on the DP's plant.
+//
+// Each step, at the actual HPA pressure P, over every gear and a set of HPM displacements, the
+// control of least equivalent fuel
+//   J(x, g) = m_f(x, g) + s · (E(P) − E(P'(x)))            (kg; E the HPA's stored energy, eq 2.16)
+// where m_f is the plant's fuel of the step with the transition from the previous mode (clutch,
+// gear, engine start: core/plant/transitions.cpp) and s (kg/J) is the fuel worth of stored energy.
+// The displacements tried: 21 uniform in [−1, 1], 0, the one that drives on the HPM alone, and the
+// largest motoring and pumping ones the pressure window allows (VehiclePlant's helpers).
+//
+//   s (ecms)   fixed: by default s0 = η_ref · b_min, the fuel the engine at its best BSFC b_min
+//              (VehiclePlant::sync_fuel_per_joule) burns for the work η_ref = 0.85 J of HPM output
+//              that 1 J of stored energy gives back (eq 3.17's valuation with a typical HPM
+//              efficiency); `equivalence_factor` sets it.
+//   s (aecms)  s = s0 · clamp(1 + k (E_t(v) − E(P)) / (E(P_max) − E(P_min)), 0, s_max/s0): feedback
+//              towards a target energy that leaves room for the braking to come,
+//              E_t(v) = E(P_ref) − η_regen · ½ M v² (P_ref the HPA's start pressure, where the DP
+//              also ends it; η_regen = 0.6, our choice: wheel → HPA), kept within
+//              [E(P_min), E(P_max)]; above the target stored energy is cheap and is used, below it
+//              is dear and is kept or charged. A fixed s set too high fills the HPA and leaves
+//              nothing for braking; the feedback pulls it back (tests/controllers/ecms_test.cpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "controllers/simulator.hpp"
+
+namespace hhv::ctl {
+
+struct EcmsOptions {
+  double equivalence_factor = 0.0;  ///< kg/J; 0: s0 = 0.85 · the engine's best BSFC
+  bool adaptive = false;            ///< A-ECMS
+  double adaptation_gain = 2.0;     ///< k of the A-ECMS feedback (−)
+  double regen_efficiency = 0.6;    ///< η_regen of the A-ECMS target (−)
+  double target_pressure = 0.0;     ///< Pa, P_ref of the A-ECMS target; 0: hpa.pressure_initial
+  double shift_penalty = 0.0;       ///< kg per gear change with the engine coupled, besides the plant's transition
+  /// @throws InputError naming the option and the rule.
+  void validate() const;
+};
+
+class EcmsStrategy final : public Strategy {
+ public:
+  explicit EcmsStrategy(const EcmsOptions& options);
+  std::string name() const override { return opt_.adaptive ? "aecms" : "ecms"; }
+  void reset(const VehiclePlant& plant) override;
+  Control decide(const VehiclePlant& plant, const StepPhysics& d, double pressure) override;
+  void observe(const OperatingPoint& point) override;
+  std::vector<std::string> signal_names() const override { return {"equivalence_factor", "energy_target"}; }
+  std::vector<std::string> signal_units() const override { return {"kg/J", "J"}; }
+  void signals(std::span<double> out) const override;
+  /// kg/J, the factor of the last step.
+  double equivalence() const { return s_; }
+
+ private:
+  EcmsOptions opt_;
+  double s0_ = 0.0, s_ = 0.0, target_ = 0.0;
+  double e_min_ = 0.0, e_max_ = 0.0, e_ref_ = 0.0, mass_ = 0.0;
+  Mode mode_;
+  int gear_ = 1;
+  std::vector<double> candidates_;
+};
+
+}  // namespace hhv::ctl
