@@ -29,6 +29,7 @@ struct CompareCommand {
   ctl::EmsOptions ems;  // ems_cli resolved
   std::string original = "original";
   std::string mass_sweep;
+  std::vector<std::string> strategies = {"rule"};  // the PHHV's practical strategies besides the DP
 };
 
 struct Point {
@@ -115,6 +116,15 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   s.add("energy_audit.phhv_dp", ctl::energy_audit_values(hdp.metrics.audit), "");
   s.add("energy_audit.phhv_rule", ctl::energy_audit_values(hrule.metrics.audit), "");
   s.add("energy_audit.phhv_dp_same_end", ctl::energy_audit_values(same.metrics.audit), "");
+  // further strategies on the PHHV: corrected fuel, gap to the DP, audit, per strategy
+  for (const std::string& name : cmd.strategies) {
+    if (name == "rule") continue;
+    const ctl::EvaluatedRun r = require_completed(ctl::simulate_strategy(*ch, cmd.ems, name, nullptr));
+    s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
+    s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
+    s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
+    s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
+  }
   if (keep) {
     keep->orig = std::move(co);
     keep->phhv = std::move(ch);
@@ -167,6 +177,12 @@ void add_compare_command(CLI::App& app) {
   cc->add_option("--original", cmd->original, "the vehicle without hydraulics (preset or file, same mass)")
       ->capture_default_str();
   cc->add_option("--mass-sweep", cmd->mass_sweep, "LO:HI:N masses [kg] (Fig. 3.19), e.g. 3300:10700:9");
+  cc->add_option("--strategies", cmd->strategies,
+                 "the PHHV's practical strategies, comma-separated: rule (always run), ecms, aecms; each adds "
+                 "phhv_<s>_g and gap_<s> (against the DP)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(ctl::strategy_names()))
+      ->capture_default_str();
   cmd->ems_cli.add_to(*cc);
   cc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);

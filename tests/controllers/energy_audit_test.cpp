@@ -5,10 +5,10 @@
 // shipped cycle the DP's and the rule-based EMS's runs conserve energy to 1e-3 with no motoring
 // deficit.
 //
-// EnergyAuditOnShippedCycles is EXPECTED TO FAIL on the plant of 0bba72a: it creates energy (a
-// fuel-cut engine absorbing less than its drag torque, the flywheel energy of gear changes and
-// clutch closings for free, the HPA step at its start-of-step pressure). It passes once the plant's
-// fixes land; its output decomposes each run's residual into those defects.
+// EnergyAuditOnShippedCycles failed on the plant before issue 13's fixes (a fuel-cut engine
+// absorbing less than its drag torque, free flywheel energy at gear changes and clutch closings,
+// the HPA step at its start-of-step pressure); its output decomposes each run's residual into
+// those defects.
 #include "controllers/energy_audit.hpp"
 
 #include <gtest/gtest.h>
@@ -163,7 +163,6 @@ std::set<std::string> shipped_cycles(const std::filesystem::path& dir) {
   return names;
 }
 
-// EXPECTED TO FAIL until the plant's energy fixes are merged (file comment).
 TEST(EnergyAuditOnShippedCycles, DpAndRuleRunsConserveEnergyAndNoFuelCutEngineMotorsBelowItsDrag) {
   HHV_REQUIRE_SHARED_DATA("drive_cycles");
   const std::filesystem::path dir = test::shared_data_dir() / "drive_cycles";
