@@ -77,7 +77,9 @@ TEST(EvProblem, ReducedSplitGivesTheOptimumOfTheFullSplitGrid) {
     EvProblemOptions reduced = full;
     reduced.reduce_split = true;
     const EvProblem pf(plant, full), pr(plant, reduced);
-    DpSolver<EvProblem> sf(pf, DpOptions{}), sr(pr, DpOptions{});
+    DpOptions o;
+    o.threads = 1;
+    DpSolver<EvProblem> sf(pf, o), sr(pr, o);
     const std::vector<double> x0{0.9};
     const double cf = sf.solve(x0).cost, cr = sr.solve(x0).cost;
     ASSERT_TRUE(std::isfinite(cf)) << name;
@@ -109,11 +111,12 @@ TEST(IhvProblem, ReducedControlsGiveTheOptimumOfTheFullControlSet) {
   HHV_REQUIRE_SHARED_DATA("electric_machines");
   const EvConfig cfg = load_ev_config("suv_ihv");
   const plant::EvPlant plant(cfg, wltc_part(120));
-  const IhvProblem reduced(plant, {.soc_points = 6, .pressure_points = 9, .oil_volume_points = 9});
+  const IhvProblem reduced(plant, {.soc_points = 6, .pressure_points = 9, .oil_volume_points = 9, .threads = 1});
   const IhvFullProblem full(plant, reduced);
   const double p_lo = cfg.hpa.pressure_min, p_hi = cfg.hpa.pressure_max;
   const double dp = (p_hi - p_lo) / 8.0;
   DpOptions o;
+  o.threads = 1;
   const double p0 = p_lo + 4.0 * dp;  // a node
   o.final_state.window_lo = {cfg.battery.soc_min, p0 - 1.01 * dp};
   o.final_state.window_hi = {cfg.battery.soc_max, p0 + 1.01 * dp};

@@ -13,7 +13,7 @@ TEST(IhvStudyCommand, JsonHasEachVehiclesEnergyAndTheComparisonsAndWritesTheSeri
   HHV_REQUIRE_SHARED_DATA("electric_machines");
   test::TempDir dir;
   const auto out = dir.path() / "ihv.h5";
-  const auto r = test::run_hhv("ihv-study --cycle nedc --grid-soc 21 --grid-pressure 33 --oil-volume-points 21 --json -o " +
+  const auto r = test::run_hhv("ihv-study --cycle nedc --grid-soc 21 --grid-pressure 33 --oil-volume-points 21 --threads 1 --json -o " +
                                test::quoted(out));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -39,7 +39,7 @@ TEST(IhvStudyCommand, BadInputIsOneLineWithTheRightExitCodeAndNoFile) {
 
 TEST(IhvStudyCommand, APackThatCannotDeliverTheCyclesPeakPowerExitsThreeNamingTheStep) {
   HHV_REQUIRE_SHARED_DATA("electric_machines");
-  test::expect_failure("ihv-study --cycle wltc_class3b --grid-soc 11 --grid-pressure 17 --oil-volume-points 9 "
+  test::expect_failure("ihv-study --cycle wltc_class3b --grid-soc 11 --grid-pressure 17 --oil-volume-points 9 --threads 1 "
                        "--set cev:battery.power_discharge_max_kW=40",
                        3, "infeasible at step");
 }
