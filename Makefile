@@ -22,15 +22,19 @@ demo: build
 	@mkdir -p results
 	./$(BUILD)/hhv compare --cycle nedc --mass 7000 --cap-demand -o results/demo.h5
 
+# ctest runs $(JOBS) tests at once on $(JOBS) cores, and OpenMP's spinning barriers then cost a
+# scheduler slice each (a 1800-step DP: 7 s instead of 7 ms); passive waiting halves the suite's time.
+TEST_ENV ?= OMP_WAIT_POLICY=PASSIVE
+
 test: build
-	ctest --test-dir $(BUILD) $(CTEST_FLAGS)
+	$(TEST_ENV) ctest --test-dir $(BUILD) $(CTEST_FLAGS)
 
 # ASan + UBSan with assertions on, at -O1 -g1: about half the compile time of -O2 -g, and stack
 # traces still name file and line (CI runs this after `make test`; keep both under 30 min).
 test-sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DHHV_SANITIZE=ON -DHHV_BUILD_BENCH=OFF
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SANITIZE_BUILD) $(CTEST_FLAGS)
+	$(TEST_ENV) ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SANITIZE_BUILD) $(CTEST_FLAGS)
 
 bench: build
 	@for b in $(BUILD)/bench/hhv_bench_*; do echo "== $$b"; $$b; done
