@@ -28,7 +28,7 @@ struct FinalStateOptions {
 };
 
 struct DpOptions {
-  int threads = 0;                                     ///< OpenMP threads; 0 = OpenMP default
+  int threads = 0;  ///< OpenMP threads; 0 = OpenMP default, at most one per block of states
   CostToGoStorage storage = CostToGoStorage::kDouble;  ///< float halves the cost-to-go memory
   BoundaryMethod boundary = BoundaryMethod::kNone;     ///< kLine: 1-D states only, needs a window
   std::size_t slab_states = 0;                         ///< nodes per slab; 0 = automatic (working set ~192 KiB)

@@ -137,7 +137,11 @@ class DpSolver {
     detail::check_initial_state(p_.state_grid(), x0);
     HHV_THROW_UNLESS(mode0 < M_, "dp: initial mode " + std::to_string(mode0) + " is not below num_modes()");
     mode0_ = mode0;
-    const int nt = opt_.threads > 0 ? opt_.threads : omp_get_max_threads();
+    // By default no more threads than a step has blocks of states: the others would only wait at
+    // the step's barrier (on a busy machine a scheduler slice per step). Results do not depend on it.
+    const int nt = opt_.threads > 0 ? opt_.threads
+                                    : static_cast<int>(std::min<std::size_t>(
+                                          static_cast<std::size_t>(omp_get_max_threads()), nblocks_));
     ensure_threads(nt);
     for (std::size_t d = 0; d < D_; ++d) x0_[d] = x0[d];
     result_.threads = nt;
