@@ -186,8 +186,11 @@ void run_ihv_study(const IhvStudyCommand& c) {
                 100.0 * (e_ihv / e_cev - 1.0), 100.0 * (e_ihv / e_iev - 1.0), 100.0 * (e_iev / e_cev - 1.0));
   }
   if (!c.output.output.empty()) {
-    ResultFile f(c.output.output, command_line(), "");
-    for (std::size_t i = 0; i < 3; ++i) write_run(f, std::string("/") + kKinds[i] + "/series", runs[i]);
+    ResultFile f(c.output.output, command_line(), to_toml(configs[2]));
+    for (std::size_t i = 0; i < 3; ++i) {
+      write_run(f, std::string("/") + kKinds[i] + "/series", runs[i]);
+      f.write_attribute(std::string("/") + kKinds[i], "config_toml", to_toml(configs[i]));
+    }
     f.write_attribute("/summary", "json", j.dump());
     f.commit();
   }
