@@ -14,6 +14,7 @@ void report(benchmark::State& state, const hhv::transient::IntegratorStats& s) {
   state.counters["cvode_steps"] = static_cast<double>(s.steps);
   state.counters["rhs"] = static_cast<double>(s.rhs_evaluations);
   state.counters["jac"] = static_cast<double>(s.jacobian_evaluations);
+  state.counters["jac_rhs"] = static_cast<double>(s.jacobian_rhs_evaluations);
   state.counters["newton"] = static_cast<double>(s.nonlinear_iterations);
   state.counters["roots"] = static_cast<double>(s.root_evaluations);
   state.counters["restarts"] = static_cast<double>(s.restarts);

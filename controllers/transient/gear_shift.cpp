@@ -189,6 +189,8 @@ class GearShiftSystem final : public HybridSystem {
   bool handle_events(double t, std::span<double> y, std::span<const int> found) override {
     const int nf = plant_.event_count();
     fired_.assign(found.begin(), found.begin() + nf);
+    // The estimator's sample alone changes only the LQR's input (the command states' derivatives).
+    sample_only_ = found[nf + 3] != 0 && std::count(found.begin(), found.end(), 0) + 1 == static_cast<long>(found.size());
     if (found[nf + 1])
       return stop(t, format_printf("the HPA reaches its minimum pressure %g MPa at t = %.3f s (%s)",
                                    plant_.vehicle().hpa.pressure_min / 1e6, t, shift_phase_name(phase_)));
@@ -208,6 +210,8 @@ class GearShiftSystem final : public HybridSystem {
 
   void settle(double t, std::span<double> y) override {
     const Control c = control(t, y);
+    const std::size_t logged = events_.size();
+    const ShiftPhase phase = phase_;
     for (auto& what : plant_.settle(t, y.first(n_plant_), c.cmd, fired_)) events_.push_back({t, std::move(what)});
     fired_.clear();
     // The phases that end when a friction element sticks.
@@ -216,7 +220,9 @@ class GearShiftSystem final : public HybridSystem {
       next_phase(t, y);
     if (phase_ == ShiftPhase::kClutchEngagement && d.contact(plant_.engine_clutch()) == Contact::kStuck)
       next_phase(t, y);
+    if (events_.size() != logged || phase_ != phase) sample_only_ = false;
   }
+  bool last_event_kept_jacobian() const override { return sample_only_; }
 
   std::vector<SignalInfo> signals() const override {
     std::vector<SignalInfo> s = plant_.driveline_signals();
@@ -484,6 +490,7 @@ class GearShiftSystem final : public HybridSystem {
   Eigen::MatrixXd Qd_, R_chol_;
   Eigen::Vector3d u_ = Eigen::Vector3d::Zero();
   double next_sample_ = 0.0;
+  bool sample_only_ = false;  // the last event was the estimator's sample alone
   std::vector<ShiftPhaseRecord> phases_;
   std::vector<EventRecord> events_;
   std::vector<int> fired_;

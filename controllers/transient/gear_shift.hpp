@@ -50,6 +50,12 @@ const char* shift_phase_name(ShiftPhase p);
 /// The engine-speed PID of a downshift (Fig. 6.4): N·m per rad/s of ω_c − ω_e; our tuning.
 control::PidParams default_shift_engine_pid();
 
+inline IntegratorOptions grouped_jacobian_integrator() {
+  IntegratorOptions o;
+  o.grouped_jacobian = true;
+  return o;
+}
+
 /// The scenario and the controller's settings. Defaults: our choices (docs/transient-control.md).
 struct GearShiftOptions {
   PowertrainOptions powertrain;  ///< its driveline and gear are set from the vehicle and from_gear
@@ -78,7 +84,8 @@ struct GearShiftOptions {
   bool estimated_feedback = false;
   EstimatorOptions estimator;
   double estimator_interval = 1e-3;  ///< s (1 kHz)
-  IntegratorOptions integrator;
+  /// Grouped difference-quotient Jacobians (hybrid_system.hpp): the shift has no grazing event.
+  IntegratorOptions integrator = grouped_jacobian_integrator();
   /// @throws ParameterError naming the field (impossible gear pairs, a speed beyond the gear's range…)
   GearShiftOptions resolved(const VehicleConfig& vehicle) const;
 };

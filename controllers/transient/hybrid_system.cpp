@@ -17,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "controllers/transient/serial_vector_ops.hpp"
 
 namespace hhv::transient {
 
@@ -124,23 +125,183 @@ bool finite(std::span<const double> v) {
 // A Newton iterate of CVODE can leave the states' domain (a gas volume below zero): the models are
 // not asked to evaluate a non-finite state, and a non-finite result is a recoverable failure (return
 // 1), on which CVODE retries with a smaller step.
+// The difference-quotient Jacobian's column groups (Curtis, Powell and Reid): columns whose nonzeros
+// share no row are perturbed together, one right-hand side for the group. The nonzeros are those of
+// the full difference quotients (CVODE's own) seen since the last restart that changed the equations'
+// structure, so a group never mixes two columns that were both seen to act on a row.
+struct JacobianPattern {
+  int n = 0;
+  std::vector<unsigned char> nonzero;  // column-major n × n
+  std::vector<std::vector<int>> groups;
+  bool valid = false;
+
+  void reset(int size) {
+    n = size;
+    nonzero.assign(static_cast<std::size_t>(n) * n, 0);
+    groups.clear();
+    valid = false;
+  }
+  // Adds the nonzeros of a full Jacobian (column-major) and regroups the columns (greedy, in order).
+  void add(const double* jac) {
+    for (std::size_t k = 0; k < nonzero.size(); ++k) nonzero[k] |= jac[k] != 0.0;
+    groups.clear();
+    std::vector<unsigned char> rows;  // per group: the rows its columns act on
+    for (int j = 0; j < n; ++j) {
+      const unsigned char* col = &nonzero[static_cast<std::size_t>(j) * n];
+      std::size_t g = 0;
+      for (; g < groups.size(); ++g) {
+        const unsigned char* used = &rows[g * n];
+        bool clash = false;
+        for (int i = 0; i < n && !clash; ++i) clash = col[i] && used[i];
+        if (!clash) break;
+      }
+      if (g == groups.size()) {
+        groups.emplace_back();
+        rows.resize(rows.size() + n, 0);
+      }
+      groups[g].push_back(j);
+      for (int i = 0; i < n; ++i) rows[g * n + i] |= col[i];
+    }
+    valid = true;
+  }
+};
+
+// What CVODE's callbacks are handed: the model, and the Newton matrix's Jacobian kept across restarts.
+struct Callbacks {
+  HybridSystem* system = nullptr;
+  void* cvode = nullptr;
+  SUNMatrix saved_jacobian = nullptr;  // the last Jacobian
+  bool saved = false;                  // saved_jacobian holds one
+  bool reuse_after_restart = false;    // the restart changed no more than the right-hand side's value
+  JacobianPattern pattern;
+  bool grouping = true;
+  int grouped_since_full = 0;          // grouped Jacobians since the last full one
+  long grouped_at_step = -1;           // CVODE's step count at the last grouped Jacobian
+  long grouped_rhs = 0;                // right-hand sides spent on grouped Jacobians (since add_stats)
+};
+
 int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
-  auto& sys = *static_cast<HybridSystem*>(user);
+  auto& sys = *static_cast<Callbacks*>(user)->system;
   if (!finite(view(y, sys.size()))) return 1;
   sys.derivatives(t, view(y, sys.size()), view_mut(ydot, sys.size()));
   return finite(view(ydot, sys.size())) ? 0 : 1;
 }
 
 int quadrature_rhs(sunrealtype t, N_Vector y, N_Vector qdot, void* user) {
-  auto& sys = *static_cast<HybridSystem*>(user);
+  auto& sys = *static_cast<Callbacks*>(user)->system;
   if (!finite(view(y, sys.size()))) return 1;
   sys.quadratures(t, view(y, sys.size()), view_mut(qdot, sys.quadrature_count()));
   return finite(view(qdot, sys.quadrature_count())) ? 0 : 1;
 }
 
 int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
-  auto& sys = *static_cast<HybridSystem*>(user);
+  auto& sys = *static_cast<Callbacks*>(user)->system;
   sys.event_functions(t, view(y, sys.size()), {g, static_cast<std::size_t>(sys.event_count())});
+  return 0;
+}
+
+}  // namespace
+}  // namespace hhv::transient
+
+// CVODE's own difference-quotient Jacobian (cvodes_ls.c; exported by the library, declared in its
+// private cvodes_ls_impl.h): the linear-system function below calls it where CVODE's default would,
+// so a run that keeps no Jacobian is the same bits as with CVODE's default linear-system function.
+extern "C" int cvLsDQJac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix Jac, void* cvode_mem, N_Vector tmp1,
+                         N_Vector tmp2, N_Vector tmp3);
+
+namespace hhv::transient {
+namespace {
+
+int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user);
+
+// A full difference-quotient Jacobian every this many grouped ones: nonzeros that appear only at some
+// states (a clamp, a valve's null) join the pattern.
+constexpr int kGroupedPerFull = 10;
+
+// The grouped difference quotients, with CVODE's increments (cvLsDenseDQJac: σ_j = max(√u |y_j|,
+// 1000 |h| u N ‖f‖_wrms / w_j)); entries outside the pattern are zero.
+int grouped_jacobian(Callbacks& cb, sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, N_Vector ytemp,
+                     N_Vector ftemp, N_Vector ewt) {
+  const int n = cb.pattern.n;
+  if (CVodeGetErrWeights(cb.cvode, ewt) != CV_SUCCESS) return -1;
+  double h = 0.0;
+  if (CVodeGetCurrentStep(cb.cvode, &h) != CV_SUCCESS) return -1;
+  const double uround = SUN_UNIT_ROUNDOFF;
+  const double srur = std::sqrt(uround);
+  const double fnorm = N_VWrmsNorm(fy, ewt);
+  const double min_inc = fnorm != 0.0 ? 1000.0 * std::abs(h) * uround * n * fnorm : 1.0;
+  const double* yd = N_VGetArrayPointer(y);
+  const double* fd = N_VGetArrayPointer(fy);
+  const double* wd = N_VGetArrayPointer(ewt);
+  double* yt = N_VGetArrayPointer(ytemp);
+  const double* ft = N_VGetArrayPointer(ftemp);
+  double* jac = SUNDenseMatrix_Data(A);
+  std::copy(yd, yd + n, yt);
+  std::fill(jac, jac + static_cast<std::size_t>(n) * n, 0.0);
+  for (const auto& group : cb.pattern.groups) {
+    for (int j : group) yt[j] = yd[j] + std::max(srur * std::abs(yd[j]), min_inc / wd[j]);
+    const int flag = rhs(t, ytemp, ftemp, &cb);
+    ++cb.grouped_rhs;
+    if (flag != 0) return flag;
+    for (int j : group) {
+      const double inc_inv = 1.0 / (yt[j] - yd[j]);
+      const unsigned char* col = &cb.pattern.nonzero[static_cast<std::size_t>(j) * n];
+      double* out = jac + static_cast<std::size_t>(j) * n;
+      for (int i = 0; i < n; ++i)
+        if (col[i]) out[i] = inc_inv * (ft[i] - fd[i]);
+      yt[j] = yd[j];
+    }
+  }
+  return 0;
+}
+
+// The Newton matrix A = I − γ J. CVODE's default (cvLsLinSys) re-evaluates J at every restart (its
+// step counter starts again at 0) by n + 1 right-hand sides. Here:
+// - after a restart that changed only the value of the right-hand side (a sampled controller input),
+//   the Jacobian from before it is used (jcur = false: if the Newton iteration then fails to
+//   converge, CVODE asks again with jok = false and gets a fresh one);
+// - a fresh Jacobian is a full difference quotient (CVODE's own) after a restart, then grouped
+//   (JacobianPattern: 6–9 right-hand sides instead of 29 on the shift's and mode switch's models),
+//   and full again if a grouped one failed to converge in the same step, or after kGroupedPerFull.
+int linear_system(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix A, sunbooleantype jok, sunbooleantype* jcur,
+                  sunrealtype gamma, void* user, N_Vector tmp1, N_Vector tmp2, N_Vector tmp3) {
+  auto& cb = *static_cast<Callbacks*>(user);
+  const bool reuse = cb.saved && (jok || cb.reuse_after_restart);
+  cb.reuse_after_restart = false;
+  const std::size_t entries = static_cast<std::size_t>(SUNDenseMatrix_Rows(A)) * SUNDenseMatrix_Columns(A);
+  double* a = SUNDenseMatrix_Data(A);
+  double* saved = SUNDenseMatrix_Data(cb.saved_jacobian);
+  if (reuse) {
+    *jcur = SUNFALSE;
+    std::copy(saved, saved + entries, a);
+  } else {
+    *jcur = SUNTRUE;
+    long nst = 0;
+    CVodeGetNumSteps(cb.cvode, &nst);
+    const bool retry = cb.grouped_at_step == nst;
+    if (!cb.grouping || !cb.pattern.valid || retry || cb.grouped_since_full >= kGroupedPerFull) {
+      std::fill(a, a + entries, 0.0);
+      const int flag = cvLsDQJac(t, y, fy, A, cb.cvode, tmp1, tmp2, tmp3);
+      if (flag != 0) return flag;
+      cb.pattern.add(SUNDenseMatrix_Data(A));
+      cb.grouped_since_full = 0;
+      cb.grouped_at_step = -1;
+    } else {
+      const int flag = grouped_jacobian(cb, t, y, fy, A, tmp1, tmp2, tmp3);
+      if (flag != 0) return flag;
+      ++cb.grouped_since_full;
+      cb.grouped_at_step = nst;
+    }
+    std::copy(a, a + entries, saved);
+    cb.saved = true;
+  }
+  // A = I − γ J as SUNMatScaleAddI_Dense (the library's, unoptimized: see serial_vector_ops.hpp).
+  const sunindextype n = SUNDenseMatrix_Rows(A);
+  for (sunindextype j = 0; j < n; ++j)
+    for (sunindextype i = 0; i < n; ++i) {
+      a[j * n + i] *= -gamma;
+      if (i == j) a[j * n + i] += 1.0;
+    }
   return 0;
 }
 
@@ -173,21 +334,34 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   std::unique_ptr<void, CvodeDeleter> mem(CVodeCreate(CV_BDF, ctx.get()));
   if (!y || !atol || !jac || !ls || !mem) throw std::runtime_error("CVODE: out of memory");
 
+  // CVODE's vectors are clones of y, atol and q: they inherit the optimized operations.
+  use_optimized_operations(y.get());
+  use_optimized_operations(atol.get());
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y.get()));
   for (int i = 0; i < n; ++i)
     NV_Ith_S(atol.get(), i) = options.absolute_tolerances.empty() ? options.absolute_tolerance : options.absolute_tolerances[i];
 
   system.settle(t0, view_mut(y.get(), n));
   check(CVodeInit(mem.get(), rhs, t0, y.get()), "CVodeInit");
-  check(CVodeSetUserData(mem.get(), &system), "CVodeSetUserData");
+  std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> saved_jacobian(SUNDenseMatrix(n, n, ctx.get()));
+  if (!saved_jacobian) throw std::runtime_error("CVODE: out of memory");
+  Callbacks callbacks;
+  callbacks.system = &system;
+  callbacks.cvode = mem.get();
+  callbacks.saved_jacobian = saved_jacobian.get();
+  callbacks.pattern.reset(n);
+  callbacks.grouping = options.grouped_jacobian;
+  check(CVodeSetUserData(mem.get(), &callbacks), "CVodeSetUserData");
   check(CVodeSVtolerances(mem.get(), options.relative_tolerance, atol.get()), "CVodeSVtolerances");
   check(CVodeSetLinearSolver(mem.get(), ls.get(), jac.get()), "CVodeSetLinearSolver");
+  check(CVodeSetLinSysFn(mem.get(), linear_system), "CVodeSetLinSysFn");
   check(CVodeSetMaxNumSteps(mem.get(), options.max_steps_between_outputs), "CVodeSetMaxNumSteps");
   if (options.max_step > 0.0) check(CVodeSetMaxStep(mem.get(), options.max_step), "CVodeSetMaxStep");
   check(CVodeSetMaxOrd(mem.get(), options.max_order), "CVodeSetMaxOrd");
   check(CVodeSetStopTime(mem.get(), t_end), "CVodeSetStopTime");
   const int nq = system.quadrature_count();
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> q(N_VNew_Serial(std::max(nq, 1), ctx.get()));
+  use_optimized_operations(q.get());
   N_VConst(0.0, q.get());
   if (nq > 0) {
     check(CVodeQuadInit(mem.get(), quadrature_rhs, q.get()), "CVodeQuadInit");
@@ -241,7 +415,8 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
     out.stats.error_test_failures += netf;
     out.stats.nonlinear_iterations += nni;
     out.stats.linear_setups += nsetups;
-    out.stats.jacobian_rhs_evaluations += nfels;
+    out.stats.jacobian_rhs_evaluations += nfels + callbacks.grouped_rhs;
+    callbacks.grouped_rhs = 0;
     out.stats.root_evaluations += nge;
     if (std::getenv("HHV_TRACE_STEPS")) std::fprintf(stderr, "restart at t=%.6f steps=%ld rhs=%ld jac=%ld\n", t, out.stats.steps, out.stats.rhs_evaluations, out.stats.jacobian_evaluations);
   };
@@ -252,6 +427,8 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> ys(N_VNew_Serial(n, ctx.get()));
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> qs(N_VNew_Serial(std::max(nq, 1), ctx.get()));
   if (!ys || !qs) throw std::runtime_error("CVODE: out of memory");
+  use_optimized_operations(ys.get());
+  use_optimized_operations(qs.get());
   N_VConst(0.0, qs.get());
   auto record_interpolated = [&](double ts) {
     check(CVodeGetDky(mem.get(), ts, 0, ys.get()), "CVodeGetDky");
@@ -275,6 +452,9 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
       running = system.handle_events(t, view_mut(y.get(), n), found);
       if (running) {
         system.settle(t, view_mut(y.get(), n));
+        callbacks.reuse_after_restart = system.last_event_kept_jacobian();
+        callbacks.grouped_at_step = -1;
+        if (!callbacks.reuse_after_restart) callbacks.pattern.reset(n);
         add_stats();
         ++out.stats.restarts;
         check(CVodeReInit(mem.get(), t, y.get()), "CVodeReInit");

@@ -46,6 +46,10 @@ class HybridSystem {
   /// Called at the start and after every event, with the states the run continues from: settle the
   /// discrete state that depends on them (e.g. whether a clutch at equal speeds sticks).
   virtual void settle(double t, std::span<double> y) = 0;
+  /// After handle_events() and settle(): true if the event changed no more than the value of the
+  /// right-hand side (a sampled controller input; no contact, gear or phase change), so that the
+  /// Newton matrix's Jacobian from before it serves after the restart too.
+  virtual bool last_event_kept_jacobian() const { return false; }
   /// The recorded signals and their values at (t, y).
   virtual std::vector<SignalInfo> signals() const = 0;
   virtual void sample(double t, std::span<const double> y, std::span<const double> q, std::span<double> values) = 0;
@@ -64,6 +68,12 @@ struct IntegratorOptions {
   /// damped driveline modes) orders 4–5 need more steps than 3 (the default scenario: 13.7 k steps
   /// at order 5, 8.6 k at 3).
   int max_order = 3;
+  /// The Newton matrix's Jacobian by grouped difference quotients (columns with no common nonzero
+  /// row perturbed together; the nonzeros from CVODE's full difference quotients since the last
+  /// restart): 6–9 right-hand sides instead of n + 1. Off by default: a nonzero that the full
+  /// quotients have not shown yet is missed, which changes the Newton iterates, and with them a
+  /// run's grazing events (the mode switch's HPM break-away at the start: 4.36 s instead of 0.125 s).
+  bool grouped_jacobian = false;
   long max_steps_between_outputs = 100000;
   int max_events = 100000;             ///< a run with more is reported as chattering
   void validate() const;
