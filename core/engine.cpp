@@ -56,6 +56,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <vector>
 
@@ -229,10 +230,32 @@ double diesel_cycle_efficiency(double r, double beta, double gamma) {
 
 // ---- the model -------------------------------------------------------------------------------
 
+namespace {
+
+// The physics map is a pure function of the parameters and takes ~50 M instructions (a third of a
+// 12 s mode-switch simulation's own work): the last few are kept, for the runs of a sweep or a
+// benchmark that build one plant after another. Thread-safe; a copy is handed out.
+EngineModel cached_physics_engine(const EngineParams& params) {
+  static std::mutex mutex;
+  static std::vector<std::pair<EngineParams, EngineModel>> cache;
+  {
+    const std::lock_guard lock(mutex);
+    for (const auto& [p, model] : cache)
+      if (p == params) return model;
+  }
+  EngineModel model = make_physics_engine(params);
+  const std::lock_guard lock(mutex);
+  if (cache.size() >= 8) cache.erase(cache.begin());
+  cache.emplace_back(params, model);
+  return model;
+}
+
+}  // namespace
+
 EngineModel::EngineModel(const EngineParams& params) {
   params.validate();
   *this = params.map_source == EngineMapSource::Physics
-              ? make_physics_engine(params)
+              ? cached_physics_engine(params)
               : load_engine_csv(params.fuel_map_csv, params.max_torque_csv, params);
 }
 

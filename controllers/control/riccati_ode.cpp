@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "controllers/control/serial_vector_ops.hpp"
+
 #include "controllers/control/lq_problem.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -143,6 +145,7 @@ FiniteHorizonGains solve_riccati_ode(const Eigen::MatrixXd& A, const Eigen::Matr
   const std::unique_ptr<void, CvodeFree> mem(CVodeCreate(CV_BDF, ctx.get()));
   if (!y || !jac || !solver || !mem) throw std::runtime_error("riccati: CVODE could not allocate its memory");
 
+  use_optimized_operations(y.get());  // CVODE's vectors are clones of y
   const Eigen::MatrixXd S = 0.5 * (S_f + S_f.transpose());
   pack(S, N_VGetArrayPointer(y.get()));
   check(CVodeInit(mem.get(), rhs, 0.0, y.get()), "CVodeInit");

@@ -53,19 +53,24 @@ GearShiftOptions GearShiftOptions::resolved(const VehicleConfig& vehicle) const 
   o.powertrain.driveline = hydraulic ? "phhv7" : "original7";
   o.powertrain.gear = o.from_gear;
   const double k = vehicle.driveline.final_drive_ratio / vehicle.vehicle.wheel_radius;  // rad/s at the driveshaft per m/s
-  const EngineModel engine(vehicle.engine);
+  // The engine's speed range (a physics map's is its parameters': no need to build the map here).
+  double idle_speed = vehicle.engine.idle_speed, max_speed = vehicle.engine.max_speed;
+  if (vehicle.engine.map_source != EngineMapSource::Physics) {
+    const EngineModel engine(vehicle.engine);
+    idle_speed = engine.idle_speed();
+    max_speed = engine.max_speed();
+  }
   if (o.speed == 0.0) {
     const double rpm = o.to_gear > o.from_gear ? 1900.0 : 1200.0;
     o.speed = units::rpm_to_rad_per_s(rpm) / (k * ratios[o.from_gear - 1]);
   }
   for (int g : {o.from_gear, o.to_gear}) {
     const double w = o.speed * k * ratios[g - 1];
-    if (!(w >= engine.idle_speed() && w <= engine.max_speed()))
+    if (!(w >= idle_speed && w <= max_speed))
       throw ParameterError("speed", format_printf("speed = %.1f km/h turns the engine at %.0f rpm in gear %d, outside "
                                                   "its %.0f-%.0f rpm",
                                                   units::mps_to_kmh(o.speed), units::rad_per_s_to_rpm(w), g,
-                                                  units::rad_per_s_to_rpm(engine.idle_speed()),
-                                                  units::rad_per_s_to_rpm(engine.max_speed())));
+                                                  units::rad_per_s_to_rpm(idle_speed), units::rad_per_s_to_rpm(max_speed)));
   }
   if (!(o.pedal > 0.0 && o.pedal <= 1.0)) throw ParameterError("pedal", format_printf("pedal = %g must be in (0, 1]", o.pedal));
   auto positive = [](const char* name, double v) {

@@ -17,7 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "controllers/transient/serial_vector_ops.hpp"
+#include "controllers/control/serial_vector_ops.hpp"
 
 namespace hhv::transient {
 
@@ -335,8 +335,8 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   if (!y || !atol || !jac || !ls || !mem) throw std::runtime_error("CVODE: out of memory");
 
   // CVODE's vectors are clones of y, atol and q: they inherit the optimized operations.
-  use_optimized_operations(y.get());
-  use_optimized_operations(atol.get());
+  control::use_optimized_operations(y.get());
+  control::use_optimized_operations(atol.get());
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y.get()));
   for (int i = 0; i < n; ++i)
     NV_Ith_S(atol.get(), i) = options.absolute_tolerances.empty() ? options.absolute_tolerance : options.absolute_tolerances[i];
@@ -361,7 +361,7 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   check(CVodeSetStopTime(mem.get(), t_end), "CVodeSetStopTime");
   const int nq = system.quadrature_count();
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> q(N_VNew_Serial(std::max(nq, 1), ctx.get()));
-  use_optimized_operations(q.get());
+  control::use_optimized_operations(q.get());
   N_VConst(0.0, q.get());
   if (nq > 0) {
     check(CVodeQuadInit(mem.get(), quadrature_rhs, q.get()), "CVodeQuadInit");
@@ -427,8 +427,8 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> ys(N_VNew_Serial(n, ctx.get()));
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> qs(N_VNew_Serial(std::max(nq, 1), ctx.get()));
   if (!ys || !qs) throw std::runtime_error("CVODE: out of memory");
-  use_optimized_operations(ys.get());
-  use_optimized_operations(qs.get());
+  control::use_optimized_operations(ys.get());
+  control::use_optimized_operations(qs.get());
   N_VConst(0.0, qs.get());
   auto record_interpolated = [&](double ts) {
     check(CVodeGetDky(mem.get(), ts, 0, ys.get()), "CVodeGetDky");

@@ -1,8 +1,8 @@
-#include "controllers/transient/serial_vector_ops.hpp"
+#include "controllers/control/serial_vector_ops.hpp"
 
 #include <cmath>
 
-namespace hhv::transient {
+namespace hhv::control {
 namespace {
 
 struct View {
@@ -260,4 +260,4 @@ void use_optimized_operations(N_Vector x) {
   ops->nvwsqrsummasklocal = wsqr_sum_mask;
 }
 
-}  // namespace hhv::transient
+}  // namespace hhv::control
