@@ -226,6 +226,32 @@ double min_quotient(N_Vector num, N_Vector denom) {
   return m;
 }
 
+// The fused operations as SUNDIALS' generic fallbacks compute them when a vector has none
+// (sundials_nvector.c: N_VScale, then N_VLinearSum(c_i, X_i, 1, z, z) for each further vector, which
+// is z += c_i X_i; N_VLinearSum(a_i, x, 1, Y_i, Z_i), which is Z_i = a_i x + Y_i in every one of its
+// cases), in the same order, without a call per vector.
+int linear_combination(int nvec, double* c, N_Vector* X, N_Vector z) {
+  scale(c[0], X[0], z);
+  const auto [n, zd] = v(z);
+  for (int k = 1; k < nvec; ++k) {
+    const double* xd = NV_DATA_S(X[k]);
+    const double ck = c[k];
+    for (sunindextype i = 0; i < n; ++i) zd[i] += ck * xd[i];
+  }
+  return 0;
+}
+
+int scale_add_multi(int nvec, double* a, N_Vector x, N_Vector* Y, N_Vector* Z) {
+  for (int k = 0; k < nvec; ++k) {
+    const auto [n, xd] = v(x);
+    const double* yd = NV_DATA_S(Y[k]);
+    double* zd = NV_DATA_S(Z[k]);
+    const double ak = a[k];
+    for (sunindextype i = 0; i < n; ++i) zd[i] = ak * xd[i] + yd[i];
+  }
+  return 0;
+}
+
 }  // namespace
 
 void use_optimized_operations(N_Vector x) {
@@ -249,6 +275,8 @@ void use_optimized_operations(N_Vector x) {
   ops->nvinvtest = inv_test;
   ops->nvconstrmask = constr_mask;
   ops->nvminquotient = min_quotient;
+  ops->nvlinearcombination = linear_combination;
+  ops->nvscaleaddmulti = scale_add_multi;
   ops->nvdotprodlocal = dot;
   ops->nvmaxnormlocal = max_norm;
   ops->nvminlocal = min;
