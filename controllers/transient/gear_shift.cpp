@@ -53,19 +53,24 @@ GearShiftOptions GearShiftOptions::resolved(const VehicleConfig& vehicle) const 
   o.powertrain.driveline = hydraulic ? "phhv7" : "original7";
   o.powertrain.gear = o.from_gear;
   const double k = vehicle.driveline.final_drive_ratio / vehicle.vehicle.wheel_radius;  // rad/s at the driveshaft per m/s
-  const EngineModel engine(vehicle.engine);
+  // The engine's speed range (a physics map's is its parameters': no need to build the map here).
+  double idle_speed = vehicle.engine.idle_speed, max_speed = vehicle.engine.max_speed;
+  if (vehicle.engine.map_source != EngineMapSource::Physics) {
+    const EngineModel engine(vehicle.engine);
+    idle_speed = engine.idle_speed();
+    max_speed = engine.max_speed();
+  }
   if (o.speed == 0.0) {
     const double rpm = o.to_gear > o.from_gear ? 1900.0 : 1200.0;
     o.speed = units::rpm_to_rad_per_s(rpm) / (k * ratios[o.from_gear - 1]);
   }
   for (int g : {o.from_gear, o.to_gear}) {
     const double w = o.speed * k * ratios[g - 1];
-    if (!(w >= engine.idle_speed() && w <= engine.max_speed()))
+    if (!(w >= idle_speed && w <= max_speed))
       throw ParameterError("speed", format_printf("speed = %.1f km/h turns the engine at %.0f rpm in gear %d, outside "
                                                   "its %.0f-%.0f rpm",
                                                   units::mps_to_kmh(o.speed), units::rad_per_s_to_rpm(w), g,
-                                                  units::rad_per_s_to_rpm(engine.idle_speed()),
-                                                  units::rad_per_s_to_rpm(engine.max_speed())));
+                                                  units::rad_per_s_to_rpm(idle_speed), units::rad_per_s_to_rpm(max_speed)));
   }
   if (!(o.pedal > 0.0 && o.pedal <= 1.0)) throw ParameterError("pedal", format_printf("pedal = %g must be in (0, 1]", o.pedal));
   auto positive = [](const char* name, double v) {
@@ -189,6 +194,8 @@ class GearShiftSystem final : public HybridSystem {
   bool handle_events(double t, std::span<double> y, std::span<const int> found) override {
     const int nf = plant_.event_count();
     fired_.assign(found.begin(), found.begin() + nf);
+    // The estimator's sample alone changes only the LQR's input (the command states' derivatives).
+    sample_only_ = found[nf + 3] != 0 && std::count(found.begin(), found.end(), 0) + 1 == static_cast<long>(found.size());
     if (found[nf + 1])
       return stop(t, format_printf("the HPA reaches its minimum pressure %g MPa at t = %.3f s (%s)",
                                    plant_.vehicle().hpa.pressure_min / 1e6, t, shift_phase_name(phase_)));
@@ -208,6 +215,8 @@ class GearShiftSystem final : public HybridSystem {
 
   void settle(double t, std::span<double> y) override {
     const Control c = control(t, y);
+    const std::size_t logged = events_.size();
+    const ShiftPhase phase = phase_;
     for (auto& what : plant_.settle(t, y.first(n_plant_), c.cmd, fired_)) events_.push_back({t, std::move(what)});
     fired_.clear();
     // The phases that end when a friction element sticks.
@@ -216,7 +225,9 @@ class GearShiftSystem final : public HybridSystem {
       next_phase(t, y);
     if (phase_ == ShiftPhase::kClutchEngagement && d.contact(plant_.engine_clutch()) == Contact::kStuck)
       next_phase(t, y);
+    if (events_.size() != logged || phase_ != phase) sample_only_ = false;
   }
+  bool last_event_kept_jacobian() const override { return sample_only_; }
 
   std::vector<SignalInfo> signals() const override {
     std::vector<SignalInfo> s = plant_.driveline_signals();
@@ -484,6 +495,7 @@ class GearShiftSystem final : public HybridSystem {
   Eigen::MatrixXd Qd_, R_chol_;
   Eigen::Vector3d u_ = Eigen::Vector3d::Zero();
   double next_sample_ = 0.0;
+  bool sample_only_ = false;  // the last event was the estimator's sample alone
   std::vector<ShiftPhaseRecord> phases_;
   std::vector<EventRecord> events_;
   std::vector<int> fired_;
