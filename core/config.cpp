@@ -60,6 +60,18 @@ toml::table parse_toml(const std::string& text, const std::string& source) {
 TomlReader::TomlReader(toml::table root, std::string source, const std::vector<std::string>& overrides)
     : root_(std::move(root)), source_(std::move(source)) {
   for (const auto& item : overrides) {
+    // a control character (a newline from $'...' quoting, say) would hide the rest of the value
+    // from the parser and split the message: refused, and shown escaped
+    for (const char ch : item)
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+        std::string shown;
+        for (const char c2 : item) {
+          char escaped[8];
+          std::snprintf(escaped, sizeof escaped, "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c2)));
+          shown += (static_cast<unsigned char>(c2) < 0x20 || c2 == 0x7f) ? std::string(escaped) : std::string(1, c2);
+        }
+        throw InputError("override " + shown + ": contains a control character (a newline?); give one key=value per --set");
+      }
     const auto eq = item.find('=');
     HHV_THROW_UNLESS(eq != std::string::npos && eq > 0, "override " + item + ": expected section.key=value");
     const std::string key = item.substr(0, eq);

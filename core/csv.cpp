@@ -91,6 +91,8 @@ CsvTable CsvTable::parse(std::string_view text, std::string source_name) {
   if (text.find('\0') != std::string_view::npos) {
     throw InputError(name + ": contains NUL bytes; not a text CSV file");
   }
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name.
+  if (text.starts_with("\xEF\xBB\xBF")) text.remove_prefix(3);
   std::vector<std::string> fields;
   std::string error;
   std::size_t line_number = 0;

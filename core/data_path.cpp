@@ -26,7 +26,14 @@ bool is_plain_name(std::string_view name) {
 
 std::vector<fs::path> roots(const DataLookup& lookup) {
   std::vector<fs::path> r;
-  if (!lookup.data_dir.empty()) r.push_back(lookup.data_dir);
+  if (!lookup.data_dir.empty()) {
+    // a directory the user named must be one: no silent fall-back to the data path
+    std::error_code ec;
+    HHV_THROW_UNLESS(fs::is_directory(lookup.data_dir, ec),
+                     "data_dir = " + lookup.data_dir.string() + ": " +
+                         (fs::exists(lookup.data_dir, ec) ? "not a directory" : "no such directory"));
+    r.push_back(lookup.data_dir);
+  }
   if (const char* env = std::getenv("HHV_DATA_PATH"); env != nullptr) {
     std::string_view list(env);
     while (!list.empty()) {

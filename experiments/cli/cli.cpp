@@ -38,6 +38,7 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"schedule", "--schedule"},
     {"pressures", "--pressures-MPa"},
     {"override", "--set"},  // core/config: a key=value override of a vehicle
+    {"data_dir", "--data-dir"},  // core/data_path
     // vibration/excitation.hpp, speed_response.hpp
     {"source", "--excitation"},
     {"speed_rpm", "--speed-rpm"},

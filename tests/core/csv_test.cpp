@@ -29,6 +29,12 @@ TEST(CsvTable, ReadsNumericColumnsWithCommentsQuotesAndCrlf) {
   EXPECT_EQ(t.where(1), "t.csv:4");
 }
 
+TEST(CsvTable, AUtf8ByteOrderMarkIsNotPartOfTheFirstColumnsName) {
+  const auto t = CsvTable::parse("\xEF\xBB\xBFtime_s,speed_kmh\n0,0\n1,2\n", "bom.csv");
+  EXPECT_EQ(t.header().front(), "time_s");
+  EXPECT_EQ(t.numeric_column("speed_kmh").back(), 2.0);
+}
+
 TEST(CsvTable, RejectsNonNumericAndNonFiniteFieldsNamingTheLine) {
   EXPECT_THAT(message_of("a,b\n1,2\n3,x\n"), HasSubstr("t.csv:3"));
   for (const char* bad : {"nan", "inf", "-inf", "1e999", " ", "1.2.3", "0x10"}) {

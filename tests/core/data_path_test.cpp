@@ -65,6 +65,15 @@ TEST(DataPath, ExplicitDirectoryComesBeforeTheEnvironmentAndSubfoldersAreSearche
   EXPECT_EQ(load_drive_cycle("only_env").name(), "only_env");
 }
 
+TEST(DataPath, AnExplicitDirectoryThatDoesNotExistIsAnErrorNotAFallBack) {
+  try {
+    (void)find_data_file("udds", cycles("/nonexistent/hhv-data"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "data_dir = /nonexistent/hhv-data: no such directory");
+  }
+}
+
 TEST(DataPath, FindsReferenceCyclesBesideTheProject) {
   HHV_REQUIRE_SHARED_DATA("drive_cycles/wltc_class3b.csv");
   ScopedDataPath env("");

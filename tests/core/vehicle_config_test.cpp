@@ -38,6 +38,17 @@ TEST(VehicleConfig, PresetsCarryTheThesisValues) {
   EXPECT_FALSE(original.has_hydraulics());
 }
 
+TEST(VehicleConfig, AnOverrideWithANewlineIsRefusedOnOneLine) {
+  try {
+    (void)load_vehicle("phhv", {"hpa.gas_volume_L=80\nvehicle.mass_kg=-5"});
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    EXPECT_NE(m.find("hpa.gas_volume_L=80\\x0avehicle.mass_kg=-5: contains a control character"), std::string::npos) << m;
+  }
+}
+
 TEST(VehicleConfig, ResolvedTomlReadsBackToTheSameConfiguration) {
   const auto phhv = load_vehicle("phhv", {"hpa.gas_volume_L=83.5", "vehicle.mass_kg=3300"});
   const std::string text = to_toml(phhv);
