@@ -43,7 +43,8 @@ class InfeasibleError : public std::runtime_error {
 };
 
 /// Exit codes of the `hhv` executable, one place for all of them.
-enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitInput = 2, kExitInfeasible = 3 };
+/// 4: the results could not be written to standard output (a full disk, a closed stream).
+enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitInput = 2, kExitInfeasible = 3, kExitOutput = 4 };
 
 }  // namespace hhv
 

@@ -1,6 +1,9 @@
 #include "experiments/cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -124,6 +127,15 @@ int run(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    // what the command printed must have reached standard output: a full disk or a closed stream
+    // loses the summary, which is an error, not success
+    errno = 0;
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::cerr << "hhv: error: cannot write to standard output" << (errno ? std::string(": ") + std::strerror(errno) : "")
+                << "\n";
+      return kExitOutput;
+    }
     return kExitOk;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -40,6 +42,22 @@ TEST(CycleInfo, NedcJsonHas1180SecondsAnd10_931Km) {
   EXPECT_NEAR(j["max_accel_mps2"].get<double>(), 15.0 / 3.6 / 4.0, 1e-9);
   EXPECT_NEAR(j["max_decel_mps2"].get<double>(), -50.0 / 3.6 / 10.0, 1e-9);
   EXPECT_EQ(j["samples"].get<int>(), 1181);
+}
+
+TEST(CycleInfo, AStandardOutputThatCannotBeWrittenIsExitFourWithOneLine) {
+  test::TempDir dir;
+  const auto err = dir.path() / "stderr";
+  for (const char* redirect : {">/dev/full", ">&-"}) {
+    const std::string command =
+        std::string("'") + HHV_BINARY + "' cycle info nedc --json </dev/null " + redirect + " 2>" + test::quoted(err);
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << redirect;
+    EXPECT_EQ(WEXITSTATUS(status), 4) << redirect;
+    std::ifstream in(err);
+    const std::string message((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(test::line_count(message), 1) << message;
+    EXPECT_NE(message.find("cannot write to standard output"), std::string::npos) << message;
+  }
 }
 
 TEST(CycleInfo, HumanLineNamesTheCycleAndItsDistance) {
