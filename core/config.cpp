@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/data_path.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 
@@ -39,7 +40,8 @@ std::string type_name(const toml::node& node) {
 
 toml::table parse_toml_file(const std::string& path) {
   std::error_code ec;
-  HHV_THROW_UNLESS(std::filesystem::is_regular_file(path, ec), path + ": no such file");
+  const std::string why = not_a_regular_file(path);
+  HHV_THROW_UNLESS(why.empty(), path + ": " + why);
   const auto size = std::filesystem::file_size(path, ec);
   HHV_THROW_UNLESS(!ec && size <= (1u << 20), path + ": a TOML file larger than 1 MiB is refused");
   std::ifstream in(path, std::ios::binary);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/data_path.hpp"
 #include "core/error.hpp"
 
 namespace hhv {
@@ -68,9 +69,7 @@ bool parse_finite_double(std::string_view field, double& value) {
 CsvTable CsvTable::read(const std::filesystem::path& file, const CsvOptions& options) {
   const std::string name = file.string();
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    throw InputError(name + ": no such file");
-  }
+  if (const std::string why = not_a_regular_file(file); !why.empty()) throw InputError(name + ": " + why);
   const auto size = std::filesystem::file_size(file, ec);
   if (ec) throw InputError(name + ": cannot read file size: " + ec.message());
   if (size > options.max_bytes) {

@@ -54,6 +54,27 @@ std::vector<fs::path> roots(const DataLookup& lookup) {
 
 // HHV_SOURCE_DIR is a compile definition of this file alone (core/CMakeLists.txt): the absolute
 // source path stays out of every header and of the installed package's interface.
+std::string not_a_regular_file(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec) {
+    if (ec == std::errc::too_many_symbolic_link_levels) return "a symbolic-link loop";
+    if (ec == std::errc::permission_denied) return "not accessible (permission denied)";
+    if (ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory) return "no such file";
+    return "cannot be read: " + ec.message();
+  }
+  switch (st.type()) {
+    case fs::file_type::regular: return "";
+    case fs::file_type::not_found: return "no such file";
+    case fs::file_type::directory: return "a directory, not a file";
+    case fs::file_type::fifo: return "a FIFO, not a file";
+    case fs::file_type::socket: return "a socket, not a file";
+    case fs::file_type::block:
+    case fs::file_type::character: return "a device, not a file";
+    default: return "not a regular file";
+  }
+}
+
 fs::path project_data_dir() { return fs::path(HHV_SOURCE_DIR) / "data"; }
 
 bool looks_like_path(std::string_view name, std::string_view extension) {

@@ -35,6 +35,11 @@ struct DataLookup {
   std::function<bool(const std::filesystem::path&)> listable;
 };
 
+/// Why `path` cannot be read as an input file, in a few words ("no such file", "a directory, not a
+/// file", "a FIFO, not a file", "a device, not a file", "a symbolic-link loop", ...), or "" when it
+/// is a regular file. The one wording every reader of an input file uses.
+std::string not_a_regular_file(const std::filesystem::path& path);
+
 /// The data/ folder of the source tree this library was built from (it need not exist any more).
 std::filesystem::path project_data_dir();
 

@@ -2,9 +2,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cstdlib>
 
+#include "core/csv.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/error.hpp"
 #include "tests/support/test_support.hpp"
@@ -71,6 +73,26 @@ TEST(DataPath, AnExplicitDirectoryThatDoesNotExistIsAnErrorNotAFallBack) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "data_dir = /nonexistent/hhv-data: no such directory");
+  }
+}
+
+TEST(DataPath, AnInputThatIsNotARegularFileIsNamedForWhatItIs) {
+  test::TempDir dir;
+  const fs::path fifo = dir.path() / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const fs::path loop = dir.path() / "loop";
+  fs::create_symlink(loop, loop);
+  EXPECT_EQ(not_a_regular_file(dir.path()), "a directory, not a file");
+  EXPECT_EQ(not_a_regular_file(fifo), "a FIFO, not a file");
+  EXPECT_EQ(not_a_regular_file("/dev/null"), "a device, not a file");
+  EXPECT_EQ(not_a_regular_file(loop), "a symbolic-link loop");
+  EXPECT_EQ(not_a_regular_file(dir.path() / "missing.csv"), "no such file");
+  EXPECT_EQ(not_a_regular_file(dir.write("c.csv", "time_s,speed_kmh\n0,0\n")), "");
+  try {
+    (void)CsvTable::read(dir.path());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), dir.path().string() + ": a directory, not a file");
   }
 }
 
