@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/data_path.hpp"
 #include "core/error.hpp"
 
 namespace hhv::design {
@@ -57,6 +58,10 @@ std::filesystem::path Checkpoint::path_for(const std::filesystem::path& output) 
 std::map<std::size_t, PointRecord> Checkpoint::read(const std::filesystem::path& path, const std::string& fingerprint,
                                                     std::size_t width, std::size_t timing_width) {
   std::map<std::size_t, PointRecord> out;
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec) && !std::filesystem::is_symlink(path, ec)) return out;  // a fresh study
+  if (const std::string why = not_a_regular_file(path); !why.empty())
+    throw InputError(path.string() + ": " + why + " where the sweep's checkpoint goes; remove it or write the result elsewhere");
   std::ifstream in(path);
   if (!in) return out;
   std::string line;

@@ -52,6 +52,19 @@ TEST(Checkpoint, ValuesRoundTripBitForBitAndATornLineIsDropped) {
   EXPECT_TRUE(Checkpoint::read(path, "0123456789abcdef", 6, 2).empty());  // none: nothing finished
 }
 
+TEST(Checkpoint, ADirectoryWhereTheCheckpointGoesIsBadInputNotAnInternalError) {
+  test::TempDir dir;
+  const auto path = dir.path() / "s.h5.checkpoint";
+  std::filesystem::create_directory(path);
+  try {
+    (void)Checkpoint::read(path, "0123456789abcdef", 4, 2);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("a directory, not a file where the sweep's checkpoint goes"));
+  }
+  EXPECT_TRUE(Checkpoint::read(dir.path() / "fresh.h5.checkpoint", "0123456789abcdef", 4, 2).empty());
+}
+
 TEST(Checkpoint, AnotherStudysCheckpointIsRefused) {
   test::TempDir dir;
   const auto path = dir.path() / "s.h5.checkpoint";
