@@ -21,7 +21,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 struct Replay {
   const plant::EvPlant& plant;
   EvRun& run;
-  void battery(std::size_t k, double soc, double power, EvStepRecord& rec) {
+  BatteryStep battery(std::size_t k, double soc, double power, EvStepRecord& rec) {
     const BatteryStep b = plant.battery().evaluate(soc, power);
     const double dt = plant.step(k).dt;
     rec.battery_power = power;
@@ -29,6 +29,7 @@ struct Replay {
     run.audit.battery_losses += b.loss * dt;
     run.audit.energy_cycled += std::abs(b.chemical_power) * dt;
     run.audit.auxiliaries += plant.config().auxiliary_power * dt;
+    return b;
   }
   void traction(std::size_t k, const plant::TractionPoint& t, EvStepRecord& rec) {
     const double dt = plant.step(k).dt;
@@ -103,28 +104,29 @@ void solve_and_replay(const Problem& problem, const plant::EvPlant& plant, const
     rec.soc = tr.x(k, 0);
     const std::size_t c = tr.control[k];
     double power = 0.0;
+    [[maybe_unused]] double p_next = 0.0;
     if constexpr (std::is_same_v<Problem, dp::IhvProblem>) {
       rec.pressure = tr.x(k, 1);
       const plant::IhvPoint h = problem.step(k, rec.pressure, c);
       power = h.battery_power;
+      p_next = h.pressure_next;
       replay.hydraulics(k, rec.pressure, h, rec);
     } else {
       const plant::TractionPoint tp = problem.traction(k, c);
       power = tp.battery_power;
       replay.traction(k, tp, rec);
     }
-    replay.battery(k, rec.soc, power, rec);
+    const BatteryStep b = replay.battery(k, rec.soc, power, rec);
     // the DP keeps a next state beyond a bound on it at a prohibitive cost (dp/problems/ev_problem.hpp):
     // an optimal run that needs it cannot be driven within the bounds
     const BatteryPackParams& bp = plant.battery().params();
-    const double soc_next = rec.soc + plant.battery().evaluate(rec.soc, power).soc_rate * plant.step(k).dt;
+    const double soc_next = rec.soc + b.soc_rate * plant.step(k).dt;
     std::string violated;
     if (soc_next < bp.soc_min - 1e-12) violated = "the battery's SoC would fall below battery.soc_min";
     if (soc_next > bp.soc_max + 1e-12) violated = "the battery's SoC would rise above battery.soc_max";
     if constexpr (std::is_same_v<Problem, dp::IhvProblem>) {
-      const double p_next = tr.x(k + 1, 1);
-      const plant::IhvPoint h = problem.step(k, rec.pressure, c);
-      if (h.pressure_next < plant.config().hpa.pressure_min * (1.0 - 1e-12) || !(h.pressure_next == p_next || h.pressure_next <= plant.config().hpa.pressure_max * (1.0 + 1e-12)))
+      const AccumulatorParams& hp = plant.config().hpa;
+      if (!(p_next >= hp.pressure_min * (1.0 - 1e-12) && p_next <= hp.pressure_max * (1.0 + 1e-12)))
         violated = "the HPA pressure would leave [hpa.pressure_min_MPa, hpa.pressure_max_MPa]";
     }
     if (!violated.empty()) {

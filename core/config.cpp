@@ -72,7 +72,7 @@ TomlReader::TomlReader(toml::table root, std::string source, const std::vector<s
           std::snprintf(escaped, sizeof escaped, "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c2)));
           shown += (static_cast<unsigned char>(c2) < 0x20 || c2 == 0x7f) ? std::string(escaped) : std::string(1, c2);
         }
-        throw InputError("override " + shown + ": contains a control character (a newline?); give one key=value per --set");
+        throw InputError("override " + shown + ": contains a control character (a newline?); give one key=value per override");
       }
     const auto eq = item.find('=');
     HHV_THROW_UNLESS(eq != std::string::npos && eq > 0, "override " + item + ": expected section.key=value");

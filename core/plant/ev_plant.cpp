@@ -11,7 +11,6 @@
 namespace hhv::plant {
 namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-constexpr double kStandstill = 0.01 / 3.6;  // m/s, as the PHHV plant's standstill
 // CHM speeds of the inner minimization: this many points from the lowest speed that can deliver
 // the flow (full displacement) to the CHM's maximum speed, plus that lowest speed itself.
 constexpr std::size_t kChmSpeeds = 16;
@@ -34,7 +33,7 @@ EvPlant::EvPlant(const EvConfig& config, const DriveCycle& cycle, const std::fil
     s.speed_end = c.v1_mps;
     s.speed_mean = c.mean_speed_mps;
     s.accel = c.accel_mps2;
-    s.standstill = c.v0_mps < kStandstill && c.v1_mps < kStandstill;
+    s.standstill = c.v0_mps < kStandstillSpeedMps && c.v1_mps < kStandstillSpeedMps;
     if (!s.standstill) {
       s.wheel_speed = s.speed_mean / v.wheel_radius;
       const double force = effective_mass_ * s.accel + road_load_force(v, v.mass, s.speed_mean);

@@ -147,7 +147,8 @@ class EvPlant {
   /// J, the accumulator pair's stored energy relative to the HPA's pre-charge state: E_HPA(P) minus
   /// the LPA gas's work ∫P_LPA dV (so a step changes it by exactly ∫Δp dV).
   double hydraulic_energy(double p) const;
-  /// m³, the largest |ΔV| of the oil-volume control: the CHM's full flow over Δt plus the IHMs'.
+  /// m³, the largest |ΔV| of the oil-volume control: the CHM's full flow (full displacement at its
+  /// top speed) over Δt.
   double oil_volume_step_max() const;
   /// The IHV's step from HPA pressure p with net oil volume dv into the HPA (see the header).
   IhvPoint ihv_step(std::size_t k, double p, double dv, const IhvChoice& choice = {}) const;
