@@ -1,5 +1,5 @@
 // The practical rule-based EMS of thesis §3.3 (Fig. 3.5): torque allocation (§3.3.1),
-// regenerative braking (§3.3.2, controllers/regen_braking.hpp) and a shift schedule (§3.3.3,
+// regenerative braking (§3.3.2, core/regen_braking.hpp) and a shift schedule (§3.3.3,
 // controllers/shift_schedule.hpp), as a Strategy for the forward simulator.
 //
 // Per step, at the actual HPA pressure P:
@@ -26,7 +26,7 @@
 // The original vehicle (no hydraulics) runs the same code with the HPM absent: schedule only.
 #pragma once
 
-#include "controllers/regen_braking.hpp"
+#include "core/regen_braking.hpp"
 #include "controllers/shift_schedule.hpp"
 #include "controllers/simulator.hpp"
 

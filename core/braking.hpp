@@ -1,6 +1,6 @@
 // Braking geometry of the truck: axle loads while braking and the ideal front/rear distribution
 // (thesis §3.3.2, eq (3.7)–(3.11), Fig. 3.3). The regenerative-braking *strategy* built on these
-// (OA/AB/BC segments, eq 3.12–3.15) is controllers/regen_braking.hpp.
+// (OA/AB/BC segments, eq 3.12–3.15) is core/regen_braking.hpp.
 //
 //   F_zf = G (L_b + z H_g) / L,   F_zr = G (L_a − z H_g) / L                    (3.8)
 //   z    = braking intensity, dV/dt = z g                                      (3.9)

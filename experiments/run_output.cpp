@@ -75,7 +75,7 @@ void write_gear_distribution(ResultFile& f, const plant::VehiclePlant& plant, co
 }
 
 void write_braking_curves(ResultFile& f, const plant::VehiclePlant& plant, const std::string& group) {
-  const ctl::BrakingCurves b = ctl::braking_curves(ctl::RegenBrakingRule{}, plant.braking());
+  const BrakingCurves b = braking_curves(RegenBrakingRule{}, plant.braking());
   const auto w = [&](const char* n, const std::vector<double>& v, const char* u) {
     f.write_dataset(group + "/" + n, v, {v.size()}, u);
   };

@@ -63,7 +63,7 @@ inline std::size_t VehiclePlant::hpm_row(const StepPhysics& c, double x, std::si
   const std::size_t ilast = volume_cells_.size() / kCellDoubles - 1;
   const double tlast = static_cast<double>(ilast) + 1.0;
   const double below = pressure_min_ - 1e6, above = pressure_max_ + 1e6;
-  const double lo = pressure_min_, hi = pressure_max_;
+  const double lo = pressure_min_, hi = pressure_max_, regen_min = c.regen_wheel_torque_min;
   std::size_t outside = 0;
   for (std::size_t s = 0; s < S; ++s) {
     const double q = qa[s] + qb[s] * x;
@@ -80,9 +80,11 @@ inline std::size_t VehiclePlant::hpm_row(const StepPhysics& c, double x, std::si
     const double dp_end = (cell[3] + f * (2.0 * cell[4] + 3.0 * f * cell[5])) * vinv;
     const double dp = !inside ? dp0[s] : std::abs(dv) > small ? (work - w0[s]) / dv : 0.5 * (dp0[s] + dp_end);
     const double T = torque_at_zero + torque_per_dp * dp;
-    hpm_wheel[s] = T * (T >= 0.0 ? drive : overrun);
-    pressure_next[s] = pn;
-    outside += !(pn >= lo && pn <= hi);
+    const double wheel = T * (T >= 0.0 ? drive : overrun);
+    const bool over_braking = wheel < regen_min;  // beyond the braking constraint: infeasible
+    hpm_wheel[s] = wheel;
+    pressure_next[s] = over_braking ? above : pn;
+    outside += !(pn >= lo && pn <= hi) || over_braking;
   }
   return outside;
 }

@@ -103,6 +103,10 @@ OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double
       }
     }
     o.hpm_wheel_torque = hpm_to_wheel(o.hpm_torque);
+    if (x != 0.0 && o.hpm_wheel_torque < c.regen_wheel_torque_min) {
+      o.reason = "regenerative braking beyond the braking constraint";
+      return o;
+    }
   }
   const double hpm_ratio = o.hpm_engaged ? config_.hpm.gear_ratio : 0.0;
   // δ of the inertias at a fixed mode (the engine group's term comes from its energy: header)

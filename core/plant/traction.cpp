@@ -40,14 +40,20 @@ double VehiclePlant::max_motor_displacement(const StepPhysics& d, double p, doub
 
 double VehiclePlant::max_pump_displacement(const StepPhysics& d, double p) const {
   if (!d.hpm_can_engage) return 0.0;
-  if (pressure_after(d, p, -1.0) <= pressure_max_) return -1.0;
-  double lo = -1.0, hi = 0.0;  // the next pressure increases as x goes down
-  if (!(pressure_after(d, p, -1e-9) <= pressure_max_)) return 0.0;
-  for (int i = 0; i < 60; ++i) {
-    const double m = 0.5 * (lo + hi);
-    (pressure_after(d, p, m) <= pressure_max_ ? hi : lo) = m;
+  double x = -1.0;
+  if (!(pressure_after(d, p, -1.0) <= pressure_max_)) {
+    double lo = -1.0, hi = 0.0;  // the next pressure increases as x goes down
+    if (!(pressure_after(d, p, -1e-9) <= pressure_max_)) return 0.0;
+    for (int i = 0; i < 60; ++i) {
+      const double m = 0.5 * (lo + hi);
+      (pressure_after(d, p, m) <= pressure_max_ ? hi : lo) = m;
+    }
+    x = hi;
   }
-  return hi;
+  // the braking constraint: a hair inside it, so that the plant's test holds despite rounding
+  if (d.regen_wheel_torque_min > -kInf && hpm_wheel_torque(d, p, x) < d.regen_wheel_torque_min)
+    x = std::min(0.0, displacement_for_wheel_torque(d, p, d.regen_wheel_torque_min * (1.0 - 1e-9)));
+  return x;
 }
 
 double VehiclePlant::engine_to_wheel(std::size_t g, double engine_torque) const {

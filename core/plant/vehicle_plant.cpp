@@ -14,6 +14,8 @@ namespace hhv::plant {
 struct VehiclePlant::StepTable {
   VehicleConfig vehicle;  // without its name and accumulators (what the physics does not depend on)
   bool cap_demand = false;
+  BrakingConstraint braking = BrakingConstraint::kIdeal;
+  RegenBrakingRule braking_rule;
   EngineStopPolicy engine_stop = EngineStopPolicy::StartStop;
   std::vector<CycleStep> steps;
   std::vector<double> accel;
@@ -47,6 +49,7 @@ double best_bsfc(const EngineModel& e) {
 }  // namespace
 
 void PlantOptions::validate() const {
+  braking_rule.validate();
   HHV_THROW_UNLESS(pressure_table_points >= 16,
                    "pressure_table_points = " + std::to_string(pressure_table_points) + " must be >= 16");
   if (pressure_min && pressure_max)
@@ -73,7 +76,9 @@ VehiclePlant::VehiclePlant(const VehicleConfig& vehicle, const DriveCycle& cycle
       lpa_(vehicle.lpa),
       braking_(braking_geometry(vehicle.braking, vehicle.vehicle.wheelbase, vehicle.vehicle.mass)),
       steps_(cycle.steps()),
-      cap_demand_(options.cap_demand) {
+      cap_demand_(options.cap_demand),
+      braking_constraint_(options.braking),
+      braking_rule_(options.braking_rule) {
   options.validate();
   engine_stop_ = options.engine_stop.value_or(hydraulics_ ? EngineStopPolicy::StartStop : EngineStopPolicy::Idle);
   HHV_THROW_UNLESS(!steps_.empty(), "cycle " + cycle.name() + " has no step");
@@ -92,6 +97,7 @@ VehiclePlant::VehiclePlant(const VehicleConfig& vehicle, const DriveCycle& cycle
   sync_fuel_per_joule_ = best_bsfc(engine_);
   if (table) {
     if (!(table->vehicle == without_accumulators(vehicle)) || table->cap_demand != cap_demand_ ||
+        table->braking != braking_constraint_ || !(table->braking_rule == braking_rule_) ||
         table->engine_stop != engine_stop_ || table->steps != steps_)
       throw std::invalid_argument("VehiclePlant: the step table was built for another vehicle, cycle or options");
     accel_ = table->accel;
@@ -162,6 +168,8 @@ std::shared_ptr<const VehiclePlant::StepTable> VehiclePlant::step_table() const 
   auto t = std::make_shared<StepTable>();
   t->vehicle = without_accumulators(config_);
   t->cap_demand = cap_demand_;
+  t->braking = braking_constraint_;
+  t->braking_rule = braking_rule_;
   t->engine_stop = engine_stop_;
   t->steps = steps_;
   t->accel = accel_;
@@ -262,6 +270,13 @@ void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
   // the isolated unit's drag (valve closed, clutch held: core Hpm at x = 0 with no flow)
   c.hpm_isolated_wheel_torque =
       c.hpm_can_engage ? hpm_to_wheel(hpm_.evaluate(0.0, 0.0, c.hpm_speed).torque_shaft) : 0.0;
+  // the braking constraint on a braking step, from the declutched demand with the HPM clutched
+  const double braking_demand = c.demand[0][1][0];
+  c.regen_wheel_torque_min = -kInf;
+  if (braking_constraint_ != BrakingConstraint::kIdeal && c.hpm_can_engage && braking_demand < 0.0)
+    c.regen_wheel_torque_min =
+        -regen_force_limit(braking_constraint_, braking_rule_, braking_, -braking_demand / vp.wheel_radius) *
+        vp.wheel_radius;
 }
 
 }  // namespace hhv::plant

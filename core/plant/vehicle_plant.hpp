@@ -70,6 +70,7 @@
 #include "core/engine.hpp"
 #include "core/hpm.hpp"
 #include "core/plant/operating_point.hpp"
+#include "core/regen_braking.hpp"
 #include "core/vehicle_config.hpp"
 
 namespace hhv::plant {
@@ -88,6 +89,10 @@ struct PlantOptions {
   /// a driver flooring the pedal would. Engine alone, so that a PHHV and its original vehicle
   /// follow the same capped trace. capped_steps() lists them.
   bool cap_demand = false;
+  /// How much of a braking step's force the HPM may take (core/regen_braking.hpp): ideal (its own
+  /// limits, the default), ibeta (the rule's eq 3.12–3.15 share) or bd (the rear-lock line).
+  BrakingConstraint braking = BrakingConstraint::kIdeal;
+  RegenBrakingRule braking_rule;  ///< the thresholds ibeta and bd use
   std::size_t pressure_table_points = 8192;  ///< nodes of the batched form's oil-volume table; >= 16
   /// @throws InputError naming the option and the rule.
   void validate() const;
@@ -132,6 +137,10 @@ struct StepPhysics {
   double fuel_row[kMaxGears][kMaxFuelPoints] = {};          ///< kg per step at torque j·step, per gear
   double hpm_to_wheel_drive = 0, hpm_to_wheel_overrun = 0;  ///< wheel torque per HPM torque
   double hpm_isolated_wheel_torque = 0;                     ///< N·m at the wheels: the clutched HPM at x = 0
+  /// N·m at the wheels (≤ 0), the most the pumping HPM may brake in this step under
+  /// PlantOptions::braking: −limit · R_w on a braking step (declutched wheel demand < 0, the force
+  /// split by regen_force_limit), −inf otherwise and under ideal.
+  double regen_wheel_torque_min = -kInf;
   /// HPM shaft torque T(x, Δp) = a + b x + (c + e x) Δp as {a, b, c, e} for [0] x > 0, [1] x < 0, at
   /// hpm_speed for Δp > 0 (every state: validate_accumulator_pair); exact, the loss model is
   /// affine in |x| and |Δp| at fixed ω. Zero unless hpm_can_engage.
@@ -236,7 +245,8 @@ class VehiclePlant {
   double hpm_full_wheel_torque(double pressure, double v) const;
   /// Largest x ∈ [0, 1] whose step keeps the pressure ≥ floor (default pressure_min(); 0 if none).
   double max_motor_displacement(const StepPhysics& step, double pressure, double floor = -1.0) const;
-  /// Most negative x ∈ [−1, 0] whose step keeps the pressure ≤ pressure_max() (0 if none).
+  /// Most negative x ∈ [−1, 0] whose step keeps the pressure ≤ pressure_max() and the HPM's braking
+  /// within StepPhysics::regen_wheel_torque_min (0 if none).
   double max_pump_displacement(const StepPhysics& step, double pressure) const;
   /// x ∈ [−1, 1] giving `wheel_torque` at the wheels; `saturated` when out of reach (x = ±1 then).
   double displacement_for_wheel_torque(const StepPhysics& step, double pressure, double wheel_torque,
@@ -264,8 +274,9 @@ class VehiclePlant {
                                const double* pressure_difference, const HpmLinear& out) const;
   /// Row of displacement x ≠ 0 (HPM engaged): HPM wheel torque (at the step's mean Δp, as
   /// operating_point) and next pressure of S states from their oil volumes. Next pressures outside
-  /// [pressure_min, pressure_max] are pushed 1 MPa beyond it where the table ends. Returns how many
-  /// next pressures lie outside the range.
+  /// [pressure_min, pressure_max] are pushed 1 MPa beyond it where the table ends; a state whose HPM
+  /// brakes beyond regen_wheel_torque_min gets a next pressure 1 MPa above the range (infeasible).
+  /// Returns how many next pressures lie outside the range.
   std::size_t hpm_row(const StepPhysics& step, double x, std::size_t S, const HpmLinear& coef, const double* oil_volume,
                       double* hpm_wheel_torque, double* pressure_next) const;
   /// Fuel [kg] for S HPM wheel torques with the engine coupled in gear (index); +inf where it
@@ -328,6 +339,8 @@ class VehiclePlant {
   double fuel_torque_step_ = 0;
   double sync_fuel_per_joule_ = 0;
   bool cap_demand_ = false;
+  BrakingConstraint braking_constraint_ = BrakingConstraint::kIdeal;
+  RegenBrakingRule braking_rule_;
   std::shared_ptr<const StepTable> table_;
 };
 

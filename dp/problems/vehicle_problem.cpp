@@ -41,6 +41,10 @@ VehicleProblem::VehicleProblem(const plant::VehiclePlant& plant, VehicleProblemO
     displacement_count_ = 0;                          // no HPM: x = 0 with no clutch to close
     controls_ = ControlGrid({{0.0}, engine}, {"hpm_displacement", "engine_gear"});
   }
+  HHV_THROW_UNLESS(options_.allowed_modes.empty() || options_.allowed_modes.size() == plant.num_steps(),
+                   "allowed_modes: " + std::to_string(options_.allowed_modes.size()) + " masks for " +
+                       std::to_string(plant.num_steps()) + " steps");
+  HHV_THROW_UNLESS(plant.num_modes() <= 32, "allowed_modes: more than 32 modes");
   mode_of_control_.resize(controls_.size());
   for (std::size_t c = 0; c < controls_.size(); ++c) mode_of_control_[c] = plant_.mode_index(mode_of_combination(c));
   const std::size_t ns = grid_.size();
@@ -49,7 +53,7 @@ VehicleProblem::VehicleProblem(const plant::VehiclePlant& plant, VehicleProblemO
   plant_.accumulator_state(ns, grid_.node_coordinates(0), node_oil_volume_.data(), node_pressure_difference_.data());
 }
 
-void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabView& v) const {
+void VehicleProblem::evaluate(std::size_t k, const StepCache& c, const SlabView& v) const {
   const std::size_t S = v.num_states;
   const double* P = v.x[0];
   double* scratch = v.scratch.data();
@@ -91,6 +95,11 @@ void VehicleProblem::evaluate(std::size_t /*k*/, const StepCache& c, const SlabV
     plant_.declutched_fuel(c, clutch, S, hpm_wheel, v.cost + r * v.stride);
     for (std::size_t g = 0; g < gear_count_; ++g)
       plant_.coupled_fuel(c, g, clutch, S, hpm_wheel, v.cost + (r + rows * (g + 1)) * v.stride);
+  }
+  if (!options_.allowed_modes.empty()) {
+    const std::uint32_t allowed = options_.allowed_modes[k];
+    for (std::size_t u = 0; u < controls_.size(); ++u)
+      if (!((allowed >> mode_of_control_[u]) & 1u)) std::fill_n(v.cost + u * v.stride, S, kInf);
   }
 }
 

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -34,6 +35,10 @@ struct VehicleProblemOptions {
   double shift_penalty = 0.0;
   /// Pa: the final pressure window is [p0, p0 + final_tolerance] (final_window()).
   double final_tolerance = 0.2e6;
+  /// Per step, a bit mask of the plant's modes (bit VehiclePlant::mode_index) the DP may run in;
+  /// empty (default): every mode. The gap decomposition restricts the DP to a strategy's gears or
+  /// modes with it (controllers/gap_decomposition.hpp).
+  std::vector<std::uint32_t> allowed_modes;
   /// @throws InputError naming the option and the rule.
   void validate() const;
 };

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 
+#include "controllers/gap_decomposition.hpp"
 #include "core/error.hpp"
 #include "core/table.hpp"
 #include "core/units.hpp"
@@ -30,6 +31,7 @@ struct CompareCommand {
   std::string original = "original";
   std::string mass_sweep;
   std::vector<std::string> strategies = {"rule"};  // the PHHV's practical strategies besides the DP
+  bool decompose = false;                          // --decompose: each strategy's gap in parts
 };
 
 struct Point {
@@ -40,6 +42,7 @@ struct Point {
   double phhv_rule_raw = 0, phhv_rule_p_final = 0, phhv_dp_same_end = 0, recovery_rate = 0;
   bool lower_bound = true;
   double distance_m = 0;
+  std::vector<std::pair<std::string, ctl::GapDecomposition>> decompositions;  // --decompose
 };
 
 struct Outputs {  // kept for -o of a single comparison
@@ -116,14 +119,33 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   s.add("energy_audit.phhv_dp", ctl::energy_audit_values(hdp.metrics.audit), "");
   s.add("energy_audit.phhv_rule", ctl::energy_audit_values(hrule.metrics.audit), "");
   s.add("energy_audit.phhv_dp_same_end", ctl::energy_audit_values(same.metrics.audit), "");
+  s.add("braking", to_string(cmd.ems.plant.braking));
   // further strategies on the PHHV: corrected fuel, gap to the DP, audit, per strategy
+  std::optional<ctl::EvaluatedRun> dp_ideal;  // the decomposition's reference, solved once
+  if (cmd.decompose && cmd.ems.plant.braking == BrakingConstraint::kIdeal) dp_ideal = hdp;
   for (const std::string& name : cmd.strategies) {
-    if (name == "rule") continue;
-    const ctl::EvaluatedRun r = require_completed(ctl::simulate_strategy(*ch, cmd.ems, name, nullptr));
-    s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
-    s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
-    s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
-    s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
+    const ctl::EvaluatedRun r =
+        name == "rule" ? hrule : require_completed(ctl::simulate_strategy(*ch, cmd.ems, name, nullptr));
+    if (name != "rule") {
+      s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
+      s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
+      s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
+      s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
+    }
+    if (!cmd.decompose) continue;
+    std::fprintf(stderr, "hhv compare: decomposing the %s gap (%s)\n", name.c_str(), cycle.name().c_str());
+    ctl::EmsOptions quiet = cmd.ems;
+    quiet.dp_progress = nullptr;
+    if (!dp_ideal) {
+      quiet.plant.braking = BrakingConstraint::kIdeal;
+      ctl::EmsCase ideal(hybrid, cycle, quiet);
+      dp_ideal = require_completed(ctl::solve_dp(ideal, quiet));
+      quiet.plant.braking = cmd.ems.plant.braking;
+    }
+    const ctl::GapDecomposition d =
+        ctl::decompose_gap(hybrid, cycle, quiet, r, ctl::strategy_braking(name, cmd.ems), &*dp_ideal);
+    ctl::add_gap_summary(s, name, d);
+    p.decompositions.emplace_back(name, d);
   }
   if (keep) {
     keep->orig = std::move(co);
@@ -152,6 +174,16 @@ void print_table(const Point& p) {
       "pressure %.1f g (lower bound %s); braking recovery %.1f %%\n",
       p.phhv_rule_raw, p.phhv_rule_p_final, p.phhv_dp_same_end, p.lower_bound ? "holds" : "VIOLATED",
       100.0 * p.recovery_rate);
+  if (!p.decompositions.empty()) {
+    std::printf("\n%-12s %8s %8s %8s %8s %8s %8s %8s  (%% of the DP with braking ideal; b: the strategy's)\n",
+                "gap", "braking", "p_end", "gears", "alloc", "rest", "total", "b");
+    for (const auto& [name, d] : p.decompositions) {
+      const double b = 100.0 / d.dp_ideal;
+      std::printf("%-12s %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8s%s%s\n", name.c_str(), b * d.braking_constraint,
+                  b * d.end_pressure_valuation, b * d.gear_choice, b * d.traction_allocation, b * d.remainder,
+                  b * d.total, to_string(d.braking), d.note.empty() ? "" : "  ", d.note.c_str());
+    }
+  }
   std::fflush(stdout);
 }
 
@@ -183,6 +215,9 @@ void add_compare_command(CLI::App& app) {
       ->delimiter(',')
       ->check(CLI::IsMember(ctl::strategy_names()))
       ->capture_default_str();
+  cc->add_flag("--decompose", cmd->decompose,
+               "split each strategy's gap into braking constraint, end-pressure valuation, gear choice, traction "
+               "allocation and remainder (gap_decomposition.<s>; three to four more DP runs per strategy)");
   cmd->ems_cli.add_to(*cc);
   cc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);

@@ -148,6 +148,7 @@ void add_dp_command(CLI::App& app) {
   thread_count(dp->add_option("--threads", cmd->ems.threads, "OpenMP threads (0 = OpenMP default)"))->capture_default_str();
   dp->add_option("--final-tolerance-MPa", cmd->final_tolerance_MPa, "final pressure window [p0, p0 + this] [MPa]")
       ->capture_default_str();
+  braking_option(*dp, cmd->ems.plant.braking);
   dp->add_flag("--cap-demand", cmd->ems.plant.cap_demand,
                "lower the acceleration of steps beyond the powertrain's capability instead of exit 3");
   dp->add_option("--engine-stop", cmd->engine_stop,

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <memory>
 
 #include "core/error.hpp"
@@ -69,6 +70,18 @@ CLI::Option* grid_points(CLI::Option* option, double lo) {
 
 CLI::Option* thread_count(CLI::Option* option) { return limit_size(option, 0, kMaxThreads); }
 
+CLI::Option* braking_option(CLI::App& command, BrakingConstraint& target) {
+  std::map<std::string, BrakingConstraint> names;
+  for (BrakingConstraint c : {BrakingConstraint::kIdeal, BrakingConstraint::kIBeta, BrakingConstraint::kRearLock})
+    names[to_string(c)] = c;
+  return command
+      .add_option("--braking", target,
+                  "what the HPM may brake: ideal (its own limits), ibeta (the rule's I/beta share, eq 3.12-3.15) or "
+                  "bd (up to the rear-lock line at phi = 0.2, Fig. 3.3); the rule-based EMS keeps its own split")
+      ->transform(CLI::CheckedTransformer(names))
+      ->default_str("ideal");
+}
+
 CLI::Option* add_output_option(CLI::App& command, std::string& target, const std::string& description) {
   return command.add_option("-o,--output", target, description)
       ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
@@ -82,6 +95,7 @@ void OutputOptions::add_to(CLI::App& command, bool output_required) {
 }
 
 void EmsCliOptions::add_to(CLI::App& command) {
+  braking_option(command, ems.plant.braking);
   command
       .add_option("--schedule", ems.rule.schedule,
                   "shift schedule of the rule-based EMS: economic, dynamic, dp (extracted from a DP run of the same "

@@ -48,6 +48,8 @@ CLI::Option* limit_size(CLI::Option* option, double lo, double hi);
 CLI::Option* grid_points(CLI::Option* option, double lo = 2);
 /// A thread count in [0, kMaxThreads] (0: all cores).
 CLI::Option* thread_count(CLI::Option* option);
+/// --braking ideal|ibeta|bd: the plant's braking constraint (core/regen_braking.hpp) into `target`.
+CLI::Option* braking_option(CLI::App& command, BrakingConstraint& target);
 
 /// Adds `-o,--output` (an HDF5 result file) bound to `target`; an empty value is refused (exit 2), as
 /// `-o ''` would otherwise mean "no output" without a word.
@@ -68,7 +70,7 @@ struct EmsCliOptions {
   double ecms_factor_g_per_kWh = 0.0;  // --ecms-factor-g-per-kWh (0: the strategy's default)
   double ecms_shift_penalty_g = 0.0;   // --ecms-shift-penalty-g
 
-  /// Adds --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --p0-MPa, --cap-demand,
+  /// Adds --braking, --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --p0-MPa, --cap-demand,
   /// --grid-pressure, --grid-displacement, --threads and the ECMS options --ecms-factor-g-per-kWh,
   /// --aecms-gain, --ecms-shift-penalty-g.
   void add_to(CLI::App& command);

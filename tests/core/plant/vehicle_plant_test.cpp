@@ -163,6 +163,56 @@ TEST(VehiclePlant, BatchedHpmRowIsTheScalarHpaStep) {
   EXPECT_GT(compared, 300);
 }
 
+// PlantOptions::braking: on a braking step the HPM may brake at most regen_force_limit of the
+// braking force (the declutched demand with the HPM clutched), in the scalar and the batched form
+// alike; traction steps and "ideal" are not limited.
+TEST(VehiclePlant, BrakingConstraintLimitsTheHpmOnBrakingStepsInBothForms) {
+  const DriveCycle nedc = nedc_cycle();
+  PlantOptions o;
+  o.braking = BrakingConstraint::kRearLock;
+  const VehiclePlant p(vehicle("phhv"), nedc, o), ideal(vehicle("phhv"), nedc);
+  const double R = p.vehicle().vehicle.wheel_radius;
+  std::vector<double> pressure;
+  for (double q = 18e6; q <= 34e6; q += 1e6) pressure.push_back(q);
+  const std::size_t S = pressure.size();
+  std::vector<double> oil(S), dp(S), buffer(HpmLinear::kDoublesPerState * S), wheel(S), next(S);
+  p.accumulator_state(S, pressure.data(), oil.data(), dp.data());
+  const HpmLinear coef(buffer.data(), S);
+  int limited = 0, allowed = 0;
+  for (std::size_t k = 0; k < p.num_steps(); ++k) {
+    const StepPhysics s = p.step(k);
+    EXPECT_EQ(ideal.step(k).regen_wheel_torque_min, -kInf);
+    const double demand = s.wheel_demand(0, false, true);
+    if (!s.hpm_can_engage || demand >= 0.0) {
+      EXPECT_EQ(s.regen_wheel_torque_min, -kInf) << k;
+      continue;
+    }
+    EXPECT_DOUBLE_EQ(s.regen_wheel_torque_min, -regen_force_limit(o.braking, {}, p.braking(), -demand / R) * R);
+    p.hpm_linear_coefficients(s, S, oil.data(), dp.data(), coef);
+    for (double x : {-1.0, -0.6, -0.3, -0.1}) {
+      p.hpm_row(s, x, S, coef, oil.data(), wheel.data(), next.data());
+      for (std::size_t j = 0; j < S; ++j) {
+        const OperatingPoint q = p.operating_point(s, pressure[j], x, 2);
+        if (std::abs(wheel[j] - s.regen_wheel_torque_min) < 1e-6 * R) continue;  // on the line: rounding
+        if (wheel[j] < s.regen_wheel_torque_min) {
+          ++limited;
+          EXPECT_FALSE(q.feasible) << k << " " << x;
+          EXPECT_EQ(q.reason, "regenerative braking beyond the braking constraint");
+          EXPECT_GT(next[j], p.pressure_max()) << k << " " << x;  // the batched form: outside, infeasible
+        } else if (q.feasible) {
+          ++allowed;
+          EXPECT_NEAR(next[j], q.pressure_next, 2.0);
+        }
+      }
+    }
+    // the causal strategies' most negative displacement respects the constraint
+    const double xmax = p.max_pump_displacement(s, 30e6);
+    EXPECT_GE(p.hpm_wheel_torque(s, 30e6, xmax), s.regen_wheel_torque_min * (1.0 + 1e-7)) << k;
+  }
+  EXPECT_GT(limited, 100);
+  EXPECT_GT(allowed, 100);
+}
+
 TEST(VehiclePlant, CapabilityCheckNamesTheFirstStepBeyondEnginePlusHpm) {
   // 0 → 50 km/h in 2 s (7 m/s²) is beyond engine + HPM
   const DriveCycle hard("hard", {0, 1, 2, 3, 4},

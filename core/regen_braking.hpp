@@ -19,11 +19,12 @@
 // brakes.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "core/braking.hpp"
 
-namespace hhv::ctl {
+namespace hhv {
 
 /// The rule's thresholds (thesis values as defaults).
 struct RegenBrakingRule {
@@ -33,6 +34,7 @@ struct RegenBrakingRule {
   double rear_lock_adhesion = 0.2;  ///< φ of line BD (snow/ice margin)
   /// @throws InputError unless 0 < z_A < z_B < z_C and 0 < φ.
   void validate() const;
+  bool operator==(const RegenBrakingRule&) const = default;
 };
 
 enum class BrakeSegment : int { None = 0, OA = 1, AB = 2, BC = 3, AfterC = 4 };
@@ -58,6 +60,23 @@ struct BrakingCurves {
   std::vector<double> beta_front, beta_rear;                    ///< β line at F_b = z G
   std::vector<double> lock_front, lock_rear;                    ///< line BD: rear lock at φ_r, F_bf from 0
 };
+/// How much of a braking force the plant lets the HPM take (PlantOptions::braking), the DP's
+/// braking variants of the like-with-like gap (controllers/gap_decomposition.hpp):
+///   ideal  the HPM's own limits only (its torque, a full HPA), the thesis's DP;
+///   ibeta  at most the rule's F_brh of eq (3.12)–(3.15) above (allocate_braking);
+///   bd     at most what the rear axle takes without locking and with no rear mechanical brake:
+///          the rear-lock line BD of Fig. 3.3 at φ_r for z ≤ φ_r, F_brh ≤ φ_r G (L_a − z H_g)/L,
+///          and above it the I curve's rear force at φ = z, z G (L_a − z H_g)/L (a road that gives
+///          the intensity z has at least that adhesion); never more than F_b.
+enum class BrakingConstraint : int { kIdeal = 0, kIBeta = 1, kRearLock = 2 };
+/// "ideal", "ibeta", "bd".
+const char* to_string(BrakingConstraint c);
+/// @throws InputError unless `name` is ideal, ibeta or bd.
+BrakingConstraint braking_constraint_from(const std::string& name);
+/// N ≥ 0, the largest regenerative braking force for a braking force `braking_force` ≥ 0 [N].
+double regen_force_limit(BrakingConstraint c, const RegenBrakingRule& rule, const BrakingGeometry& g,
+                         double braking_force);
+
 BrakingCurves braking_curves(const RegenBrakingRule& rule, const BrakingGeometry& g, std::size_t points = 101);
 
-}  // namespace hhv::ctl
+}  // namespace hhv

@@ -1,11 +1,11 @@
-#include "controllers/regen_braking.hpp"
+#include "core/regen_braking.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 
-namespace hhv::ctl {
+namespace hhv {
 
 void RegenBrakingRule::validate() const {
   HHV_THROW_UNLESS(z_hpm_only > 0 && z_hpm_only < z_blend_end && z_blend_end < z_regen_max,
@@ -57,6 +57,34 @@ BrakeAllocation allocate_braking(const RegenBrakingRule& r, const BrakingGeometr
   return a;
 }
 
+const char* to_string(BrakingConstraint c) {
+  switch (c) {
+    case BrakingConstraint::kIdeal: return "ideal";
+    case BrakingConstraint::kIBeta: return "ibeta";
+    case BrakingConstraint::kRearLock: return "bd";
+  }
+  return "?";
+}
+
+BrakingConstraint braking_constraint_from(const std::string& name) {
+  for (BrakingConstraint c : {BrakingConstraint::kIdeal, BrakingConstraint::kIBeta, BrakingConstraint::kRearLock})
+    if (name == to_string(c)) return c;
+  throw InputError("braking = " + name + " must be one of ideal, ibeta, bd");
+}
+
+double regen_force_limit(BrakingConstraint c, const RegenBrakingRule& r, const BrakingGeometry& g, double fb) {
+  fb = std::max(fb, 0.0);
+  switch (c) {
+    case BrakingConstraint::kIdeal: return fb;
+    case BrakingConstraint::kIBeta: return allocate_braking(r, g, fb).regen;
+    case BrakingConstraint::kRearLock: {
+      const double z = fb / g.weight;
+      return std::min(fb, g.rear_lock_force(std::max(r.rear_lock_adhesion, z), z));
+    }
+  }
+  return fb;
+}
+
 BrakingCurves braking_curves(const RegenBrakingRule& r, const BrakingGeometry& g, std::size_t n) {
   BrakingCurves c;
   n = std::max<std::size_t>(n, 2);
@@ -81,4 +109,4 @@ BrakingCurves braking_curves(const RegenBrakingRule& r, const BrakingGeometry& g
   return c;
 }
 
-}  // namespace hhv::ctl
+}  // namespace hhv

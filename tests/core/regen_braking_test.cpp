@@ -1,10 +1,10 @@
 // Regenerative braking (thesis §3.3.2): the axle loads and I curve of core/braking.hpp, eq
-// (3.8)–(3.11), and the piecewise rule of controllers/regen_braking.hpp, eq (3.12)–(3.15), against
+// (3.8)–(3.11), and the piecewise rule of core/regen_braking.hpp, eq (3.12)–(3.15), against
 // hand calculations with the preset's geometry at 7000 kg (L = 4.06, L_a = 2.50, L_b = 1.56,
 // H_g = 1.14 m, β = 0.609, G = 7000 · 9.81 = 68 670 N); every segment boundary of eq (3.12)–(3.15)
 // and Fig. 3.3 (points A, B, C, the rear-lock line BD, the β line crossing the I curve) probed on
 // both sides against the thesis's closed forms.
-#include "controllers/regen_braking.hpp"
+#include "core/regen_braking.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,9 +12,10 @@
 #include <vector>
 
 #include "core/braking.hpp"
+#include "core/error.hpp"
 #include "core/vehicle_config.hpp"
 
-namespace hhv::ctl {
+namespace hhv {
 namespace {
 
 BrakingGeometry preset_at(double mass) {
@@ -361,5 +362,33 @@ TEST(RegenBrakingBoundaries, CurvesSampleTheICurveTheBetaLineAndLineBD) {
   }
 }
 
+// The plant's braking constraints (PlantOptions::braking) at 7000 kg, against hand values:
+// G = 68 670 N, rear axle load G (2.50 − 1.14 z)/4.06; line BD at φ_r = 0.2.
+TEST(BrakingConstraint, RegenLimitIsTheForceTheRuleShareOrTheRearLockLine) {
+  const BrakingGeometry g = preset_at(7000);
+  const RegenBrakingRule r;
+  const auto limit = [&](BrakingConstraint c, double z) { return regen_force_limit(c, r, g, z * g.weight); };
+  for (double z : {0.05, 0.15, 0.3}) {
+    EXPECT_DOUBLE_EQ(limit(BrakingConstraint::kIdeal, z), z * g.weight);
+    EXPECT_DOUBLE_EQ(limit(BrakingConstraint::kIBeta, z), allocate_braking(r, g, z * g.weight).regen);
+  }
+  EXPECT_NEAR(limit(BrakingConstraint::kIBeta, 0.15), 5334.68, 0.01);      // AB: F_b − F_bf − F_brm
+  EXPECT_NEAR(limit(BrakingConstraint::kRearLock, 0.05), 3433.50, 0.01);   // below BD: all of F_b
+  EXPECT_NEAR(limit(BrakingConstraint::kRearLock, 0.15), 7878.44, 0.01);   // on BD: 0.2 · F_zr(0.15)
+  EXPECT_NEAR(limit(BrakingConstraint::kRearLock, 0.30), 10949.99, 0.01);  // above φ_r: the I curve's rear
+  EXPECT_EQ(regen_force_limit(BrakingConstraint::kRearLock, r, g, -5.0), 0.0);
+}
+
+TEST(BrakingConstraint, NamesRoundTripAndAnUnknownOneIsNamed) {
+  for (BrakingConstraint c : {BrakingConstraint::kIdeal, BrakingConstraint::kIBeta, BrakingConstraint::kRearLock})
+    EXPECT_EQ(braking_constraint_from(to_string(c)), c);
+  try {
+    braking_constraint_from("abs");
+    FAIL() << "accepted an unknown constraint";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "braking = abs must be one of ideal, ibeta, bd");
+  }
+}
+
 }  // namespace
-}  // namespace hhv::ctl
+}  // namespace hhv
