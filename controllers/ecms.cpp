@@ -2,6 +2,7 @@
 #include "controllers/ecms.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -69,22 +70,27 @@ Control EcmsStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, do
   Control best{0.0, gear_};
   double best_cost = std::numeric_limits<double>::infinity();
   const int n = static_cast<int>(plant.gears());
-  const auto consider = [&](double x, int g) {
-    const OperatingPoint o = plant.operating_point(d, p, x, g, mode_);
-    if (!o.feasible) return;
-    if (hyd && !(o.pressure_next >= plant.pressure_min() && o.pressure_next <= plant.pressure_max())) return;
-    double j = o.cost + (hyd ? s_ * (e - plant.hpa().energy(o.pressure_next)) : 0.0);
-    if (o.engine_coupled && g != gear_) j += opt_.shift_penalty;
-    if (j < best_cost) {
-      best_cost = j;
-      best = {x, g};
+  std::array<OperatingPoint, plant::kMaxGears> points;
+  const std::span<OperatingPoint> per_gear(points.data(), static_cast<std::size_t>(n));
+  const auto consider = [&](double x) {
+    plant.operating_points(d, p, x, mode_, per_gear);
+    const OperatingPoint& any = per_gear[0];  // the HPM's part is every gear's
+    if (hyd && !(any.pressure_next >= plant.pressure_min() && any.pressure_next <= plant.pressure_max())) return;
+    const double stored = hyd ? s_ * (e - plant.hpa().energy(any.pressure_next)) : 0.0;
+    for (int g = 1; g <= n; ++g) {
+      const OperatingPoint& o = per_gear[static_cast<std::size_t>(g - 1)];
+      if (!o.feasible) continue;
+      double j = o.cost + stored;
+      if (o.engine_coupled && g != gear_) j += opt_.shift_penalty;
+      if (j < best_cost) {
+        best_cost = j;
+        best = {x, g};
+      }
     }
   };
-  for (int g = 1; g <= n; ++g) {
-    consider(0.0, g);
-    if (hyd)
-      for (double x : xs) consider(x, g);
-  }
+  consider(0.0);
+  if (hyd)
+    for (double x : xs) consider(x);
   return best;
 }
 

@@ -67,13 +67,26 @@ OperatingPoint VehiclePlant::operating_point_in(const StepPhysics& c, double pre
 OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double x, int gear, EngineChoice choice,
                                    bool hpm_clutch, std::optional<Mode> previous) const {
   OperatingPoint o;
-  const VehicleParams& vp = config_.vehicle;
-  const DrivelineParams& dl = config_.driveline;
+  if (hpm_part(c, pressure, x, hpm_clutch, o)) engine_part(c, gear, choice, previous, o);
+  return o;
+}
+
+void VehiclePlant::operating_points(const StepPhysics& c, double pressure, double x, std::optional<Mode> previous,
+                                    std::span<OperatingPoint> per_gear) const {
+  OperatingPoint o;
+  const bool hpm_ok = hpm_part(c, pressure, x, x != 0.0, o);
+  for (std::size_t g = 0; g < per_gear.size() && g < gear_count_; ++g) {
+    per_gear[g] = o;
+    if (hpm_ok) engine_part(c, static_cast<int>(g) + 1, EngineChoice::kCheaper, previous, per_gear[g]);
+  }
+}
+
+bool VehiclePlant::hpm_part(const StepPhysics& c, double pressure, double x, bool hpm_clutch,
+                            OperatingPoint& o) const {
   o.speed = c.speed;
   o.accel = c.accel;
   o.pressure = hydraulics_ ? pressure : 0.0;
   o.pressure_next = o.pressure;
-  o.gear = gear;
   o.hpm_displacement = x;
   o.hpm_speed = c.hpm_speed;
   o.hpm_engaged = hpm_clutch;
@@ -81,13 +94,12 @@ OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double
     o.reason = !hydraulics_
                    ? "no HPM"
                    : (c.standstill ? "standstill: HPM valve closed" : "HPM clutch open above its maximum speed");
-    return o;
+    return false;
   }
   if (x != 0.0 && !hpm_clutch) {
     o.reason = "HPM clutch open";
-    return o;
+    return false;
   }
-  const std::size_t g = static_cast<std::size_t>(gear - 1);
   if (hydraulics_) {
     o.pressure_difference = pressure_difference(hpa_, lpa_, pressure);
     if (o.hpm_engaged) {
@@ -105,9 +117,18 @@ OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double
     o.hpm_wheel_torque = hpm_to_wheel(o.hpm_torque);
     if (x != 0.0 && o.hpm_wheel_torque < c.regen_wheel_torque_min) {
       o.reason = "regenerative braking beyond the braking constraint";
-      return o;
+      return false;
     }
   }
+  return true;
+}
+
+void VehiclePlant::engine_part(const StepPhysics& c, int gear, EngineChoice choice, std::optional<Mode> previous,
+                               OperatingPoint& o) const {
+  const VehicleParams& vp = config_.vehicle;
+  const DrivelineParams& dl = config_.driveline;
+  o.gear = gear;
+  const std::size_t g = static_cast<std::size_t>(gear - 1);
   const double hpm_ratio = o.hpm_engaged ? config_.hpm.gear_ratio : 0.0;
   // δ of the inertias at a fixed mode (the engine group's term comes from its energy: header)
   const double delta_coupled = rotational_inertia_factor(vp, dl, vp.mass, g, true, hpm_ratio);
@@ -152,7 +173,7 @@ OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double
     o.reason = why_not_coupled;
     o.wheel_torque = demand_coupled;
     o.delta = delta_coupled;
-    return o;
+    return;
   }
   o.feasible = true;
   const Transition& t =
@@ -180,7 +201,6 @@ OperatingPoint VehiclePlant::point(const StepPhysics& c, double pressure, double
     o.brake_torque = std::max(0.0, o.engine_wheel_torque + o.hpm_wheel_torque - demand_coupled);
   }
   o.mode = classify(o, c.standstill);
-  return o;
 }
 
 }  // namespace hhv::plant

@@ -61,6 +61,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -217,6 +218,10 @@ class VehiclePlant {
   /// spins isolated, paying its drag, and keeps its speed for the next step).
   OperatingPoint operating_point_in(const StepPhysics& step, double pressure, double displacement, Mode mode,
                                     std::optional<Mode> previous = std::nullopt) const;
+  /// operating_point() in every gear 1…min(gears, per_gear.size()) at one displacement: the HPM's
+  /// step is evaluated once for all (what a causal strategy's search over gears needs).
+  void operating_points(const StepPhysics& step, double pressure, double displacement, std::optional<Mode> previous,
+                        std::span<OperatingPoint> per_gear) const;
 
   // ---- modes (core/plant/transitions.cpp) ----
 
@@ -294,6 +299,11 @@ class VehiclePlant {
   enum class EngineChoice { kCheaper, kCoupled, kDeclutched };
   OperatingPoint point(const StepPhysics& step, double pressure, double x, int gear, EngineChoice choice,
                        bool hpm_clutch, std::optional<Mode> previous) const;
+  // point()'s two halves: the HPM's (false, with o.reason, where it cannot run) and, given it, the
+  // engine's in one gear.
+  bool hpm_part(const StepPhysics& step, double pressure, double x, bool hpm_clutch, OperatingPoint& o) const;
+  void engine_part(const StepPhysics& step, int gear, EngineChoice choice, std::optional<Mode> previous,
+                   OperatingPoint& o) const;
   void compute_step(std::size_t k, StepPhysics& out) const;
   // The HPM over a step at x ≠ 0 with its clutch closed, from HPA pressure p: the flow at the
   // start-of-step Δp, the next pressure, the step's mean Δp (operating point's pressure_difference)
