@@ -197,7 +197,7 @@ TEST(VehiclePlant, BrakingConstraintLimitsTheHpmOnBrakingStepsInBothForms) {
         if (wheel[j] < s.regen_wheel_torque_min) {
           ++limited;
           EXPECT_FALSE(q.feasible) << k << " " << x;
-          EXPECT_EQ(q.reason, "regenerative braking beyond the braking constraint");
+          EXPECT_STREQ(q.reason, "regenerative braking beyond the braking constraint");
           EXPECT_GT(next[j], p.pressure_max()) << k << " " << x;  // the batched form: outside, infeasible
         } else if (q.feasible) {
           ++allowed;
