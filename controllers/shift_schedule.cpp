@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <utility>
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "core/units.hpp"
 #include "core/vehicle.hpp"
 
@@ -171,21 +171,20 @@ std::vector<std::vector<double>> ShiftSchedule::columns_kmh() const {
 }
 
 void ShiftSchedule::write_csv(const std::filesystem::path& file) const {
-  std::ofstream out(file);
-  HHV_THROW_UNLESS(out.good(), "cannot write shift schedule " + file.string());
   const auto names = column_names();
   const auto cols = columns_kmh();
-  for (std::size_t c = 0; c < names.size(); ++c) out << (c ? "," : "") << names[c];
-  out << "\n";
+  std::string text;
+  for (std::size_t c = 0; c < names.size(); ++c) text += (c ? "," : "") + names[c];
+  text += "\n";
   char b[64];
   for (std::size_t j = 0; j < pedal_.size(); ++j) {
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      std::snprintf(b, sizeof b, "%.10g", cols[c][j]);
-      out << (c ? "," : "") << b;
+      std::snprintf(b, sizeof b, "%s%.10g", c ? "," : "", cols[c][j]);
+      text += b;
     }
-    out << "\n";
+    text += "\n";
   }
-  HHV_THROW_UNLESS(out.good(), "cannot write shift schedule " + file.string());
+  write_file_atomically(file, text);
 }
 
 ShiftSchedule ShiftSchedule::read_csv(const std::filesystem::path& file) {

@@ -56,6 +56,7 @@ class ShiftSchedule {
   /// shifts in one step are allowed (a launch from standstill in a high gear).
   int next_gear(int current, double v, double a) const;
 
+  /// Writes the CSV atomically (core/output_file.hpp). @throws InputError, OutputError as it does.
   void write_csv(const std::filesystem::path& file) const;
   /// @throws InputError naming file:line for a bad file.
   static ShiftSchedule read_csv(const std::filesystem::path& file);

@@ -62,6 +62,7 @@
 
 #include "core/csv.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "core/range.hpp"
 
 namespace hhv {
@@ -485,49 +486,40 @@ EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std
 
 void write_engine_csv(const EngineModel& model, const std::filesystem::path& fuel_map_csv,
                       const std::filesystem::path& max_torque_csv) {
-  auto open = [](const std::filesystem::path& path) {
-    std::ofstream out(path);
-    HHV_THROW_UNLESS(out.good(), path.string() + ": cannot open for writing");
-    return out;
-  };
+  check_output_path(fuel_map_csv);
+  check_output_path(max_torque_csv);
   char buf[256];
-  {
-    std::ofstream out = open(fuel_map_csv);
-    out << "# " << model.name() << ": fuel rate at every node of the rectilinear fuel table "
-        << "(written by hhv::write_engine_csv; bsfc empty at 0 N·m)\n"
-        << "speed_rpm,torque_Nm,fuel_g_per_s,bsfc_g_per_kWh,within_max_torque\n";
-    const Table2& f = model.fuel_table();
-    const auto& ws = f.axis(0).points();
-    const auto& ts = f.axis(1).points();
-    for (std::size_t i = 0; i < ws.size(); ++i) {
-      for (std::size_t j = 0; j < ts.size(); ++j) {
-        const double fuel = f.values()[i * ts.size() + j];
-        const bool within = ts[j] <= model.max_torque(ws[i]) + 1e-9;
-        if (ts[j] > 0.0) {
-          std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,%.6g,%d\n", rad_per_s_to_rpm(ws[i]), ts[j], fuel * 1e3,
-                        fuel / (ts[j] * ws[i]) / units::kGramPerKWhToKgPerJ, within ? 1 : 0);
-        } else {
-          std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,,%d\n", rad_per_s_to_rpm(ws[i]), ts[j], fuel * 1e3,
-                        within ? 1 : 0);
-        }
-        out << buf;
+  std::string fuel_text = "# " + model.name() + ": fuel rate at every node of the rectilinear fuel table " +
+                          "(written by hhv::write_engine_csv; bsfc empty at 0 N·m)\n" +
+                          "speed_rpm,torque_Nm,fuel_g_per_s,bsfc_g_per_kWh,within_max_torque\n";
+  const Table2& f = model.fuel_table();
+  const auto& ws = f.axis(0).points();
+  const auto& ts = f.axis(1).points();
+  for (std::size_t i = 0; i < ws.size(); ++i) {
+    for (std::size_t j = 0; j < ts.size(); ++j) {
+      const double fuel = f.values()[i * ts.size() + j];
+      const bool within = ts[j] <= model.max_torque(ws[i]) + 1e-9;
+      if (ts[j] > 0.0) {
+        std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,%.6g,%d\n", rad_per_s_to_rpm(ws[i]), ts[j], fuel * 1e3,
+                      fuel / (ts[j] * ws[i]) / units::kGramPerKWhToKgPerJ, within ? 1 : 0);
+      } else {
+        std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,,%d\n", rad_per_s_to_rpm(ws[i]), ts[j], fuel * 1e3,
+                      within ? 1 : 0);
       }
+      fuel_text += buf;
     }
-    HHV_THROW_UNLESS(out.good(), fuel_map_csv.string() + ": write failed");
   }
-  {
-    std::ofstream out = open(max_torque_csv);
-    out << "# " << model.name() << ": full-load and motoring (fuel cut) torque\n"
-        << "speed_rpm,max_torque_Nm,motoring_torque_Nm\n";
-    const Table1& m = model.max_torque_table();
-    const Table1& d = model.drag_torque_table();
-    const auto& ws = m.axis(0).points();
-    for (std::size_t i = 0; i < ws.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g\n", rad_per_s_to_rpm(ws[i]), m.values()[i], d(ws[i]));
-      out << buf;
-    }
-    HHV_THROW_UNLESS(out.good(), max_torque_csv.string() + ": write failed");
+  std::string torque_text = "# " + model.name() + ": full-load and motoring (fuel cut) torque\n" +
+                            "speed_rpm,max_torque_Nm,motoring_torque_Nm\n";
+  const Table1& m = model.max_torque_table();
+  const Table1& d = model.drag_torque_table();
+  const auto& speeds = m.axis(0).points();
+  for (std::size_t i = 0; i < speeds.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g\n", rad_per_s_to_rpm(speeds[i]), m.values()[i], d(speeds[i]));
+    torque_text += buf;
   }
+  write_file_atomically(fuel_map_csv, fuel_text);
+  write_file_atomically(max_torque_csv, torque_text);
 }
 
 }  // namespace hhv

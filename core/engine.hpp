@@ -225,7 +225,8 @@ EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std
 
 /// Writes a model as the same long-format CSV pair: fuel_map (speed_rpm,torque_Nm,fuel_g_per_s,
 /// bsfc_g_per_kWh,within_max_torque, every table node) and max_torque (speed_rpm,max_torque_Nm,
-/// motoring_torque_Nm). @throws InputError if a file cannot be written.
+/// motoring_torque_Nm), each atomically (core/output_file.hpp).
+/// @throws InputError for a path that cannot be an output, OutputError when a write fails.
 void write_engine_csv(const EngineModel& model, const std::filesystem::path& fuel_map_csv,
                       const std::filesystem::path& max_torque_csv);
 

@@ -4,6 +4,8 @@
 //  - bad user input (a file, a key, a flag) throws InputError; the CLI prints its one-line message
 //    and exits 2. Its message names the file and line or the key, the value and the rule broken.
 //  - an optimization with no feasible control sequence throws InfeasibleError; exit 3.
+//  - an output that cannot be written (a full disk, the file-size limit, an I/O error) throws
+//    OutputError naming the file and the system's cause; exit 4.
 //  - a broken internal invariant is a programming error: HHV_ASSERT aborts in debug builds.
 // Anything else escaping to main is an internal fault (exit 1).
 #pragma once
@@ -42,8 +44,16 @@ class InfeasibleError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A result that cannot be written: a write, sync or rename failed (EFBIG, ENOSPC, EIO, ...). Exit 4.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Exit codes of the `hhv` executable, one place for all of them.
-/// 4: the results could not be written to standard output (a full disk, a closed stream).
+/// 4: the results could not be written (a result file or standard output: a full disk, the
+///    file-size limit, an I/O error, a closed stream).
+/// 128 + N: ended by signal N (SIGHUP 129, SIGINT 130, SIGTERM 143; core/interruption.hpp).
 enum ExitCode : int { kExitOk = 0, kExitInternal = 1, kExitInput = 2, kExitInfeasible = 3, kExitOutput = 4 };
 
 }  // namespace hhv

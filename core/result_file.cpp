@@ -1,12 +1,7 @@
 #include "core/result_file.hpp"
 
-#include <fcntl.h>
 #include <hdf5.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
 #include <ctime>
 #include <stdexcept>
 #include <variant>
@@ -17,7 +12,8 @@
 namespace hhv {
 namespace {
 
-// Throws when an HDF5 call failed: a failed write of a result is an I/O fault, not bad input.
+// Throws when an HDF5 call failed. The file is built in memory, so HDF5 does no I/O of its own:
+// such a failure is an internal fault, never a disk's (those are write_file_atomically's).
 hid_t checked(hid_t id, const std::string& what) {
   if (id < 0) throw std::runtime_error("HDF5: cannot " + what);
   return id;
@@ -62,21 +58,6 @@ struct Overloaded : Ts... {
 
 }  // namespace
 
-void check_output_path(const std::filesystem::path& path) {
-  std::error_code ec;
-  HHV_THROW_UNLESS(!path.empty(), "output path is empty");
-  HHV_THROW_UNLESS(!std::filesystem::is_directory(path, ec), path.string() + ": output path is a directory");
-  // Renaming the finished file onto a device node or a FIFO would replace it (as root, /dev/null).
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw InputError(path.string() + ": output path exists and is not a regular file (a device, FIFO or socket)");
-  const auto dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  HHV_THROW_UNLESS(std::filesystem::is_directory(dir, ec),
-                   path.string() + ": output directory '" + dir.string() + "' does not exist");
-  HHV_THROW_UNLESS(::access(dir.c_str(), W_OK) == 0,
-                   path.string() + ": output directory '" + dir.string() + "' is not writable");
-}
-
 std::string utc_now_iso8601() {
   const std::time_t now = std::time(nullptr);
   std::tm tm{};
@@ -89,11 +70,14 @@ std::string utc_now_iso8601() {
 ResultFile::ResultFile(std::filesystem::path path, const std::string& command_line, const std::string& config_toml)
     : path_(std::move(path)) {
   check_output_path(path_);
-  temp_path_ = path_;
-  temp_path_ += ".tmp-" + std::to_string(::getpid());
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by our own exceptions
-  file_ = H5Fcreate(temp_path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  HHV_THROW_UNLESS(file_ >= 0, path_.string() + ": cannot create result file");
+  // In memory (the core driver, no backing store): commit() writes the image as every output is
+  // written, so that a failed write has its errno and nothing of the file reaches the disk before.
+  const hid_t access = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_fapl_core(access, 1 << 20, 0);
+  file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access);
+  H5Pclose(access);
+  if (file_ < 0) throw std::runtime_error(path_.string() + ": HDF5: cannot create the result file in memory");
   const hid_t root = static_cast<hid_t>(file_);
   try {
     string_attribute(root, "tool_version", kToolVersion);
@@ -103,19 +87,11 @@ ResultFile::ResultFile(std::filesystem::path path, const std::string& command_li
     string_attribute(root, "config_toml", config_toml);
   } catch (...) {
     close();
-    std::error_code ec;
-    std::filesystem::remove(temp_path_, ec);
     throw;
   }
 }
 
-ResultFile::~ResultFile() {
-  if (file_ >= 0) {
-    close();
-    std::error_code ec;
-    std::filesystem::remove(temp_path_, ec);
-  }
-}
+ResultFile::~ResultFile() { close(); }
 
 void ResultFile::close() {
   if (file_ >= 0) H5Fclose(static_cast<hid_t>(file_));
@@ -222,29 +198,17 @@ void ResultFile::write_summary(const Summary& summary) {
   H5Gclose(g);
 }
 
-namespace {
-
-// fsync of a file or a directory, so that a completed result survives a crash of the machine.
-void sync_path(const std::filesystem::path& p, bool directory) {
-  const int fd = ::open(p.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) throw std::runtime_error(p.string() + ": cannot open to sync: " + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int err = errno;
-  ::close(fd);
-  if (rc != 0) throw std::runtime_error(p.string() + ": cannot sync: " + std::strerror(err));
-}
-
-}  // namespace
-
 void ResultFile::commit() {
   HHV_ASSERT(file_ >= 0);
-  checked_status(H5Fflush(static_cast<hid_t>(file_), H5F_SCOPE_GLOBAL), "flush " + temp_path_.string());
+  std::vector<char> image;
+  const hid_t file = static_cast<hid_t>(file_);
+  checked_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+  const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+  checked_status(size < 0 ? -1 : 0, "take the file image");
+  image.resize(static_cast<std::size_t>(size));
+  checked_status(H5Fget_file_image(file, image.data(), image.size()) == size ? 0 : -1, "take the file image");
   close();
-  sync_path(temp_path_, false);  // the data on disk before the name points at it
-  std::error_code ec;
-  std::filesystem::rename(temp_path_, path_, ec);
-  if (ec) throw std::runtime_error(path_.string() + ": cannot rename result file into place: " + ec.message());
-  sync_path(path_.has_parent_path() ? path_.parent_path() : std::filesystem::path("."), true);  // and the rename
+  write_file_atomically(path_, std::string_view(image.data(), image.size()));
 }
 
 }  // namespace hhv

@@ -5,9 +5,11 @@
 //                a subgroup /summary/<key> with one attribute per name
 //   any other    datasets written with write_dataset (grids, tables, cost-to-go), with `units`
 //
-// Nothing lost: the file is written under a temporary name in the same directory and renamed onto
-// the final name only by commit(); a ResultFile destroyed without commit() (an exception, a
-// crash, Ctrl-C) removes its temporary and leaves any earlier file of the same name untouched.
+// Nothing lost: the file is built in memory (HDF5's core driver) and written by commit() the way
+// core/output_file.hpp writes every output (a temporary OUT.tmp-PID removed on an interruption,
+// fsync, rename onto OUT, fsync of the directory); a ResultFile destroyed without commit() (an
+// exception, Ctrl-C) leaves nothing on disk and any earlier file of the same name untouched. A
+// failed write is an OutputError naming the file and the system's cause ("File too large").
 #pragma once
 
 #include <cstdint>
@@ -16,18 +18,15 @@
 #include <string>
 #include <vector>
 
+#include "core/output_file.hpp"
 #include "core/summary.hpp"
 
 namespace hhv {
 
-/// Checks before any computation that `path` can be written (its directory exists and is a
-/// directory, the name is not a directory). @throws InputError naming the path.
-void check_output_path(const std::filesystem::path& path);
-
 class ResultFile {
  public:
-  /// Creates the temporary file and writes the root metadata attributes.
-  /// @throws InputError if the directory does not exist or is not writable.
+  /// Creates the file in memory and writes the root metadata attributes.
+  /// @throws InputError if the directory does not exist or is not writable (check_output_path).
   ResultFile(std::filesystem::path path, const std::string& command_line, const std::string& config_toml);
   ~ResultFile();
   ResultFile(const ResultFile&) = delete;
@@ -45,7 +44,8 @@ class ResultFile {
   void write_attribute(const std::string& group, const std::string& name, const std::string& value);
   void write_summary(const Summary& summary);
 
-  /// Closes the file and renames it onto the final path.
+  /// Writes the file onto its path (write_file_atomically).
+  /// @throws OutputError when a write fails (nothing is then left on disk).
   void commit();
 
   const std::filesystem::path& path() const { return path_; }
@@ -55,7 +55,6 @@ class ResultFile {
   void close();
 
   std::filesystem::path path_;
-  std::filesystem::path temp_path_;
   long long file_ = -1;  // hid_t, kept opaque so this header does not pull in hdf5.h
 };
 

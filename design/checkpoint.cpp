@@ -12,6 +12,7 @@
 
 #include "core/data_path.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 
 namespace hhv::design {
 namespace {
@@ -97,11 +98,10 @@ Checkpoint::Checkpoint(std::filesystem::path path, const std::string& fingerprin
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   HHV_THROW_UNLESS(fd_ >= 0, path_.string() + ": cannot open the checkpoint for writing: " + std::strerror(errno));
   if (std::filesystem::file_size(path_, ec) == 0) {
-    const std::string h = header(fingerprint, width, timing_width);
-    HHV_THROW_UNLESS(::write(fd_, h.data(), h.size()) == static_cast<ssize_t>(h.size()),
-                     path_.string() + ": cannot write the checkpoint");
+    write_all(fd_, header(fingerprint, width, timing_width), path_);
     ::fdatasync(fd_);
   }
+  kept_ = InterruptRegistration::keep(path_);
 }
 
 Checkpoint::~Checkpoint() {
@@ -121,12 +121,13 @@ void Checkpoint::append(const PointRecord& r) {
     line += b;
   }
   line += " ;\n";
-  HHV_THROW_UNLESS(::write(fd_, line.data(), line.size()) == static_cast<ssize_t>(line.size()),
-                   path_.string() + ": cannot append to the checkpoint: " + std::strerror(errno));
-  ::fdatasync(fd_);
+  write_all(fd_, line, path_);
+  if (::fdatasync(fd_) != 0)
+    throw OutputError(path_.string() + ": cannot sync the checkpoint to disk: " + std::strerror(errno));
 }
 
 void Checkpoint::remove() {
+  kept_.release();
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   std::error_code ec;

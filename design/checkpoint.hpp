@@ -2,7 +2,8 @@
 // (fdatasync) as each point finishes, beside the result file (path_for: OUT.h5.checkpoint). A
 // killed sweep leaves it behind; read back, it gives the points not to compute again. The caller
 // writes the result file once every point is done and then removes the checkpoint (as `hhv sweep`
-// does, experiments/cli/sweep_files.hpp).
+// does, experiments/cli/sweep_files.hpp). An interrupted sweep keeps it (core/interruption.hpp names
+// it in its message).
 //
 // Format (text, so that a torn write is detectable and a human can read it):
 //   hhv-sweep-checkpoint 1 <fingerprint> <row width> <timing width>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "core/interruption.hpp"
 #include "design/point_table.hpp"
 
 namespace hhv::design {
@@ -37,7 +39,8 @@ class Checkpoint {
   Checkpoint(const Checkpoint&) = delete;
   Checkpoint& operator=(const Checkpoint&) = delete;
 
-  /// Appends one point with a single write(2) and fdatasync.
+  /// Appends one point (one write(2), continued if the system wrote only part) and fdatasyncs.
+  /// @throws OutputError naming the cause (EFBIG, ENOSPC, EIO) when it fails.
   void append(const PointRecord& r);
   /// Closes and deletes the file (after the result file is committed).
   void remove();
@@ -45,6 +48,7 @@ class Checkpoint {
  private:
   std::filesystem::path path_;
   int fd_ = -1;
+  InterruptRegistration kept_;
 };
 
 }  // namespace hhv::design

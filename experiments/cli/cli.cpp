@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/interruption.hpp"
 #include "core/version.hpp"
 
 namespace hhv::cli {
@@ -100,6 +101,7 @@ void install_output_checks(CLI::App& app) {
 const std::string& command_line() { return g_command_line; }
 
 int run(int argc, char** argv) {
+  install_interruption_handlers();  // before any thread starts: they inherit the blocked signals
   g_command_line.clear();
   for (int i = 0; i < argc; ++i) g_command_line += (i ? " " : "") + shell_quote(argv[i]);
 
@@ -152,6 +154,9 @@ int run(int argc, char** argv) {
   } catch (const InfeasibleError& e) {
     std::cerr << "hhv: infeasible: " << e.what() << "\n";
     return kExitInfeasible;
+  } catch (const OutputError& e) {
+    std::cerr << "hhv: error: " << e.what() << "\n";
+    return kExitOutput;
   } catch (const std::exception& e) {
     std::cerr << "hhv: internal error: " << e.what() << "\n";
     return kExitInternal;

@@ -43,6 +43,7 @@ void add_simulate_command(CLI::App& app) {
   sc->add_option("--schedule-out", cmd->schedule_out, "write the shift schedule used to this CSV file");
   sc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);
+    if (!cmd->schedule_out.empty()) check_output_path(cmd->schedule_out);
     const ctl::EmsOptions ems = cmd->ems.resolved();
     const VehicleConfig vehicle = cmd->vehicle.load();
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);

@@ -76,6 +76,7 @@ class ProgressLines {
 int exit_code_of(const std::exception& e) {
   if (dynamic_cast<const InputError*>(&e)) return kExitInput;
   if (dynamic_cast<const InfeasibleError*>(&e)) return kExitInfeasible;
+  if (dynamic_cast<const OutputError*>(&e)) return kExitOutput;
   return kExitInternal;
 }
 
