@@ -86,10 +86,10 @@ void run(const SweepCommand& cmd, const design::MpiContext& mpi) {
   const bool root = mpi.rank() == 0;
   std::vector<design::PointRecord> finished;
   std::unique_ptr<design::Checkpoint> checkpoint;
-  if (root) {
-    finished = finished_points(evaluator, cmd.output);
+  if (root) {  // the checkpoint first: its lock keeps a second sweep of the same output away
     checkpoint = std::make_unique<design::Checkpoint>(design::Checkpoint::path_for(cmd.output), study.fingerprint(),
                                                       evaluator.columns().size(), evaluator.timing_columns().size());
+    finished = finished_points(evaluator, cmd.output, checkpoint->finished());
   }
   design::SweepOptions options;
   options.cores = cmd.threads;

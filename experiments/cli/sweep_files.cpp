@@ -43,13 +43,13 @@ void add_rows_of_result_file(const design::Evaluator& ev, const std::filesystem:
 
 }  // namespace
 
-std::vector<design::PointRecord> finished_points(const design::Evaluator& ev, const std::filesystem::path& output) {
+std::vector<design::PointRecord> finished_points(const design::Evaluator& ev, const std::filesystem::path& output,
+                                                 const std::map<std::size_t, design::PointRecord>& checkpointed) {
   std::map<std::size_t, design::PointRecord> done;
   add_rows_of_result_file(ev, output, done);
   const std::size_t total = ev.study().num_points();
-  for (auto& [i, r] : design::Checkpoint::read(design::Checkpoint::path_for(output), ev.study().fingerprint(),
-                                               ev.columns().size(), ev.timing_columns().size()))
-    if (i < total) done[i] = std::move(r);
+  for (const auto& [i, r] : checkpointed)
+    if (i < total) done[i] = r;
   std::vector<design::PointRecord> out;
   for (auto& [i, r] : done) out.push_back(std::move(r));
   return out;

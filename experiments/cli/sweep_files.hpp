@@ -15,6 +15,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,10 +26,11 @@
 
 namespace hhv::cli {
 
-/// The points of the evaluator's study already finished in `output` and its checkpoint.
-/// @throws InputError when the checkpoint belongs to another study.
+/// The points of the evaluator's study already finished in `output` and in its checkpoint (the
+/// records the open, locked design::Checkpoint read).
 std::vector<design::PointRecord> finished_points(const design::Evaluator& evaluator,
-                                                 const std::filesystem::path& output);
+                                                 const std::filesystem::path& output,
+                                                 const std::map<std::size_t, design::PointRecord>& checkpointed);
 
 /// Writes the result file (atomically). @throws InputError when it cannot be written.
 void write_sweep_result(const std::filesystem::path& output, const std::string& command_line,

@@ -1,6 +1,7 @@
 // Sweep checkpoints (design/checkpoint.hpp): values come back bit for bit (NaN, −0, denormals,
-// infinities), a line torn by a kill is ignored and cut off before the next append, and the
-// checkpoint of another study (fingerprint or widths) is refused.
+// infinities), a line torn by a kill is ignored and cut off before the next append, the checkpoint
+// of another study (fingerprint or widths) is refused, and so is a second open of a checkpoint that
+// is open (locked).
 #include "design/checkpoint.hpp"
 
 #include <gmock/gmock.h>
@@ -10,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "core/error.hpp"
@@ -81,6 +83,22 @@ TEST(Checkpoint, AnotherStudysCheckpointIsRefused) {
   EXPECT_THAT(message("0123456789abcdef", 5, 2), HasSubstr(path.filename().string()));
   EXPECT_THAT(message("0123456789abcdef", 4, 3), HasSubstr(path.filename().string()));
   EXPECT_EQ(message("0123456789abcdef", 4, 2), "accepted");
+}
+
+TEST(Checkpoint, ASecondCheckpointOnTheSameFileIsRefusedWhileTheFirstIsOpen) {
+  test::TempDir dir;
+  const auto path = dir.path() / "s.h5.checkpoint";
+  auto first = std::make_unique<Checkpoint>(path, "0123456789abcdef", 2, 1);
+  first->append({0, {1, 2}, {0}});
+  try {
+    Checkpoint second(path, "0123456789abcdef", 2, 1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("another sweep of the same output is running"));
+  }
+  first.reset();  // closed: the lock is gone with it
+  Checkpoint third(path, "0123456789abcdef", 2, 1);
+  EXPECT_EQ(third.finished().size(), 1u);
 }
 
 }  // namespace

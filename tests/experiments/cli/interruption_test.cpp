@@ -1,8 +1,9 @@
-// The command line interrupted or short of room (issue 19, items 3-5): a
+// The command line interrupted or short of room (issue 19, items 3-5 and concurrent sweeps): a
 // result beyond `ulimit -f` is exit 4 with one line naming the cause and no file left; a sweep whose
 // checkpoint cannot grow says so (not "No such file or directory"); SIGTERM in the middle of a sweep
 // is exit 143 with one line, keeps the checkpoint and leaves no temporary, and the sweep run again
-// computes only what is missing.
+// computes only what is missing; a second sweep on the same output while the first runs is refused
+// (exit 2) without touching the first one's checkpoint.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -146,6 +147,29 @@ TEST(CliInterruption, SigtermMidSweepExits143KeepsTheCheckpointAndTheRerunComput
   EXPECT_EQ(j["points_resumed"], finished);
   EXPECT_EQ(j["points_computed"], 6 - finished);
   EXPECT_EQ(names_in(dir.path()), std::vector<std::string>{"out.h5"});
+}
+
+TEST(CliInterruption, ASecondSweepOnTheSameOutputIsRefusedWhileTheFirstRuns) {
+  test::TempDir dir;
+  // The smoke study on a finer grid: the first sweep is still running when the second starts.
+  std::string text = slurp(smoke());
+  text.replace(text.find("grid_pressure = 41"), 18, "grid_pressure = 201");
+  const auto study = dir.write("slow.toml", text);
+  const auto out = dir.path() / "out.h5", cp = dir.path() / "out.h5.checkpoint", err = dir.path() / "err.txt";
+  const pid_t first = spawn_hhv({"sweep", study.string(), "-o", out.string(), "--threads", "1", "--quiet"}, err);
+  ASSERT_TRUE(wait_for_records(cp, 0));
+  const auto second = run_hhv("sweep " + quoted(study) + " -o " + quoted(out) + " --quiet");
+  EXPECT_EQ(second.exit_code, 2) << second.err;
+  EXPECT_EQ(test::line_count(second.err), 1) << second.err;
+  EXPECT_THAT(second.err, HasSubstr(cp.string() + ": another sweep of the same output is running"));
+  ::kill(first, SIGTERM);
+  EXPECT_EQ(exit_code_of(first), 143);
+  // Only the first sweep wrote to the checkpoint: its header and whole records, one per line.
+  std::istringstream lines(slurp(cp));
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  EXPECT_THAT(line, ::testing::StartsWith("hhv-sweep-checkpoint 1 "));
+  while (std::getline(lines, line)) EXPECT_THAT(line, ::testing::MatchesRegex("P [0-9]+ .* ;")) << line;
 }
 
 }  // namespace
