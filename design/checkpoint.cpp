@@ -54,6 +54,10 @@ bool parse_line(const std::string& line, std::size_t w, std::size_t tw, PointRec
   return !(in >> tok);
 }
 
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
 // The length of `text` up to and including its last newline: what is left after cutting a torn line.
 std::size_t whole_lines(std::string_view text) {
   const auto last = text.rfind('\n');
@@ -104,12 +108,22 @@ std::map<std::size_t, PointRecord> Checkpoint::parse(std::string_view text, cons
                      "', this study '" + want.substr(0, want.size() - 1) +
                      "'); remove it to start afresh or write the result elsewhere");
   }
+  std::map<std::size_t, std::size_t> line_of;  // point → the line that recorded it first
+  std::size_t line_number = 1;
   PointRecord r;
-  for (std::size_t at = first_end + 1; at < text.size();) {
+  for (std::size_t at = first_end + 1; at < text.size(); ++line_number) {
     const std::size_t end = text.find('\n', at);
     const std::string line(text.substr(at, end - at));
     at = end + 1;
-    if (parse_line(line, width, timing_width, r)) out[r.index] = r;
+    if (!parse_line(line, width, timing_width, r)) continue;
+    const auto [it, fresh] = out.try_emplace(r.index, r);
+    if (fresh) {
+      line_of[r.index] = line_number + 1;
+    } else if (!same_bits(it->second.row, r.row)) {
+      throw InputError(source + ":" + std::to_string(line_number + 1) + ": point " + std::to_string(r.index) +
+                       " is recorded again with other results than at line " + std::to_string(line_of[r.index]) +
+                       ": the checkpoint mixes two studies; remove it to start afresh");
+    }
   }
   return out;
 }

@@ -9,7 +9,9 @@
 //   P <point index> <row values…> | <timing values…> ;
 // Values are C99 hex floats (%a): exact round trip. A line that does not parse whole (a write cut
 // by a kill) is ignored and cut off before the next append; a header of another study (other
-// fingerprint) or width is an InputError: the file belongs to a different sweep.
+// fingerprint) or width is an InputError: the file belongs to a different sweep. So is a point
+// recorded twice with different results (a row is a deterministic function of the study and the
+// point; its timing is not, and may differ).
 //
 // One sweep at a time: the open Checkpoint holds an exclusive flock(2) on its file, and a second
 // one on the same file is refused (InputError) instead of computing every point again beside it.
@@ -32,8 +34,8 @@ class Checkpoint {
   static std::filesystem::path path_for(const std::filesystem::path& output);
 
   /// Finished points in the file at `path` (empty map when there is none), without locking it.
-  /// @throws InputError when the file is of another study, malformed in its header, or is not a
-  ///         regular file.
+  /// @throws InputError when the file is of another study, malformed in its header or has
+  ///         conflicting records, or is not a regular file.
   static std::map<std::size_t, PointRecord> read(const std::filesystem::path& path, const std::string& fingerprint,
                                                  std::size_t width, std::size_t timing_width);
   /// read() on the file's text (`source` names it in messages).

@@ -55,10 +55,28 @@ void check_vehicle_key(const VehicleConfig& base, const std::string& key, double
   }
 }
 
+// The samples of a cycle as text (exact: hex floats), for its content hash.
+std::string cycle_content(const DriveCycle& cycle) {
+  std::string text;
+  char b[64];
+  for (std::size_t i = 0; i < cycle.time_s().size(); ++i) {
+    std::snprintf(b, sizeof b, "%a %a\n", cycle.time_s()[i], cycle.speed_mps()[i]);
+    text += b;
+  }
+  return text;
+}
+
+std::string file_content(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 // Every key of a study file, listed once: parse_study reads them and to_toml writes them (and so
 // the fingerprint hashes them) by the same lines. Not listed: what parse_study derives or resolves
-// (a case's label, an axis's from/to/points as its values, a CSV schedule's gears and hash) and
-// where the study came from (source, text).
+// (a case's label, an axis's from/to/points as its values, a CSV schedule's gears and hash, the
+// content of the inputs) and where the study came from (source, text).
 template <class V>
 void bind(V& v, DpSettings& d) {
   int grid_pressure = static_cast<int>(d.grid_pressure), grid_displacement = static_cast<int>(d.grid_displacement);
@@ -152,7 +170,7 @@ void bind(V& v, StudyVariable& x) {
 // Each field is in a bind() above or in its note of what is left out: a new one stops the build here
 // until it is listed (and so fingerprinted) or noted.
 using config::field_count;
-static_assert(field_count<Study>() == 15, "a Study field is neither bound nor noted as left out");
+static_assert(field_count<Study>() == 16, "a Study field is neither bound nor noted as left out");
 static_assert(field_count<DpSettings>() == 5, "a DpSettings field is not bound");
 static_assert(field_count<RuleSettings>() == 5, "a RuleSettings field is neither bound nor noted as left out");
 static_assert(field_count<DesignConstraints>() == 4, "a DesignConstraints field is not bound");
@@ -222,10 +240,10 @@ std::string Study::fingerprint() const {
   s.threads = Study{}.threads;
   if (objective == ObjectiveKind::Dp) s.rule = RuleSettings{};
   std::ostringstream f;
-  // With it what it names outside itself: the vehicle as resolved, the CSV schedule's contents, and
-  // the build (results of another hhv, other physics perhaps, are never mixed into a sweep).
+  // With it the content of what it reads outside itself, and the build (results of another hhv,
+  // other physics perhaps, are never mixed into a sweep).
   f << "build=" << git_commit() << "\n";
-  f << "vehicle=" << to_toml(load_vehicle(vehicle, set, data_dir)) << "\n";
+  f << "inputs=" << inputs << "\n";
   f << "schedule_hash=" << s.rule.schedule_hash << "\n";
   f << "study=" << to_toml(s);
   return fnv1a_hex(f.str());
@@ -273,10 +291,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     } catch (const InputError& e) {
       throw InputError(r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule + "': " + e.what());
     }
-    std::ifstream in(s.rule.schedule, std::ios::binary);
-    std::ostringstream csv;
-    csv << in.rdbuf();
-    s.rule.schedule_hash = fnv1a_hex(csv.str());
+    s.rule.schedule_hash = fnv1a_hex(file_content(s.rule.schedule));
   }
   r.finish();
 
@@ -287,6 +302,10 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   } catch (const InputError& e) {
     throw InputError(r.where("study.vehicle") + ": study.vehicle = '" + s.vehicle + "' with study.set: " + e.what());
   }
+  s.inputs = "vehicle = " + fnv1a_hex(to_toml(base)) + "\n";
+  if (base.engine.map_source == EngineMapSource::Csv)
+    s.inputs += "engine.fuel_map_csv = " + fnv1a_hex(file_content(base.engine.fuel_map_csv)) +
+                "\nengine.max_torque_csv = " + fnv1a_hex(file_content(base.engine.max_torque_csv)) + "\n";
   const std::size_t gears = base.driveline.gear_count();
   HHV_THROW_UNLESS(s.rule.schedule_gears == 0 || s.rule.schedule_gears == gears,
                    r.where("rule.schedule") + ": rule.schedule = '" + s.rule.schedule + "' schedules " +
@@ -299,7 +318,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     cr.finish();
     HHV_THROW_UNLESS(!c.cycle.empty(), where + ": [[case]] needs cycle = \"NAME\"");
     try {
-      (void)load_drive_cycle(c.cycle, s.data_dir);
+      s.inputs += "cycle " + c.cycle + " = " + fnv1a_hex(cycle_content(load_drive_cycle(c.cycle, s.data_dir))) + "\n";
     } catch (const InputError& e) {
       throw InputError(cr.where("cycle") + ": case.cycle = '" + c.cycle + "': " + e.what());
     }

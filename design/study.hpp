@@ -109,6 +109,11 @@ struct Study {
   DesignConstraints constraints;
   OptimizeSettings optimize;
   std::string text;  ///< the study file as read (stored in result files)
+  /// The content of every input the study reads outside itself, as read by parse_study, one
+  /// "what = hash" line each: the resolved vehicle (every key, overrides applied), each case's
+  /// cycle samples, a CSV engine map's two files and a CSV schedule's bytes. Names do not count:
+  /// a cycle file edited under the same name is another study.
+  std::string inputs;
 
   /// Number of sweep points (product of the axis sizes; 1 with no axis).
   std::size_t num_points() const;
@@ -117,8 +122,8 @@ struct Study {
   /// Keys of the design vector: the axes' (sweeps) or the variables' (optimizations).
   std::vector<std::string> design_keys() const;
   /// 16 hex digits over the whole resolved study (to_toml) less what cannot change a point's
-  /// results (name, threads; the rule's settings while only the DP runs), the resolved vehicle, the
-  /// CSV schedule's contents and the hhv build's git commit: a checkpoint of another study is refused.
+  /// results (name, threads; the rule's settings while only the DP runs), the content of its
+  /// inputs (`inputs`) and the hhv build's git commit: a checkpoint of another study is refused.
   std::string fingerprint() const;
 };
 

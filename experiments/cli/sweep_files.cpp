@@ -1,6 +1,7 @@
 #include "experiments/cli/sweep_files.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <system_error>
 
@@ -48,8 +49,16 @@ std::vector<design::PointRecord> finished_points(const design::Evaluator& ev, co
   std::map<std::size_t, design::PointRecord> done;
   add_rows_of_result_file(ev, output, done);
   const std::size_t total = ev.study().num_points();
-  for (const auto& [i, r] : checkpointed)
-    if (i < total) done[i] = r;
+  for (const auto& [i, r] : checkpointed) {
+    if (i >= total) continue;
+    const auto earlier = done.find(i);
+    HHV_THROW_UNLESS(earlier == done.end() || std::memcmp(earlier->second.row.data(), r.row.data(),
+                                                           r.row.size() * sizeof(double)) == 0,
+                     design::Checkpoint::path_for(output).string() + ": point " + std::to_string(i) +
+                         " has other results than in " + output.string() +
+                         ": they are of two studies; remove the checkpoint to start afresh");
+    done[i] = r;
+  }
   std::vector<design::PointRecord> out;
   for (auto& [i, r] : done) out.push_back(std::move(r));
   return out;

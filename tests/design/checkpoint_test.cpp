@@ -1,7 +1,7 @@
 // Sweep checkpoints (design/checkpoint.hpp): values come back bit for bit (NaN, −0, denormals,
 // infinities), a line torn by a kill is ignored and cut off before the next append, the checkpoint
-// of another study (fingerprint or widths) is refused, and so is a second open of a checkpoint that
-// is open (locked).
+// of another study (fingerprint or widths) is refused, so is a point recorded twice with other
+// results, and so is a second open of a checkpoint that is open (locked).
 #include "design/checkpoint.hpp"
 
 #include <gmock/gmock.h>
@@ -83,6 +83,21 @@ TEST(Checkpoint, AnotherStudysCheckpointIsRefused) {
   EXPECT_THAT(message("0123456789abcdef", 5, 2), HasSubstr(path.filename().string()));
   EXPECT_THAT(message("0123456789abcdef", 4, 3), HasSubstr(path.filename().string()));
   EXPECT_EQ(message("0123456789abcdef", 4, 2), "accepted");
+}
+
+// A row is a deterministic function of the study and the point, its timing is not: the same point
+// twice with the same row counts once, with another row it is an error naming both lines.
+TEST(Checkpoint, APointRecordedAgainWithOtherResultsIsAnErrorNamingBothLines) {
+  const std::string head = "hhv-sweep-checkpoint 1 0123456789abcdef 2 1\n";
+  const std::string p0 = "P 0 0x1p+0 0x1p+1 | 0x1p-1 ;\n", p1 = "P 1 0x1p+2 0x1p+3 | 0x1p-1 ;\n";
+  const auto same = Checkpoint::parse(head + p0 + p1 + "P 0 0x1p+0 0x1p+1 | 0x1p+3 ;\n", "c", "0123456789abcdef", 2, 1);
+  EXPECT_EQ(same.size(), 2u);
+  try {
+    (void)Checkpoint::parse(head + p0 + p1 + "P 0 0x1.8p+0 0x1p+1 | 0x1p-1 ;\n", "c", "0123456789abcdef", 2, 1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("c:4: point 0 is recorded again with other results than at line 2"));
+  }
 }
 
 TEST(Checkpoint, ASecondCheckpointOnTheSameFileIsRefusedWhileTheFirstIsOpen) {

@@ -238,6 +238,21 @@ TEST(Study, CsvScheduleIsCheckedAtLoadAndItsContentsFingerprinted) {
   EXPECT_NE(parse_study(text, "s.toml", "sweep").fingerprint(), s.fingerprint());
 }
 
+// Issue 19, item 6: what the study reads counts by its content, not its name. A cycle file scaled
+// under the same name is another study; the same content is the same.
+TEST(Study, TheContentOfACycleFileIsFingerprintedNotItsName) {
+  test::TempDir dir;
+  const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
+  const auto cycle = dir.write("c.csv", "time_s,speed_kmh\n0,0\n10,30\n20,30\n30,0\n");
+  const std::string text = "[study]\nvehicle = 'phhv'\n[[case]]\ncycle = '" + cycle.string() +
+                           "'\nmass_kg = 7000\n" + axis;
+  const std::string before = parse_study(text, "s.toml", "sweep").fingerprint();
+  EXPECT_EQ(parse_study(text, "s.toml", "sweep").fingerprint(), before);
+  (void)dir.write("c.csv", "time_s,speed_kmh\n0,0\n10,21\n20,21\n30,0\n");  // speeds scaled by 0.7
+  EXPECT_NE(parse_study(text, "s.toml", "sweep").fingerprint(), before);
+
+}
+
 // Every study shipped in data/studies/ loads (cycles from the reference data skip when it is absent).
 TEST(Study, EveryShippedStudyLoads) {
   int loaded = 0, files = 0;

@@ -130,6 +130,31 @@ TEST(CmdSweep, CheckpointOfAnotherStudyIsRefused) {
   EXPECT_EQ(test::line_count(r.err), 1) << r.err;
 }
 
+// Issue 19, item 6: a sweep on a cycle file, killed, the file's speeds scaled, run again: the
+// checkpoint's points are of another study (they were 1505-1533 g against 1095-1110 g after the
+// edit), so the resumed run is refused instead of mixing them with new ones.
+TEST(CmdSweep, ACycleFileEditedBetweenTheRunsIsAnotherStudy) {
+  test::TempDir dir;
+  const double speeds_kmh[] = {0, 20, 35, 35, 20, 0};
+  const auto cycle_with = [&](double scale) {
+    std::string csv = "time_s,speed_kmh\n";
+    for (int i = 0; i < 6; ++i) csv += std::to_string(10 * i) + "," + std::to_string(speeds_kmh[i] * scale) + "\n";
+    return dir.write("c.csv", csv);
+  };
+  const auto cycle = cycle_with(1.0);
+  const auto study = dir.write("s.toml", "[study]\nvehicle = 'phhv'\n[[case]]\ncycle = '" + cycle.string() +
+                                             "'\nmass_kg = 7000\n[dp]\ngrid_pressure = 21\ngrid_displacement = 5\n"
+                                             "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50, 70, 90]\n");
+  const auto out = dir.path() / "s.h5";
+  ASSERT_EQ(run_hhv("sweep " + quoted(study) + " -o " + quoted(out) + " --abort-after 1 --quiet").exit_code, 137);
+  (void)cycle_with(0.7);
+  const auto r = run_hhv("sweep " + quoted(study) + " -o " + quoted(out) + " --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("checkpoint of a different study"));
+  EXPECT_EQ(test::line_count(r.err), 1) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 // objective = "rule": each point's fuel is the rule-based EMS's on the point's vehicle, exactly
 // what `hhv simulate` reports for that vehicle with the same grid and schedule (one plant, one
 // code path), and the table holds no DP column.
