@@ -5,7 +5,7 @@ SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
 CTEST_FLAGS ?= --output-on-failure -j$(JOBS) --timeout 600
 
-.PHONY: all deps build demo test test-sanitize bench clean
+.PHONY: all deps build demo test test-sanitize bench readme-examples clean
 
 all: build
 
@@ -38,6 +38,10 @@ test-sanitize: deps
 
 bench: build
 	@for b in $(BUILD)/bench/hhv_bench_*; do echo "== $$b"; $$b; done
+
+# Every `sh` example of README.md, those marked slow too (ctest runs the others).
+readme-examples: build
+	/usr/bin/python3 tools/readme_examples.py --hhv $(BUILD)/hhv --source . --all
 
 clean:
 	rm -rf $(BUILD) $(SANITIZE_BUILD)

@@ -217,7 +217,7 @@ void TomlReader::finish() const {
   std::vector<std::string> leaves;
   collect_leaves(root_, "", leaves);
   for (const auto& leaf : leaves) {
-    if (consumed_.count(leaf)) continue;
+    if (consumed_.count(leaf) || dropped_.count(leaf)) continue;
     // List the known keys of the same section to help with typos.
     const auto dot = leaf.rfind('.');
     const std::string section = dot == std::string::npos ? "" : leaf.substr(0, dot + 1);

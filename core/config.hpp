@@ -57,6 +57,10 @@ class TomlReader {
                        const Rule& rule = any_finite());
   /// True if the document (or an override) sets the key.
   bool has(std::string_view key) const;
+  /// True if an override sets the key.
+  bool overridden(std::string_view key) const { return override_origin_.count(key) > 0; }
+  /// Lets finish() pass over a key of the document that no bind() reads (one an override made moot).
+  void drop(std::string_view key) { dropped_.insert(std::string(key)); }
 
   /// @throws InputError naming the first key that no bind() read.
   void finish() const;
@@ -72,6 +76,7 @@ class TomlReader {
   std::string source_;
   std::map<std::string, std::string, std::less<>> override_origin_;
   std::set<std::string, std::less<>> consumed_;
+  std::set<std::string, std::less<>> dropped_;
 };
 
 /// Writes parameter structs as a TOML document in external units.

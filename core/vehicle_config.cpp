@@ -1,5 +1,6 @@
 #include "core/vehicle_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -103,14 +104,44 @@ void bind(V& v, VehicleConfig& c) {
   }
 }
 
-// Relative CSV map paths are taken relative to the vehicle file's folder.
-void resolve_map_paths(EngineParams& engine, const std::string& source) {
+// Relative CSV map paths in the file are taken relative to the vehicle file's folder; those of an
+// override (--set engine.fuel_map_csv=F.csv) relative to the working directory, as any path typed.
+void resolve_map_paths(EngineParams& engine, const std::string& source, const config::TomlReader& reader) {
   const auto base = std::filesystem::path(source).parent_path();
-  for (std::string* path : {&engine.fuel_map_csv, &engine.max_torque_csv}) {
-    if (!path->empty() && std::filesystem::path(*path).is_relative() && !base.empty()) {
+  const std::pair<const char*, std::string*> paths[] = {{"engine.fuel_map_csv", &engine.fuel_map_csv},
+                                                         {"engine.max_torque_csv", &engine.max_torque_csv}};
+  for (const auto& [key, path] : paths) {
+    if (!path->empty() && std::filesystem::path(*path).is_relative() && !base.empty() && !reader.overridden(key)) {
       *path = (base / *path).lexically_normal().string();
     }
   }
+}
+
+// Every key of a bind() list, whatever its kind.
+struct KeyLister {
+  void number(std::string_view key, double&, double, const config::Rule& = config::any_finite()) { add(key); }
+  void numbers(std::string_view key, std::vector<double>&, double, const config::Rule& = config::any_finite()) {
+    add(key);
+  }
+  void integer(std::string_view key, int&, int = 0, int = 0) { add(key); }
+  void text(std::string_view key, std::string&, const std::vector<std::string>& = {}) { add(key); }
+  void flag(std::string_view key, bool&) { add(key); }
+  void add(std::string_view key) { keys.emplace_back(key); }
+  std::vector<std::string> keys;
+};
+
+// The engine keys of the other map kind than `engine`'s (a physics map's bore, stroke, ...; a CSV
+// map's file names).
+std::vector<std::string> engine_keys_of_the_other_map(const EngineParams& engine) {
+  EngineParams mine = engine, other = engine;
+  other.map_source = engine.map_source == EngineMapSource::Csv ? EngineMapSource::Physics : EngineMapSource::Csv;
+  KeyLister of_mine, of_other;
+  bind(of_mine, mine);
+  bind(of_other, other);
+  std::vector<std::string> only_other;
+  for (const auto& k : of_other.keys)
+    if (std::find(of_mine.keys.begin(), of_mine.keys.end(), k) == of_mine.keys.end()) only_other.push_back(k);
+  return only_other;
 }
 
 // Rules that involve several keys.
@@ -139,12 +170,18 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
                            "] given for a vehicle of kind 'original' (it has no hydraulic drive)");
     }
   }
+  // An override of the map kind (engine.map=csv on the physics preset) replaces the file's engine
+  // description: the file's keys of the other kind go with it. The same keys given by an override
+  // are still refused (they would change nothing).
+  if (reader.overridden("engine.map"))
+    for (const auto& key : engine_keys_of_the_other_map(config.engine))
+      if (!reader.overridden(key)) reader.drop(key);
   reader.finish();
   check_consistency(config, reader);
   if (config.engine.map_source == EngineMapSource::Csv) {
     HHV_THROW_UNLESS(!config.engine.fuel_map_csv.empty() && !config.engine.max_torque_csv.empty(),
                      source + ": engine.map = 'csv' needs engine.fuel_map_csv and engine.max_torque_csv");
-    resolve_map_paths(config.engine, source);
+    resolve_map_paths(config.engine, source, reader);
   }
   // The models' own rules: ranges and cross-key rules (e.g. hpa.pressure_max_MPa > hpa.pressure_min_MPa).
   try {

@@ -2,6 +2,9 @@
 // the key names where not SI. Presets live in data/vehicles/ (phhv.toml, the thesis's PHHV;
 // original.toml, the truck it was refitted from); a name resolves along the data path like a cycle
 // does, a path is read as is. Overrides ("section.key=value") replace any key before it is read.
+// An override of engine.map (csv on the physics preset) replaces the file's engine description: the
+// file's keys of the other map kind are dropped with it; map files named by an override are relative
+// to the working directory, those named in a file to the file's folder.
 //
 // A loaded config can be changed key by key without TOML text (design variables of a study):
 // set_numeric() takes a numeric key and a value in the key's external unit, converts and checks it

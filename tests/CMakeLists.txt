@@ -35,5 +35,13 @@ if(TARGET hhv_experiments_tests)
   add_dependencies(hhv_experiments_tests hhv)
 endif()
 
+# README's sh examples, run as written (tools/readme_examples.py); not in the sanitizer build,
+# where the same commands would take ten times as long and test nothing new.
+if(NOT HHV_SANITIZE)
+  add_test(NAME ReadmeExamples.Run COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/readme_examples.py
+           --hhv $<TARGET_FILE:hhv> --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(ReadmeExamples.Run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+
 # The module layering of docs/architecture.md: no include against its direction.
 add_test(NAME IncludeGraph.NoUpwardEdge COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/include_graph.py)

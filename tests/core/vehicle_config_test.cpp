@@ -64,6 +64,36 @@ TEST(VehicleConfig, OverridesSetAnyKeyInItsExternalUnit) {
   EXPECT_NEAR(v.hpa.pressure_min, 12e6, 1e-6);
 }
 
+// Issue 19, item 18: README's engine-map example on the physics preset. The override of the map
+// kind replaces the file's engine, whose physics keys go with it (they were refused as unknown); the
+// map files given by the override are relative to the working directory, not to the preset's
+// folder; a physics key given by an override beside engine.map=csv is still refused (it would do
+// nothing), and the resolved vehicle has no physics key left.
+TEST(VehicleConfig, AnEngineMapOverrideOnThePhysicsPresetReplacesItsEngine) {
+  test::TempDir dir;
+  const std::filesystem::path engines = HHV_SOURCE_DIR "/data/engines";
+  std::filesystem::copy_file(engines / "hhv_default_diesel_fuel_map.csv", dir.path() / "F.csv");
+  std::filesystem::copy_file(engines / "hhv_default_diesel_max_torque.csv", dir.path() / "T.csv");
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  const std::vector<std::string> csv{"engine.map=csv", "engine.fuel_map_csv=F.csv", "engine.max_torque_csv=T.csv"};
+  VehicleConfig v;
+  std::string refused;
+  try {
+    v = load_vehicle("phhv", csv);
+    std::vector<std::string> more = csv;
+    more.push_back("engine.bore_mm=100");
+    (void)load_vehicle("phhv", more);
+  } catch (const InputError& e) {
+    refused = e.what();
+  }
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(v.engine.map_source, EngineMapSource::Csv);
+  EXPECT_EQ(v.engine.fuel_map_csv, "F.csv");
+  EXPECT_THAT(to_toml(v), ::testing::Not(HasSubstr("bmep_peak_MPa")));
+  EXPECT_THAT(refused, HasSubstr("override engine.bore_mm=100: unknown key 'engine.bore_mm'"));
+}
+
 TEST(VehicleConfig, UnknownKeysNameFileLineAndTheKnownKeys) {
   EXPECT_THAT(error_of("[vehicle]\nmass_kg = 7000\nmas_kg = 1\n"),
               HasSubstr("v.toml:3: unknown key 'vehicle.mas_kg' (known keys there:"));

@@ -253,6 +253,22 @@ TEST(Study, TheContentOfACycleFileIsFingerprintedNotItsName) {
 
 }
 
+// The same for a CSV engine map given by overrides (README's engine-map example, issue 19 item 18).
+TEST(Study, TheContentOfACsvEngineMapIsFingerprinted) {
+  test::TempDir dir;
+  const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
+  const std::filesystem::path engines = HHV_SOURCE_DIR "/data/engines";
+  std::filesystem::copy_file(engines / "hhv_default_diesel_fuel_map.csv", dir.path() / "fuel.csv");
+  std::filesystem::copy_file(engines / "hhv_default_diesel_max_torque.csv", dir.path() / "torque.csv");
+  const std::string mapped = "[study]\nvehicle = 'phhv'\nset = ['engine.map=csv', 'engine.fuel_map_csv=" +
+                             (dir.path() / "fuel.csv").string() + "', 'engine.max_torque_csv=" +
+                             (dir.path() / "torque.csv").string() + "']\n" + kHead.substr(kHead.find("[[case]]")) +
+                             axis;
+  const std::string map_before = parse_study(mapped, "s.toml", "sweep").fingerprint();
+  std::ofstream(dir.path() / "fuel.csv", std::ios::app) << "# an edit\n";
+  EXPECT_NE(parse_study(mapped, "s.toml", "sweep").fingerprint(), map_before);
+}
+
 // Every study shipped in data/studies/ loads (cycles from the reference data skip when it is absent).
 TEST(Study, EveryShippedStudyLoads) {
   int loaded = 0, files = 0;
