@@ -133,8 +133,9 @@ void BatteryPackParams::validate() const {
   require_in_range("battery.soc_max", soc_max, Range::closed(0.0, 1.0));
   require_parameter(soc_min < soc_max, "battery.soc_min", soc_min, "< battery.soc_max = " + format_number(soc_max));
   require_in_range("battery.soc_initial", soc_initial, Range::closed(soc_min, soc_max));
-  require_in_range("battery.power_discharge_max_kW", power_discharge_max, Range::above(0.0), units::kKW);
-  require_in_range("battery.power_charge_max_kW", power_charge_max, Range::above(0.0), units::kKW);
+  // Road-vehicle packs deliver up to ~1.5 MW (hypercars, heavy trucks); 5 MW bounds them all.
+  require_in_range("battery.power_discharge_max_kW", power_discharge_max, Range::open_closed(0.0, 5000.0), units::kKW);
+  require_in_range("battery.power_charge_max_kW", power_charge_max, Range::open_closed(0.0, 5000.0), units::kKW);
   require_in_range("battery.temperature_C", temperature_C, Range::closed(-40.0, 80.0));
 }
 

@@ -30,7 +30,7 @@ void bind(V& v, VehicleParams& p) {
   v.number("vehicle.air_density_kg_per_m3", p.air_density, 1.0, config::between(0.5, 2.0));
   v.number("vehicle.wheel_radius_m", p.wheel_radius, 1.0, config::between(0.1, 1.5));
   v.number("vehicle.wheelbase_m", p.wheelbase, 1.0, config::between(1.0, 10.0));
-  v.number("vehicle.wheels_inertia_kgm2", p.wheels_inertia, 1.0, config::non_negative());
+  v.number("vehicle.wheels_inertia_kgm2", p.wheels_inertia, 1.0, config::between(0.0, 2000.0));  // a truck's: ~40
 }
 
 template <class V>

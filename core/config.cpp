@@ -38,6 +38,44 @@ std::string type_name(const toml::node& node) {
 
 }  // namespace
 
+std::string take_base(toml::table& root, const std::string& source) {
+  const toml::node* node = root.get("base");
+  if (node == nullptr) return "";
+  const auto value = node->value<std::string>();
+  HHV_THROW_UNLESS(node->is_string() && value && !value->empty(),
+                   source + ":" + std::to_string(node->source().begin.line) +
+                       ": base must name the preset or file this one inherits from (base = \"phhv\")");
+  std::string base = *value;
+  root.erase("base");
+  return base;
+}
+
+std::filesystem::path resolve_base(const std::string& base, const std::string& source, const DataLookup& lookup,
+                                   int depth) {
+  HHV_THROW_UNLESS(depth <= 8, source + ": base = '" + base + "': more than 8 bases in a row (one includes itself?)");
+  const std::filesystem::path folder = std::filesystem::path(source).parent_path();
+  const bool relative_path = looks_like_path(base, lookup.extension) && std::filesystem::path(base).is_relative();
+  try {
+    return find_data_file(relative_path && !folder.empty() ? (folder / base).string() : base, lookup);
+  } catch (const InputError& e) {
+    throw InputError(source + ": base = '" + base + "': " + e.what());
+  }
+}
+
+void require_every_key(const TomlReader& reader, const std::vector<std::string>& keys, const std::string& source) {
+  std::vector<std::string> missing;
+  for (const auto& key : keys)
+    if (!reader.has(key)) missing.push_back(key);
+  if (missing.empty()) return;
+  std::string listed;
+  for (std::size_t i = 0; i < missing.size() && i < 4; ++i) listed += (i ? ", " : "") + missing[i];
+  if (missing.size() > 4) listed += ", ...";
+  throw InputError(source + ": " + std::to_string(missing.size()) + " key" + (missing.size() > 1 ? "s" : "") +
+                   " not given (" + listed +
+                   "): a vehicle file gives every key of its kind, or inherits those it leaves out from "
+                   "base = \"NAME\" (a preset or a file that has them) at its top");
+}
+
 toml::table parse_toml_file(const std::string& path) {
   std::error_code ec;
   const std::string why = not_a_regular_file(path);

@@ -11,11 +11,18 @@
 // of a struct whose validate() holds their ranges, which the loader reports at where(key).
 // field_count<T>() in a static_assert beside a bind() list stops the build when the struct gains a
 // field the list does not know of.
+//
+// Nothing is defaulted silently: a configuration file either gives every key its bind() list reads
+// (require_every_key) or says what it inherits the rest from, with a top-level `base = "NAME"`
+// (a preset, or a file relative to the including file's folder) that is read first (take_base,
+// resolve_base); the file's keys and then the overrides replace the base's, and the file gives
+// what its base has not (the hydraulics of a PHHV on an 'original' base).
 #pragma once
 
 #include <toml++/toml.h>
 
 #include <cstddef>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
@@ -24,6 +31,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/data_path.hpp"
 #include "core/range.hpp"
 
 namespace hhv::config {
@@ -78,6 +86,36 @@ class TomlReader {
   std::set<std::string, std::less<>> consumed_;
   std::set<std::string, std::less<>> dropped_;
 };
+
+/// Every key a bind() list names, whatever its kind, in list order.
+struct KeyLister {
+  void number(std::string_view key, double&, double, const Rule& = any_finite()) { add(key); }
+  void numbers(std::string_view key, std::vector<double>&, double, const Rule& = any_finite()) { add(key); }
+  void integer(std::string_view key, int&, int = 0, int = 0) { add(key); }
+  void text(std::string_view key, std::string&, const std::vector<std::string>& = {}) { add(key); }
+  void texts(std::string_view key, std::vector<std::string>&) { add(key); }
+  void flag(std::string_view key, bool&) { add(key); }
+  void optional_number(std::string_view key, std::optional<double>&, double, const Rule& = any_finite()) {
+    add(key);
+  }
+  bool has(std::string_view) const { return true; }
+  void add(std::string_view key) { keys.emplace_back(key); }
+  std::vector<std::string> keys;
+};
+
+/// Takes the top-level `base` key out of a document: "" when there is none.
+/// @throws InputError naming file:line when it is not a non-empty string.
+std::string take_base(toml::table& root, const std::string& source);
+
+/// The file a `base` names: a path (containing '/' or ending in `lookup.extension`) relative to the
+/// folder of `source`, a name along the data path. @throws InputError as find_data_file does, and
+/// after `depth` > 8 bases (a base that includes itself).
+std::filesystem::path resolve_base(const std::string& base, const std::string& source, const DataLookup& lookup,
+                                   int depth);
+
+/// @throws InputError "<source>: N keys not given (k1, k2, k3, ...): ..." unless the reader's
+/// document (or an override) gives every key of `keys`.
+void require_every_key(const TomlReader& reader, const std::vector<std::string>& keys, const std::string& source);
 
 /// Writes parameter structs as a TOML document in external units.
 class TomlWriter {

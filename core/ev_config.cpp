@@ -70,7 +70,7 @@ void bind(V& v, EvConfig& c) {
   c.kind = kind == "cev" ? EvKind::Cev : kind == "iev" ? EvKind::Iev : EvKind::Ihv;
   bind(v, c.vehicle);
   v.number("vehicle.front_axle_load_share", c.front_axle_load_share, 1.0, config::Rule{0.0, 1.0, true, true});
-  v.number("vehicle.auxiliary_power_kW", c.auxiliary_power, units::kKW, config::non_negative());
+  v.number("vehicle.auxiliary_power_kW", c.auxiliary_power, units::kKW, config::between(0.0, 100.0));  // a bus's: ~25
   if (c.kind != EvKind::Ihv) {
     bind(v, c.front, "front");
     bind(v, c.rear, "rear");
@@ -109,9 +109,26 @@ void validate_hpm_as(const HpmParams& p, const std::string& section) {
   }
 }
 
-EvConfig read_ev(toml::table root, const std::string& source, const std::vector<std::string>& overrides) {
+DataLookup ev_lookup(const std::filesystem::path& data_dir) {
+  DataLookup lookup;
+  lookup.kind = "electric vehicle";
+  lookup.subfolders = {"vehicles"};
+  lookup.extension = ".toml";
+  lookup.data_dir = data_dir;
+  return lookup;
+}
+
+// Reads an EV file onto its base (core/config.hpp: a file without one gives every key).
+EvConfig read_ev(toml::table root, const std::string& source, const std::vector<std::string>& overrides,
+                 const std::filesystem::path& data_dir, int depth) {
+  const std::string base = config::take_base(root, source);
+  EvConfig base_config;
+  if (!base.empty()) {
+    const auto path = config::resolve_base(base, source, ev_lookup(data_dir), depth + 1);
+    base_config = read_ev(config::parse_toml_file(path.string()), path.string(), {}, data_dir, depth + 1);
+  }
+  EvConfig c = base_config;
   config::TomlReader reader(std::move(root), source, overrides);
-  EvConfig c;
   bind(reader, c);
   const auto& mine = sections_of(c.kind);
   for (const char* section : {"front", "rear", "iem", "ihm", "chm", "cem", "hpa", "lpa", "hpm", "driveline", "engine"}) {
@@ -124,6 +141,15 @@ EvConfig read_ev(toml::table root, const std::string& source, const std::vector<
                                                }() + ")");
   }
   reader.finish();
+  // What the base does not give the file must (a PHHV on an 'original' base: its hydraulics).
+  config::KeyLister every, inherited;
+  EvConfig copy = c;
+  bind(every, copy);
+  if (!base.empty()) bind(inherited, base_config);
+  std::vector<std::string> required;
+  for (const auto& key : every.keys)
+    if (std::find(inherited.keys.begin(), inherited.keys.end(), key) == inherited.keys.end()) required.push_back(key);
+  config::require_every_key(reader, required, source);
   try {
     check_ev_config(c);
   } catch (const ParameterError& e) {
@@ -179,18 +205,13 @@ void check_ev_config(const EvConfig& c) {
 
 EvConfig load_ev_config(const std::string& name_or_path, const std::vector<std::string>& overrides,
                         const std::filesystem::path& data_dir) {
-  DataLookup lookup;
-  lookup.kind = "electric vehicle";
-  lookup.subfolders = {"vehicles"};
-  lookup.extension = ".toml";
-  lookup.data_dir = data_dir;
-  const auto path = find_data_file(name_or_path, lookup);
-  return read_ev(config::parse_toml_file(path.string()), path.string(), overrides);
+  const auto path = find_data_file(name_or_path, ev_lookup(data_dir));
+  return read_ev(config::parse_toml_file(path.string()), path.string(), overrides, data_dir, 0);
 }
 
 EvConfig parse_ev_config(const std::string& toml_text, const std::string& source,
                          const std::vector<std::string>& overrides) {
-  return read_ev(config::parse_toml(toml_text, source), source, overrides);
+  return read_ev(config::parse_toml(toml_text, source), source, overrides, {}, 0);
 }
 
 std::string to_toml(const EvConfig& config) {

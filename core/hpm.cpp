@@ -15,21 +15,27 @@ double HpmParams::torque_nominal() const { return displacement * pressure_nomina
 void HpmParams::validate() const {
   using units::kMPa;
   require_in_range("hpm.displacement_cc", displacement, Range::closed(1.0, 2000.0), units::kCubicCm);
-  require_in_range("hpm.pressure_nominal_MPa", pressure_nominal, Range::above(0.0), kMPa);
-  require_in_range("hpm.pressure_peak_MPa", pressure_peak, Range::above(0.0), kMPa);
+  // Physical ranges: the unit's size and pressures those of road-vehicle pump/motors; a loss
+  // coefficient at most the one whose loss alone, at 40 MPa and 3550 rpm on Table 2.2's unit, is of
+  // the order of the ideal torque or flow (the Pourmovahed et al. values are 10^2 to 10^3 below it),
+  // and Cf < 1 exactly: at Cf = 1 Coulomb friction alone cancels the ideal torque at any pressure.
+  require_in_range("hpm.pressure_nominal_MPa", pressure_nominal, Range::open_closed(0.0, 100.0), kMPa);
+  require_in_range("hpm.pressure_peak_MPa", pressure_peak, Range::open_closed(0.0, 100.0), kMPa);
   require_parameter(pressure_peak >= pressure_nominal, "hpm.pressure_peak_MPa", units::Pa_to_MPa(pressure_peak),
                     ">= hpm.pressure_nominal_MPa = " + format_number(units::Pa_to_MPa(pressure_nominal)));
   require_in_range("hpm.speed_max_rpm", speed_max, Range::closed(100.0, 20000.0), units::kRpmToRadPerS);
   require_in_range("hpm.gear_ratio", gear_ratio, Range::closed(0.2, 10.0));
   require_in_range("hpm.gear_efficiency", gear_efficiency, Range::open_closed(0.0, 1.0));
-  require_in_range("hpm.loss_laminar_leak_Cs", coeff_laminar_leak, Range::at_least(0.0));
-  require_in_range("hpm.loss_turbulent_leak_Cst", coeff_turbulent_leak, Range::at_least(0.0));
-  require_in_range("hpm.loss_viscous_Cv", coeff_viscous, Range::at_least(0.0));
-  require_in_range("hpm.loss_coulomb_Cf", coeff_coulomb, Range::at_least(0.0));
-  require_in_range("hpm.loss_hydrodynamic_Ch", coeff_hydrodynamic, Range::at_least(0.0));
-  require_in_range("hpm.oil_viscosity_cSt", oil_kinematic_viscosity, Range::above(0.0), units::kCentistokes);
+  require_in_range("hpm.loss_laminar_leak_Cs", coeff_laminar_leak, Range::closed(0.0, 1e-6));
+  require_in_range("hpm.loss_turbulent_leak_Cst", coeff_turbulent_leak, Range::closed(0.0, 0.1));
+  require_in_range("hpm.loss_viscous_Cv", coeff_viscous, Range::closed(0.0, 1e6));
+  require_in_range("hpm.loss_coulomb_Cf", coeff_coulomb, Range{0.0, 1.0, false, true});
+  require_in_range("hpm.loss_hydrodynamic_Ch", coeff_hydrodynamic, Range::closed(0.0, 1000.0));
+  // Hydraulic oils: a few cSt hot to ~10^4 near their pour point; 0.1 GPa is an aerated oil's
+  // bulk modulus, 5 GPa beyond any fluid's.
+  require_in_range("hpm.oil_viscosity_cSt", oil_kinematic_viscosity, Range::closed(1.0, 10000.0), units::kCentistokes);
   require_in_range("hpm.oil_density", oil_density, Range::closed(500.0, 1500.0));
-  require_in_range("hpm.oil_bulk_modulus_GPa", oil_bulk_modulus, Range::above(0.0), units::kGPa);
+  require_in_range("hpm.oil_bulk_modulus_GPa", oil_bulk_modulus, Range::closed(0.1, 5.0), units::kGPa);
 }
 
 Hpm::Hpm(const HpmParams& params) : params_(params) {

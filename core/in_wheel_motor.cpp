@@ -11,21 +11,23 @@ namespace hhv {
 
 void InWheelMotorParams::validate() const {
   using units::kKW;
-  require_in_range("iem.torque_max_Nm", torque_max, Range::above(0.0));
-  require_in_range("iem.power_max_kW", power_max, Range::above(0.0), kKW);
-  require_in_range("iem.torque_continuous_Nm", torque_continuous, Range::above(0.0));
+  // Physical ranges: in-wheel motors of road vehicles (Protean's 1250 N·m, 80 kW, 36 kg; truck hub
+  // motors a few kN·m); each loss term bounded far above any such machine's.
+  require_in_range("iem.torque_max_Nm", torque_max, Range::open_closed(0.0, 10000.0));
+  require_in_range("iem.power_max_kW", power_max, Range::open_closed(0.0, 1000.0), kKW);
+  require_in_range("iem.torque_continuous_Nm", torque_continuous, Range::open_closed(0.0, 10000.0));
   require_parameter(torque_continuous <= torque_max, "iem.torque_continuous_Nm", torque_continuous,
                     "<= iem.torque_max_Nm = " + format_number(torque_max));
-  require_in_range("iem.power_continuous_kW", power_continuous, Range::above(0.0), kKW);
+  require_in_range("iem.power_continuous_kW", power_continuous, Range::open_closed(0.0, 1000.0), kKW);
   require_parameter(power_continuous <= power_max, "iem.power_continuous_kW", power_continuous / kKW,
                     "<= iem.power_max_kW = " + format_number(power_max / kKW));
   require_in_range("iem.speed_max_rpm", speed_max, Range::closed(100.0, 30000.0), units::kRpmToRadPerS);
-  require_in_range("iem.mass_kg", mass, Range::at_least(0.0));
-  require_in_range("iem.heat_rejection_continuous_kW", heat_rejection_continuous, Range::above(0.0), kKW);
-  require_in_range("iem.inverter_loss_W_per_Nm", inverter_loss_per_torque, Range::at_least(0.0));
-  require_in_range("iem.iron_hysteresis_loss_kW", iron_hysteresis_loss, Range::at_least(0.0), kKW);
-  require_in_range("iem.iron_eddy_loss_kW", iron_eddy_loss, Range::at_least(0.0), kKW);
-  require_in_range("iem.friction_torque_Nm", friction_torque, Range::at_least(0.0));
+  require_in_range("iem.mass_kg", mass, Range::closed(0.0, 500.0));
+  require_in_range("iem.heat_rejection_continuous_kW", heat_rejection_continuous, Range::open_closed(0.0, 200.0), kKW);
+  require_in_range("iem.inverter_loss_W_per_Nm", inverter_loss_per_torque, Range::closed(0.0, 100.0));
+  require_in_range("iem.iron_hysteresis_loss_kW", iron_hysteresis_loss, Range::closed(0.0, 100.0), kKW);
+  require_in_range("iem.iron_eddy_loss_kW", iron_eddy_loss, Range::closed(0.0, 100.0), kKW);
+  require_in_range("iem.friction_torque_Nm", friction_torque, Range::closed(0.0, 1000.0));
   require_parameter(grid_speeds >= 3 && grid_speeds <= 1000, "iem.grid_speeds", grid_speeds, "in [3, 1000]");
   require_parameter(grid_torques >= 3 && grid_torques <= 1000, "iem.grid_torques", grid_torques, "in [3, 1000]");
 }

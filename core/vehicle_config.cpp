@@ -27,12 +27,14 @@ void bind(V& v, DrivelineParams& p) {
   v.numbers("driveline.gear_efficiencies", p.gear_efficiencies, 1.0, efficiency());
   v.number("driveline.final_drive_ratio", p.final_drive_ratio, 1.0, config::between(1.0, 20.0));
   v.number("driveline.final_drive_efficiency", p.final_drive_efficiency, 1.0, efficiency());
-  v.number("driveline.engine_inertia_kgm2", p.engine_inertia, 1.0, positive());
-  v.number("driveline.clutch_inertia_kgm2", p.clutch_inertia, 1.0, config::non_negative());
-  v.number("driveline.gearbox_input_inertia_kgm2", p.gearbox_input_inertia, 1.0, config::non_negative());
-  v.number("driveline.driveshaft_inertia_kgm2", p.driveshaft_inertia, 1.0, config::non_negative());
-  v.number("driveline.final_drive_inertia_kgm2", p.final_drive_inertia, 1.0, config::non_negative());
-  v.number("driveline.hpm_inertia_kgm2", p.hpm_inertia, 1.0, config::non_negative());
+  // Rotating inertias: a heavy truck's engine with its flywheel is 2-4 kg m², any other shaft of
+  // a road vehicle far less; 50 kg m² bounds them all.
+  v.number("driveline.engine_inertia_kgm2", p.engine_inertia, 1.0, config::Rule::open_closed(0.0, 50.0));
+  v.number("driveline.clutch_inertia_kgm2", p.clutch_inertia, 1.0, config::between(0.0, 50.0));
+  v.number("driveline.gearbox_input_inertia_kgm2", p.gearbox_input_inertia, 1.0, config::between(0.0, 50.0));
+  v.number("driveline.driveshaft_inertia_kgm2", p.driveshaft_inertia, 1.0, config::between(0.0, 50.0));
+  v.number("driveline.final_drive_inertia_kgm2", p.final_drive_inertia, 1.0, config::between(0.0, 50.0));
+  v.number("driveline.hpm_inertia_kgm2", p.hpm_inertia, 1.0, config::between(0.0, 50.0));
 }
 
 template <class V>
@@ -40,7 +42,7 @@ void bind(V& v, ClutchParams& p) {
   v.number("clutch.friction_surfaces", p.friction_surfaces, 1.0, config::between(1.0, 20.0));
   v.number("clutch.friction_coefficient", p.friction_coefficient, 1.0, config::between(0.05, 1.0));
   v.number("clutch.mean_radius_m", p.mean_radius, 1.0, config::between(0.02, 0.5));
-  v.number("clutch.max_normal_force_N", p.max_normal_force, 1.0, positive());
+  v.number("clutch.max_normal_force_N", p.max_normal_force, 1.0, config::Rule::open_closed(0.0, 1e5));  // trucks: 10-40 kN
 }
 
 template <class V>
@@ -117,25 +119,12 @@ void resolve_map_paths(EngineParams& engine, const std::string& source, const co
   }
 }
 
-// Every key of a bind() list, whatever its kind.
-struct KeyLister {
-  void number(std::string_view key, double&, double, const config::Rule& = config::any_finite()) { add(key); }
-  void numbers(std::string_view key, std::vector<double>&, double, const config::Rule& = config::any_finite()) {
-    add(key);
-  }
-  void integer(std::string_view key, int&, int = 0, int = 0) { add(key); }
-  void text(std::string_view key, std::string&, const std::vector<std::string>& = {}) { add(key); }
-  void flag(std::string_view key, bool&) { add(key); }
-  void add(std::string_view key) { keys.emplace_back(key); }
-  std::vector<std::string> keys;
-};
-
 // The engine keys of the other map kind than `engine`'s (a physics map's bore, stroke, ...; a CSV
 // map's file names).
 std::vector<std::string> engine_keys_of_the_other_map(const EngineParams& engine) {
   EngineParams mine = engine, other = engine;
   other.map_source = engine.map_source == EngineMapSource::Csv ? EngineMapSource::Physics : EngineMapSource::Csv;
-  KeyLister of_mine, of_other;
+  config::KeyLister of_mine, of_other;
   bind(of_mine, mine);
   bind(of_other, other);
   std::vector<std::string> only_other;
@@ -159,9 +148,26 @@ void check_consistency(const VehicleConfig& c, const config::TomlReader& reader)
   }
 }
 
-VehicleConfig read_vehicle(toml::table root, const std::string& source, const std::vector<std::string>& overrides) {
+DataLookup vehicle_lookup(const std::filesystem::path& data_dir) {
+  DataLookup lookup;
+  lookup.kind = "vehicle";
+  lookup.subfolders = {"vehicles"};
+  lookup.extension = ".toml";
+  lookup.data_dir = data_dir;
+  return lookup;
+}
+
+// Reads a vehicle file onto its base (core/config.hpp: a file without one gives every key).
+VehicleConfig read_vehicle(toml::table root, const std::string& source, const std::vector<std::string>& overrides,
+                           const std::filesystem::path& data_dir, int depth) {
+  const std::string base = config::take_base(root, source);
+  VehicleConfig base_config;
+  if (!base.empty()) {
+    const auto path = config::resolve_base(base, source, vehicle_lookup(data_dir), depth + 1);
+    base_config = read_vehicle(config::parse_toml_file(path.string()), path.string(), {}, data_dir, depth + 1);
+  }
+  VehicleConfig config = base_config;
   config::TomlReader reader(std::move(root), source, overrides);
-  VehicleConfig config;
   bind(reader, config);
   if (!config.has_hydraulics()) {
     for (const char* section : {"hpm", "hpa", "lpa"}) {
@@ -177,6 +183,15 @@ VehicleConfig read_vehicle(toml::table root, const std::string& source, const st
     for (const auto& key : engine_keys_of_the_other_map(config.engine))
       if (!reader.overridden(key)) reader.drop(key);
   reader.finish();
+  // What the base does not give the file must (a PHHV on an 'original' base: its hydraulics).
+  config::KeyLister every, inherited;
+  VehicleConfig copy = config;
+  bind(every, copy);
+  if (!base.empty()) bind(inherited, base_config);
+  std::vector<std::string> required;
+  for (const auto& key : every.keys)
+    if (std::find(inherited.keys.begin(), inherited.keys.end(), key) == inherited.keys.end()) required.push_back(key);
+  config::require_every_key(reader, required, source);
   check_consistency(config, reader);
   if (config.engine.map_source == EngineMapSource::Csv) {
     HHV_THROW_UNLESS(!config.engine.fuel_map_csv.empty() && !config.engine.max_torque_csv.empty(),
@@ -258,18 +273,13 @@ class NumericKeyLister {
 
 VehicleConfig load_vehicle(const std::string& name_or_file, const std::vector<std::string>& overrides,
                            const std::filesystem::path& data_dir) {
-  DataLookup lookup;
-  lookup.kind = "vehicle";
-  lookup.subfolders = {"vehicles"};
-  lookup.extension = ".toml";
-  lookup.data_dir = data_dir;
-  const auto path = find_data_file(name_or_file, lookup);
-  return read_vehicle(config::parse_toml_file(path.string()), path.string(), overrides);
+  const auto path = find_data_file(name_or_file, vehicle_lookup(data_dir));
+  return read_vehicle(config::parse_toml_file(path.string()), path.string(), overrides, data_dir, 0);
 }
 
 VehicleConfig parse_vehicle(const std::string& toml_text, const std::string& source,
                             const std::vector<std::string>& overrides) {
-  return read_vehicle(config::parse_toml(toml_text, source), source, overrides);
+  return read_vehicle(config::parse_toml(toml_text, source), source, overrides, {}, 0);
 }
 
 std::string to_toml(const VehicleConfig& config) {

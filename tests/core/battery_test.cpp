@@ -31,8 +31,8 @@ BatteryPackParams pack_params(int ns = 1, int np = 1) {
   BatteryPackParams p;
   p.modules_in_series = ns;
   p.strings_in_parallel = np;
-  p.power_discharge_max = 1e9;
-  p.power_charge_max = 1e9;
+  p.power_discharge_max = 5e6;  // the largest limits allowed: out of the way of these packs
+  p.power_charge_max = 5e6;
   return p;
 }
 
@@ -169,7 +169,7 @@ TEST(Battery, BadInputNamesTheKeyOrTheFile) {
   EXPECT_THAT(error_of(p), HasSubstr("battery.soc_max = 1.2 must be in [0, 1]"));
   p = {};
   p.power_charge_max = -10e3;
-  EXPECT_THAT(error_of(p), HasSubstr("battery.power_charge_max_kW = -10 must be > 0"));
+  EXPECT_THAT(error_of(p), HasSubstr("battery.power_charge_max_kW = -10 must be in (0, 5000]"));
   p = {};
   p.modules_in_series = 0;
   EXPECT_THAT(error_of(p), HasSubstr("battery.modules_in_series = 0 must be >= 1"));

@@ -66,10 +66,10 @@ TEST(HpmParams, ValidateNamesKeyValueAndRule) {
   EXPECT_EQ(validate_message(p), "hpm.pressure_peak_MPa = 35 must be >= hpm.pressure_nominal_MPa = 40");
   p = HpmParams{};
   p.coeff_coulomb = -0.1;
-  EXPECT_EQ(validate_message(p), "hpm.loss_coulomb_Cf = -0.1 must be >= 0");
+  EXPECT_EQ(validate_message(p), "hpm.loss_coulomb_Cf = -0.1 must be in [0, 1)");
   p = HpmParams{};
   p.oil_kinematic_viscosity = std::nan("");
-  EXPECT_EQ(validate_message(p), "hpm.oil_viscosity_cSt = nan must be > 0");
+  EXPECT_EQ(validate_message(p), "hpm.oil_viscosity_cSt = nan must be in [1, 10000]");
   p = HpmParams{};
   p.speed_max = 0.0;
   EXPECT_THROW(Hpm{p}, InputError);

@@ -3,13 +3,16 @@
 // its value, the rule and the file:line, and nothing else refuses it first.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/ev_config.hpp"
 #include "core/vehicle_config.hpp"
 
 namespace hhv {
@@ -58,18 +61,18 @@ const RangeCase kCases[] = {
     {"engine.grid_torques", 5, false, 1000, false, "must be in [5, 1000]", true},
     // [hpm], core/hpm.cpp HpmParams::validate()
     {"hpm.displacement_cc", 1, false, 2000, false, "must be in [1, 2000]"},
-    {"hpm.pressure_nominal_MPa", 0, true, kNone, false, "must be > 0"},
+    {"hpm.pressure_nominal_MPa", 0, true, 100, false, "must be in (0, 100]", false, "", "hpm.pressure_peak_MPa = 100\n"},
     {"hpm.speed_max_rpm", 100, false, 20000, false, "must be in [100, 20000]"},
     {"hpm.gear_ratio", 0.2, false, 10, false, "must be in [0.2, 10]"},
     {"hpm.gear_efficiency", 0, true, 1, false, "must be in (0, 1]"},
-    {"hpm.loss_laminar_leak_Cs", 0, false, kNone, false, "must be >= 0"},
-    {"hpm.loss_turbulent_leak_Cst", 0, false, kNone, false, "must be >= 0"},
-    {"hpm.loss_viscous_Cv", 0, false, kNone, false, "must be >= 0"},
-    {"hpm.loss_coulomb_Cf", 0, false, kNone, false, "must be >= 0"},
-    {"hpm.loss_hydrodynamic_Ch", 0, false, kNone, false, "must be >= 0"},
-    {"hpm.oil_viscosity_cSt", 0, true, kNone, false, "must be > 0"},
+    {"hpm.loss_laminar_leak_Cs", 0, false, 1e-6, false, "must be in [0, 1e-06]"},
+    {"hpm.loss_turbulent_leak_Cst", 0, false, 0.1, false, "must be in [0, 0.1]"},
+    {"hpm.loss_viscous_Cv", 0, false, 1e6, false, "must be in [0, 1e+06]"},
+    {"hpm.loss_coulomb_Cf", 0, false, 1, true, "must be in [0, 1)"},
+    {"hpm.loss_hydrodynamic_Ch", 0, false, 1000, false, "must be in [0, 1000]"},
+    {"hpm.oil_viscosity_cSt", 1, false, 10000, false, "must be in [1, 10000]"},
     {"hpm.oil_density", 500, false, 1500, false, "must be in [500, 1500]"},
-    {"hpm.oil_bulk_modulus_GPa", 0, true, kNone, false, "must be > 0"},
+    {"hpm.oil_bulk_modulus_GPa", 0.1, false, 5, false, "must be in [0.1, 5]"},
     // [hpa] and [lpa], core/accumulator.cpp
     {"hpa.gas_volume_L", 0.1, false, 10000, false, "must be in [0.1, 10000]"},
     {"hpa.pressure_min_MPa", 0.5, false, kNone, false, "must be in [0.5, 100]", false,
@@ -84,9 +87,10 @@ const RangeCase kCases[] = {
 };
 // clang-format on
 
+// `toml` holds top-level dotted keys only, so the base can follow them (their lines stay as written).
 std::string error_of(const std::string& toml) {
   try {
-    parse_vehicle(toml, "v.toml");
+    parse_vehicle(toml + "base = 'phhv'\n", "v.toml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -142,7 +146,7 @@ TEST(VehicleConfigRanges, BoundsThatOtherRulesExcludeAreRefusedByThoseRules) {
             "v.toml:2: hpa.pressure_max_MPa = 100 must be > hpa.pressure_min_MPa = 100");
   EXPECT_EQ(error_of("hpa.pressure_max_MPa = 0.4999999995\n"),
             "v.toml:1: hpa.pressure_max_MPa = 0.4999999995 must be in [0.5, 100]");
-  EXPECT_EQ(error_of("hpm.pressure_peak_MPa = 0\n"), "v.toml:1: hpm.pressure_peak_MPa = 0 must be > 0");
+  EXPECT_EQ(error_of("hpm.pressure_peak_MPa = 0\n"), "v.toml:1: hpm.pressure_peak_MPa = 0 must be in (0, 100]");
   EXPECT_EQ(error_of("hpm.pressure_peak_MPa = 39.99999996\n"),
             "v.toml:1: hpm.pressure_peak_MPa = 39.99999996 must be >= hpm.pressure_nominal_MPa = 40");
   EXPECT_EQ(error_of("hpm.pressure_peak_MPa = 40\n"), "");
@@ -179,10 +183,54 @@ TEST(VehicleConfigRanges, BrakingListEntriesArePinnedToo) {
   EXPECT_EQ(error_of("braking.cg_to_front_axle_m = [1e-9, 4.059999, 2.74]\n"), "");
 }
 
+// Issue 19: no key of a shipped vehicle, truck or EV, takes a value no vehicle has (hpm.loss_viscous_Cv
+// = 1e308 was accepted). Every number of each preset's resolved TOML, and the first entry of every
+// list, set to ±1e300 and ±1e308 by an override, is refused.
+TEST(VehicleConfigRanges, NoKeyOfAShippedVehicleTakesAnAbsurdValue) {
+  std::vector<std::string> accepted;
+  const auto try_each_key = [&](const std::string& name, const std::string& resolved, const auto& load) {
+    const toml::table t = toml::parse(resolved);
+    for (const auto& [section, node] : t) {
+      const auto* table = node.as_table();
+      if (table == nullptr) continue;
+      for (const auto& [key, value] : *table) {
+        const std::string dotted = std::string(section.str()) + "." + std::string(key.str());
+        const auto* list = value.as_array();
+        if (!value.is_number() && !(list && !list->empty() && list->get(0)->is_number())) continue;
+        for (const char* absurd : {"1e300", "-1e300", "1e308", "-1e308"}) {
+          std::string set = dotted + "=" + absurd;
+          if (list) {
+            set = dotted + "=[" + absurd;
+            for (std::size_t i = 1; i < list->size(); ++i) set += "," + format_number(list->get(i)->value_or(0.0));
+            set += "]";
+          }
+          try {
+            load(set);
+            accepted.push_back(name + ": " + set);
+          } catch (const InputError&) {
+          }
+        }
+      }
+    }
+  };
+  for (const char* truck : {"phhv", "original"})
+    try_each_key(truck, to_toml(load_vehicle(truck)), [&](const std::string& set) { (void)load_vehicle(truck, {set}); });
+  for (const char* ev : {"suv_cev", "suv_iev", "suv_ihv"}) {
+    EvConfig config;
+    try {
+      config = load_ev_config(ev);
+    } catch (const InputError&) {
+      continue;  // its machine maps are in the reference data, absent here
+    }
+    try_each_key(ev, to_toml(config), [&](const std::string& set) { (void)load_ev_config(ev, {set}); });
+  }
+  EXPECT_TRUE(accepted.empty()) << ::testing::PrintToString(accepted);
+}
+
 // An override is named where a file would give its line.
 TEST(VehicleConfigRanges, AnOverrideIsNamedInsteadOfALine) {
   try {
-    parse_vehicle("", "v.toml", {"engine.compression_ratio=26"});
+    parse_vehicle("base = 'phhv'\n", "v.toml", {"engine.compression_ratio=26"});
     FAIL();
   } catch (const ParameterError& e) {
     EXPECT_EQ(e.key(), "engine.compression_ratio");

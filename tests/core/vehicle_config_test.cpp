@@ -12,9 +12,19 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// `toml` inherits what it leaves out from the PHHV preset (on line 1: the file's lines are one lower).
 std::string error_of(const std::string& toml, const std::vector<std::string>& overrides = {}) {
   try {
-    parse_vehicle(toml, "v.toml", overrides);
+    parse_vehicle("base = 'phhv'\n" + toml, "v.toml", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string error_of_without_base(const std::string& toml) {
+  try {
+    parse_vehicle(toml, "v.toml");
   } catch (const InputError& e) {
     return e.what();
   }
@@ -94,20 +104,58 @@ TEST(VehicleConfig, AnEngineMapOverrideOnThePhysicsPresetReplacesItsEngine) {
   EXPECT_THAT(refused, HasSubstr("override engine.bore_mm=100: unknown key 'engine.bore_mm'"));
 }
 
+// Issue 19, silent defaults: a partial file without a base is refused naming what it leaves out;
+// with base = "phhv" (a preset) or a file relative to it, it inherits the rest; a PHHV on an
+// 'original' base must give the hydraulics the base has not; a base that includes itself is refused.
+TEST(VehicleConfig, APartialFileNamesItsBaseOrIsRefusedNamingWhatItLeavesOut) {
+  EXPECT_THAT(error_of_without_base("[vehicle]\nmass_kg = 7000\n"),
+              HasSubstr("v.toml: 74 keys not given (vehicle.name, vehicle.kind, vehicle.rolling_resistance, "
+                        "vehicle.frontal_area_m2, ...)"));
+  EXPECT_THAT(error_of_without_base(""), HasSubstr("v.toml: 75 keys not given"));
+  const VehicleConfig heavier = parse_vehicle("base = 'phhv'\n[vehicle]\nmass_kg = 9000\n", "v.toml");
+  VehicleConfig phhv = load_vehicle("phhv");
+  EXPECT_EQ(heavier.vehicle.mass, 9000.0);
+  phhv.vehicle.mass = 9000.0;
+  EXPECT_EQ(heavier, phhv);
+
+  test::TempDir dir;
+  (void)dir.write("mine.toml", "base = 'phhv'\n[hpa]\ngas_volume_L = 90\n");
+  const auto on_mine = dir.write("on_mine.toml", "base = 'mine.toml'\n[vehicle]\nname = 'mine2'\n");
+  const VehicleConfig v = load_vehicle(on_mine.string());
+  EXPECT_NEAR(v.hpa.gas_volume, 0.090, 1e-15);
+  EXPECT_EQ(v.name, "mine2");
+
+  const auto hybrid = dir.write("hybrid.toml", "base = 'original'\n[vehicle]\nkind = 'phhv'\n");
+  try {
+    (void)load_vehicle(hybrid.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("hybrid.toml: 24 keys not given (hpm.displacement_cc"));
+  }
+  const auto loop = dir.write("loop.toml", "base = 'loop.toml'\n");
+  try {
+    (void)load_vehicle(loop.string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr("more than 8 bases in a row"));
+  }
+  EXPECT_THAT(error_of_without_base("base = 3\n"), HasSubstr("v.toml:1: base must name the preset or file"));
+}
+
 TEST(VehicleConfig, UnknownKeysNameFileLineAndTheKnownKeys) {
   EXPECT_THAT(error_of("[vehicle]\nmass_kg = 7000\nmas_kg = 1\n"),
-              HasSubstr("v.toml:3: unknown key 'vehicle.mas_kg' (known keys there:"));
+              HasSubstr("v.toml:4: unknown key 'vehicle.mas_kg' (known keys there:"));
   EXPECT_THAT(error_of("[vehicel]\nmass_kg = 7000\n"), HasSubstr("unknown key 'vehicel.mass_kg' (no such section)"));
   EXPECT_THAT(error_of("", {"vehicle.nope=3"}), HasSubstr("override vehicle.nope=3: unknown key"));
 }
 
 TEST(VehicleConfig, WrongTypesAndImpossibleValuesAreRefusedWithTheRule) {
   EXPECT_THAT(error_of("[vehicle]\nmass_kg = \"heavy\"\n"),
-              HasSubstr("v.toml:2: vehicle.mass_kg must be a number, got a string"));
+              HasSubstr("v.toml:3: vehicle.mass_kg must be a number, got a string"));
   EXPECT_THAT(error_of("[vehicle]\nmass_kg = -5\n"),
-              HasSubstr("v.toml:2: vehicle.mass_kg = -5 must be in [500, 60000]"));
+              HasSubstr("v.toml:3: vehicle.mass_kg = -5 must be in [500, 60000]"));
   EXPECT_THAT(error_of("[hpm]\ndisplacement_cc = 0\n"),
-              HasSubstr("v.toml:2: hpm.displacement_cc = 0 must be in [1, 2000]"));
+              HasSubstr("v.toml:3: hpm.displacement_cc = 0 must be in [1, 2000]"));
   EXPECT_THAT(error_of("[driveline]\ngear_efficiencies = [0.9, 1.2]\n"),
               HasSubstr("driveline.gear_efficiencies[1] = 1.2 must be in (0, 1]"));
   EXPECT_THAT(error_of("[driveline]\ngear_ratios = [3, 4]\ngear_efficiencies = [0.9, 0.9]\n"),
@@ -115,9 +163,9 @@ TEST(VehicleConfig, WrongTypesAndImpossibleValuesAreRefusedWithTheRule) {
   EXPECT_THAT(error_of("[driveline]\ngear_ratios = [3, 2]\n"),
               HasSubstr("gear_efficiencies has 6 entries, driveline.gear_ratios has 2"));
   EXPECT_THAT(error_of("[hpa]\npressure_min_MPa = 30\npressure_max_MPa = 20\n"),
-              HasSubstr("v.toml:3: hpa.pressure_max_MPa = 20 must be > hpa.pressure_min_MPa = 30"));
+              HasSubstr("v.toml:4: hpa.pressure_max_MPa = 20 must be > hpa.pressure_min_MPa = 30"));
   EXPECT_THAT(error_of("[vehicle]\nkind = \"bus\"\n"), HasSubstr("vehicle.kind = 'bus' must be one of phhv, original"));
-  EXPECT_THAT(error_of("[vehicle]\nmass_kg = = 3\n"), HasSubstr("v.toml:2: TOML syntax error"));
+  EXPECT_THAT(error_of("[vehicle]\nmass_kg = = 3\n"), HasSubstr("v.toml:3: TOML syntax error"));
   EXPECT_THAT(error_of("[vehicle]\nkind = \"original\"\n[hpm]\ndisplacement_cc = 100\n"),
               HasSubstr("[hpm] given for a vehicle of kind 'original'"));
   EXPECT_THAT(error_of("", {"novalue"}), HasSubstr("expected section.key=value"));
