@@ -8,5 +8,7 @@ namespace hhv {
 
 inline constexpr std::size_t kMaxGridPoints = 100000;  ///< points of one grid axis (DP, FRF, sweep axis)
 inline constexpr int kMaxThreads = 4096;               ///< OpenMP threads of one process
+/// Points of one sweep (the product of its axes): each is a DP solve of seconds, so 10^5 is months.
+inline constexpr std::size_t kMaxSweepPoints = 100000;
 
 }  // namespace hhv

@@ -332,6 +332,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
   }
   HHV_THROW_UNLESS(!s.cases.empty(), source + ": a study needs at least one [[case]] (cycle, mass_kg)");
 
+  double points_product = 1;
   for (auto& [t, where] : axes) {
     config::TomlReader ar(std::move(t), source);
     StudyAxis a;
@@ -355,6 +356,11 @@ Study parse_study(const std::string& text, const std::string& source, const std:
                      ar.where("key") + ": axis key vehicle.mass_kg: sweep mass with [[case]] mass_kg");
     for (const auto& o : s.axes)
       HHV_THROW_UNLESS(o.key != a.key, ar.where("key") + ": axis " + a.key + " is listed twice");
+    // The product of the axes so far, as a double (a size_t product could wrap), before any point's check.
+    points_product *= static_cast<double>(a.values.size());
+    HHV_THROW_UNLESS(points_product <= static_cast<double>(kMaxSweepPoints),
+                     where + ": the axes up to " + a.key + " make " + format_number(points_product, 4) +
+                         " sweep points, more than the " + std::to_string(kMaxSweepPoints) + " a study may have");
     for (double v : a.values) check_vehicle_key(base, a.key, v, ar.where("key"));
     s.axes.push_back(std::move(a));
   }

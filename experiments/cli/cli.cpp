@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 #include <utility>
 
@@ -157,6 +158,10 @@ int run(int argc, char** argv) {
   } catch (const OutputError& e) {
     std::cerr << "hhv: error: " << e.what() << "\n";
     return kExitOutput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hhv: error: out of memory: the run needs more than this machine has (smaller grids, fewer "
+                 "points or threads need less)\n";
+    return kExitInput;
   } catch (const std::exception& e) {
     std::cerr << "hhv: internal error: " << e.what() << "\n";
     return kExitInternal;

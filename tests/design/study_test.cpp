@@ -212,6 +212,11 @@ TEST(Study, BadValuesNameTheLineAndTheKey) {
   EXPECT_THAT(error_of(kHead + "[[variable]]\nkey = 'hpa.gas_volume_L'\nlower = 90\nupper = 50\n", "optimize"),
               HasSubstr("upper = 50 must be > lower = 90"));
   EXPECT_THAT(error_of(kHead + axis, "optimize"), HasSubstr("an optimization needs at least one [[variable]]"));
+  // Issue 19, item 11: each axis within its cap, their product not (bad_alloc after 44 s before).
+  const std::string big = "[[axis]]\nkey = 'hpa.gas_volume_L'\nfrom = 30\nto = 110\npoints = 1000\n"
+                          "[[axis]]\nkey = 'lpa.gas_volume_L'\nfrom = 30\nto = 110\npoints = 1000\n";
+  EXPECT_THAT(error_of(kHead + big), HasSubstr("s.toml:12: the axes up to lpa.gas_volume_L make 1e+06 sweep points, "
+                                               "more than the 100000 a study may have"));
 }
 
 // A CSV shift schedule is read at load: a malformed one, or one for another gear count, stops the
