@@ -5,7 +5,7 @@ SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
 CTEST_FLAGS ?= --output-on-failure -j$(JOBS) --timeout 600
 
-.PHONY: all deps build demo test test-sanitize bench readme-examples clean
+.PHONY: all deps build demo test test-sanitize bench readme-examples fuzz clean
 
 all: build
 
@@ -39,9 +39,20 @@ test-sanitize: deps
 bench: build
 	@for b in $(BUILD)/bench/hhv_bench_*; do echo "== $$b"; $$b; done
 
+# libFuzzer harnesses of fuzz/ (clang, ASan + UBSan), each for FUZZ_SECONDS, FUZZ_JOBS at a time
+# (scripts/fuzz.sh; its log and any crashing input under $(FUZZ_BUILD)/).
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_JOBS ?= 2
+FUZZERS ?= cycle_csv map_csv vehicle_toml set_override study_toml checkpoint driveline_toml quarter_car_toml
+fuzz: deps
+	cmake -S fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
+	cmake --build $(FUZZ_BUILD) -j$(JOBS)
+	./scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_JOBS) $(FUZZERS)
+
 # Every `sh` example of README.md, those marked slow too (ctest runs the others).
 readme-examples: build
 	/usr/bin/python3 tools/readme_examples.py --hhv $(BUILD)/hhv --source . --all
 
 clean:
-	rm -rf $(BUILD) $(SANITIZE_BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

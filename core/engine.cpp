@@ -378,10 +378,13 @@ double row_value(const std::vector<MapPoint>& row, double t) {
 
 EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std::filesystem::path& max_torque_csv,
                             const EngineParams& params) {
+  return load_engine_csv(CsvTable::read(fuel_map_csv), CsvTable::read(max_torque_csv), params);
+}
+
+EngineModel load_engine_csv(const CsvTable& fm, const CsvTable& mt, const EngineParams& params) {
   HHV_THROW_UNLESS(params.idle_speed > 0.0 && std::isfinite(params.idle_speed),
                    "engine.idle_speed_rpm = " + num(rad_per_s_to_rpm(params.idle_speed)) + " must be > 0");
   // Full-load (and drag) curve.
-  const CsvTable mt = CsvTable::read(max_torque_csv);
   const std::vector<double> mt_n = mt.numeric_column("speed_rpm");
   const std::vector<double> mt_t = mt.numeric_column("max_torque_Nm");
   const char* drag_col = mt.has_column("closed_throttle_torque_Nm") ? "closed_throttle_torque_Nm"
@@ -412,7 +415,6 @@ EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std
                        ", " + num(mt_n.back()) + ") rpm of " + mt.source());
 
   // Fuel map: group the points by speed row.
-  const CsvTable fm = CsvTable::read(fuel_map_csv);
   const std::vector<double> fn = fm.numeric_column("speed_rpm");
   const std::vector<double> ft = fm.numeric_column("torque_Nm");
   const std::vector<double> ff = fm.numeric_column("fuel_g_per_s");
@@ -476,7 +478,7 @@ EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std
                    "engine.idle_speed_rpm = " + num(idle_rpm) + " is below the lowest speed " +
                        num(rad_per_s_to_rpm(speed_axis.front())) + " rpm of " + fm.source());
 
-  const std::string name = fuel_map_csv.filename().string();
+  const std::string name = std::filesystem::path(fm.source()).filename().string();
   return EngineModel(name, params.idle_speed, curve_w.back(),
                      Table1(name + " max torque", {Axis("speed_rad_per_s", curve_w)}, tmax, Extrapolate::Clamp),
                      Table1(name + " drag torque", {Axis("speed_rad_per_s", curve_w)}, tdrag, Extrapolate::Clamp),

@@ -34,6 +34,7 @@
 #include <span>
 #include <string>
 
+#include "core/csv.hpp"
 #include "core/table.hpp"
 #include "core/units.hpp"
 
@@ -222,6 +223,8 @@ EngineModel make_physics_engine(const EngineParams& params);
 /// or positive drag torque, and an idle speed outside the map.
 EngineModel load_engine_csv(const std::filesystem::path& fuel_map_csv, const std::filesystem::path& max_torque_csv,
                             const EngineParams& params = {});
+/// The same from tables already read (CsvTable::read or ::parse; their sources name them in messages).
+EngineModel load_engine_csv(const CsvTable& fuel_map, const CsvTable& max_torque, const EngineParams& params = {});
 
 /// Writes a model as the same long-format CSV pair: fuel_map (speed_rpm,torque_Nm,fuel_g_per_s,
 /// bsfc_g_per_kWh,within_max_torque, every table node) and max_torque (speed_rpm,max_torque_Nm,

@@ -7,6 +7,7 @@ packages=(
   g++ cmake make pkg-config
   libeigen3-dev libhdf5-dev hdf5-tools libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang libfuzzer-14-dev
   libnlopt-cxx-dev coinor-libipopt-dev libfftw3-dev
   libopenmpi-dev openmpi-bin
   libsundials-dev libslicot-dev

@@ -43,5 +43,22 @@ if(NOT HHV_SANITIZE)
   set_tests_properties(ReadmeExamples.Run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
+# The fuzz harnesses of fuzz/ replay their committed corpus (the shipped files, the hostile cases
+# of issue 19 and every input a fuzzing run found), here and in the sanitizer build; `make fuzz`
+# fuzzes them with libFuzzer (fuzz/CMakeLists.txt).
+foreach(harness cycle_csv:hhv_core map_csv:hhv_core vehicle_toml:hhv_core set_override:hhv_core
+                study_toml:hhv_design checkpoint:hhv_design driveline_toml:hhv_vibration
+                quarter_car_toml:hhv_vibration)
+  string(REPLACE ":" ";" parts ${harness})
+  list(GET parts 0 name)
+  list(GET parts 1 library)
+  add_executable(hhv_fuzz_replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/${name}_fuzzer.cpp
+                                         ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
+  target_link_libraries(hhv_fuzz_replay_${name} PRIVATE ${library})
+  target_compile_definitions(hhv_fuzz_replay_${name} PRIVATE HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME Fuzz.${name}.CorpusReplaysWithoutACrash
+           COMMAND hhv_fuzz_replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${name})
+endforeach()
+
 # The module layering of docs/architecture.md: no include against its direction.
 add_test(NAME IncludeGraph.NoUpwardEdge COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/include_graph.py)
