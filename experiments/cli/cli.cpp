@@ -7,10 +7,12 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <string>
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/interruption.hpp"
 #include "core/version.hpp"
 
 namespace hhv::cli {
@@ -100,6 +102,7 @@ void install_output_checks(CLI::App& app) {
 const std::string& command_line() { return g_command_line; }
 
 int run(int argc, char** argv) {
+  install_interruption_handlers();  // before any thread starts: they inherit the blocked signals
   g_command_line.clear();
   for (int i = 0; i < argc; ++i) g_command_line += (i ? " " : "") + shell_quote(argv[i]);
 
@@ -152,6 +155,13 @@ int run(int argc, char** argv) {
   } catch (const InfeasibleError& e) {
     std::cerr << "hhv: infeasible: " << e.what() << "\n";
     return kExitInfeasible;
+  } catch (const OutputError& e) {
+    std::cerr << "hhv: error: " << e.what() << "\n";
+    return kExitOutput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hhv: error: out of memory: the run needs more than this machine has (smaller grids, fewer "
+                 "points or threads need less)\n";
+    return kExitInput;
   } catch (const std::exception& e) {
     std::cerr << "hhv: internal error: " << e.what() << "\n";
     return kExitInternal;

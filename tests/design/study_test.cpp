@@ -212,6 +212,11 @@ TEST(Study, BadValuesNameTheLineAndTheKey) {
   EXPECT_THAT(error_of(kHead + "[[variable]]\nkey = 'hpa.gas_volume_L'\nlower = 90\nupper = 50\n", "optimize"),
               HasSubstr("upper = 50 must be > lower = 90"));
   EXPECT_THAT(error_of(kHead + axis, "optimize"), HasSubstr("an optimization needs at least one [[variable]]"));
+  // Issue 19, item 11: each axis within its cap, their product not (bad_alloc after 44 s before).
+  const std::string big = "[[axis]]\nkey = 'hpa.gas_volume_L'\nfrom = 30\nto = 110\npoints = 1000\n"
+                          "[[axis]]\nkey = 'lpa.gas_volume_L'\nfrom = 30\nto = 110\npoints = 1000\n";
+  EXPECT_THAT(error_of(kHead + big), HasSubstr("s.toml:12: the axes up to lpa.gas_volume_L make 1e+06 sweep points, "
+                                               "more than the 100000 a study may have"));
 }
 
 // A CSV shift schedule is read at load: a malformed one, or one for another gear count, stops the
@@ -236,6 +241,37 @@ TEST(Study, CsvScheduleIsCheckedAtLoadAndItsContentsFingerprinted) {
   EXPECT_EQ(s.rule.schedule_gears, 6u);
   (void)dir.write("six.csv", six + "\n" + rows[0] + "1,20,30,40,50,61,15,25,35,45,55\n");  // one speed changed
   EXPECT_NE(parse_study(text, "s.toml", "sweep").fingerprint(), s.fingerprint());
+}
+
+// Issue 19, item 6: what the study reads counts by its content, not its name. A cycle file scaled
+// under the same name is another study; the same content is the same.
+TEST(Study, TheContentOfACycleFileIsFingerprintedNotItsName) {
+  test::TempDir dir;
+  const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
+  const auto cycle = dir.write("c.csv", "time_s,speed_kmh\n0,0\n10,30\n20,30\n30,0\n");
+  const std::string text = "[study]\nvehicle = 'phhv'\n[[case]]\ncycle = '" + cycle.string() +
+                           "'\nmass_kg = 7000\n" + axis;
+  const std::string before = parse_study(text, "s.toml", "sweep").fingerprint();
+  EXPECT_EQ(parse_study(text, "s.toml", "sweep").fingerprint(), before);
+  (void)dir.write("c.csv", "time_s,speed_kmh\n0,0\n10,21\n20,21\n30,0\n");  // speeds scaled by 0.7
+  EXPECT_NE(parse_study(text, "s.toml", "sweep").fingerprint(), before);
+
+}
+
+// The same for a CSV engine map given by overrides (README's engine-map example, issue 19 item 18).
+TEST(Study, TheContentOfACsvEngineMapIsFingerprinted) {
+  test::TempDir dir;
+  const std::string axis = "[[axis]]\nkey = 'hpa.gas_volume_L'\nvalues = [50]\n";
+  const std::filesystem::path engines = HHV_SOURCE_DIR "/data/engines";
+  std::filesystem::copy_file(engines / "hhv_default_diesel_fuel_map.csv", dir.path() / "fuel.csv");
+  std::filesystem::copy_file(engines / "hhv_default_diesel_max_torque.csv", dir.path() / "torque.csv");
+  const std::string mapped = "[study]\nvehicle = 'phhv'\nset = ['engine.map=csv', 'engine.fuel_map_csv=" +
+                             (dir.path() / "fuel.csv").string() + "', 'engine.max_torque_csv=" +
+                             (dir.path() / "torque.csv").string() + "']\n" + kHead.substr(kHead.find("[[case]]")) +
+                             axis;
+  const std::string map_before = parse_study(mapped, "s.toml", "sweep").fingerprint();
+  std::ofstream(dir.path() / "fuel.csv", std::ios::app) << "# an edit\n";
+  EXPECT_NE(parse_study(mapped, "s.toml", "sweep").fingerprint(), map_before);
 }
 
 // Every study shipped in data/studies/ loads (cycles from the reference data skip when it is absent).
