@@ -11,7 +11,6 @@
 namespace hhv::ctl {
 namespace {
 constexpr double kReferenceHpmEfficiency = 0.85;  // η_ref of s0 (see the header)
-constexpr double kMaxFactorRatio = 3.0;           // s_max / s0 of the A-ECMS
 constexpr std::size_t kGridDisplacements = 21;
 }  // namespace
 
@@ -28,10 +27,14 @@ void EcmsOptions::validate() const {
                    "shift_penalty = " + format_number(shift_penalty) + " must be >= 0");
 }
 
+double reference_equivalence_factor(const VehiclePlant& plant) {
+  return kReferenceHpmEfficiency * plant.sync_fuel_per_joule();
+}
+
 EcmsStrategy::EcmsStrategy(const EcmsOptions& options) : opt_(options) { opt_.validate(); }
 
 void EcmsStrategy::reset(const VehiclePlant& plant) {
-  s0_ = opt_.equivalence_factor > 0.0 ? opt_.equivalence_factor : kReferenceHpmEfficiency * plant.sync_fuel_per_joule();
+  s0_ = opt_.equivalence_factor > 0.0 ? opt_.equivalence_factor : reference_equivalence_factor(plant);
   s_ = s0_;
   mode_ = Mode{};
   gear_ = 1;
@@ -54,7 +57,7 @@ Control EcmsStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, do
   if (hyd && opt_.adaptive) {
     target_ = std::clamp(e_ref_ - opt_.regen_efficiency * 0.5 * mass_ * d.speed * d.speed, e_min_, e_max_);
     const double ratio = 1.0 + opt_.adaptation_gain * (target_ - e) / (e_max_ - e_min_);
-    s_ = s0_ * std::clamp(ratio, 0.0, kMaxFactorRatio);
+    s_ = s0_ * std::clamp(ratio, 0.0, kMaxEquivalenceRatio);
   }
   std::vector<double>& xs = candidates_;
   xs.resize(kGridDisplacements);

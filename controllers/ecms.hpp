@@ -40,6 +40,11 @@ struct EcmsOptions {
   void validate() const;
 };
 
+/// kg/J, s0 = η_ref · b_min of the header: the fuel worth of 1 J of stored HPA energy.
+double reference_equivalence_factor(const VehiclePlant& plant);
+/// s_max / s0: the most the A-ECMS raises its factor.
+inline constexpr double kMaxEquivalenceRatio = 3.0;
+
 class EcmsStrategy final : public Strategy {
  public:
   explicit EcmsStrategy(const EcmsOptions& options);

@@ -123,9 +123,16 @@ EvaluatedRun simulate_evaluated(EmsCase& c, Strategy& strategy) {
   SimOptions so;
   if (c.plant.has_hydraulics()) so.initial_pressure = c.p0;
   EvaluatedRun e;
-  const auto t0 = std::chrono::steady_clock::now();
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  auto last = t0;
+  so.progress = [&](std::size_t, std::size_t) {  // after every step
+    const auto now = clock::now();
+    e.step_seconds_max = std::max(e.step_seconds_max, std::chrono::duration<double>(now - last).count());
+    last = now;
+  };
   e.run = simulate(c.plant, strategy, so);
-  e.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  e.solve_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   if (e.run.ok()) e.metrics = evaluate_run(c.plant, e.run);
   return e;
 }
@@ -143,8 +150,12 @@ EvaluatedRun simulate_strategy(EmsCase& c, const EmsOptions& o, const std::strin
     HHV_THROW_UNLESS(schedule != nullptr, "strategy rule needs a shift schedule");
     return simulate_rule(c, o, *schedule);
   }
+  if (strategy == "mpc") {
+    MpcStrategy s(o.mpc, o.problem, o.threads);
+    return simulate_evaluated(c, s);
+  }
   HHV_THROW_UNLESS(strategy == "ecms" || strategy == "aecms",
-                   "strategy = " + strategy + " must be one of rule, ecms, aecms");
+                   "strategy = " + strategy + " must be one of rule, ecms, aecms, mpc");
   EcmsOptions eo = o.ecms;
   eo.adaptive = strategy == "aecms";
   EcmsStrategy s(eo);

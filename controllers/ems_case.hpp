@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "controllers/ecms.hpp"
+#include "controllers/mpc.hpp"
 #include "controllers/rule_based.hpp"
 #include "controllers/run_evaluation.hpp"
 #include "controllers/simulator.hpp"
@@ -41,6 +42,7 @@ struct EmsOptions {
   dp::VehicleProblemOptions problem;
   RuleOptions rule;
   EcmsOptions ecms;              ///< the ECMS and A-ECMS strategies
+  MpcOptions mpc;                ///< the receding-horizon DP (its sub-DPs run on `threads`)
   int threads = 0;               ///< OpenMP threads of the DP (0 = OpenMP default)
   std::optional<double> p0;      ///< Pa, initial HPA pressure; default hpa.pressure_initial
   bool keep_cost_to_go = false;  ///< solve_dp: return J_k at every node (DpRun::cost_to_go)
@@ -74,7 +76,8 @@ struct EvaluatedRun {
   Run run;             ///< run.status, run.message: completed or where it became infeasible
   RunMetrics metrics;  ///< of a completed run
   double solve_seconds = 0;
-  DpRunInfo dp;  ///< solve_dp only
+  double step_seconds_max = 0;  ///< the slowest step of a simulated run (wall time)
+  DpRunInfo dp;                 ///< solve_dp only
   bool ok() const { return run.ok(); }
 };
 
@@ -89,9 +92,9 @@ inline bool schedule_needs_dp(const EmsOptions& o) { return o.rule.schedule == "
 ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const EvaluatedRun* dp_run);
 /// The rule-based EMS (RuleBasedStrategy) with `schedule` from p0.
 EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule& schedule);
-/// The strategies by name: "rule" (needs `schedule`), "ecms", "aecms".
+/// The strategies by name: "rule" (needs `schedule`), "ecms", "aecms", "mpc".
 inline const std::vector<std::string>& strategy_names() {
-  static const std::vector<std::string> names{"rule", "ecms", "aecms"};
+  static const std::vector<std::string> names{"rule", "ecms", "aecms", "mpc"};
   return names;
 }
 /// The named strategy in the forward simulator from p0, evaluated. @throws InputError for an

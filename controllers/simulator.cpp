@@ -47,9 +47,13 @@ Run simulate(const VehiclePlant& plant, Strategy& strategy, const SimOptions& op
   for (std::size_t k = 0; k < n; ++k) {
     plant.step(k, d);
     const Control c = strategy.decide(plant, d, p);
-    if (!(c.displacement >= -1.0 && c.displacement <= 1.0) || c.gear < 1 || c.gear > static_cast<int>(plant.gears()))
-      return stop(k, fmt(" chose displacement %g, gear %g (out of range)", c.displacement, c.gear));
-    const OperatingPoint o = plant.operating_point(d, p, c.displacement, c.gear, mode);
+    const int gears = static_cast<int>(plant.gears());
+    if (!(c.displacement >= -1.0 && c.displacement <= 1.0) || c.gear < 1 || c.gear > gears ||
+        (c.mode && (c.mode->gear < 0 || c.mode->gear > gears)))
+      return stop(k, fmt(" chose displacement %g, gear %g (out of range)", c.displacement,
+                         c.mode ? c.mode->gear : c.gear));
+    const OperatingPoint o = c.mode ? plant.operating_point_in(d, p, c.displacement, *c.mode, mode)
+                                    : plant.operating_point(d, p, c.displacement, c.gear, mode);
     if (!o.feasible) {
       char at[64] = "";
       if (hyd) std::snprintf(at, sizeof at, " at %.2f MPa", p / 1e6);

@@ -26,6 +26,11 @@ namespace hhv::ctl {
 struct Control {
   double displacement = 0.0;  ///< HPM displacement fraction ∈ [−1, 1] (0 for the original vehicle)
   int gear = 1;               ///< 1-based
+  /// The clutches too (VehiclePlant::operating_point_in: the engine coupled in mode.gear or
+  /// declutched at 0, the HPM clutch as given), as a DP decides them; empty (default): the plant's
+  /// cheaper engine choice in `gear`, the HPM clutch closed for x ≠ 0 only (operating_point).
+  std::optional<Mode> mode;
+  Control(double x = 0.0, int g = 1, std::optional<Mode> m = std::nullopt) : displacement(x), gear(g), mode(m) {}
 };
 
 /// A practical strategy: chooses once per step (a virtual call per step is fine).

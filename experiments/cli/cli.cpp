@@ -38,6 +38,12 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"initial_pressure", "--p0-MPa"},
     {"hysteresis_kmh", "--hysteresis-kmh"},
     {"pressure_reserve", "--pressure-reserve-MPa"},
+    // controllers/mpc.hpp
+    {"horizon_s", "--mpc-horizon-s"},
+    {"horizon_pressure_points", "--mpc-grid-pressure"},
+    {"horizon_displacement_points", "--mpc-grid-displacement"},
+    {"terminal_factor", "--mpc-terminal-factor-g-per-kWh"},
+    {"terminal_gain", "--mpc-terminal-gain"},
     {"schedule", "--schedule"},
     {"pressures", "--pressures-MPa"},
     {"override", "--set"},  // core/config: a key=value override of a vehicle

@@ -124,6 +124,8 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
     s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
     s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
     s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
+    s.add("phhv_" + name + "_real_time_factor", cycle.statistics().duration_s / r.solve_seconds, "1");
+    s.add("phhv_" + name + "_step_seconds_max", r.step_seconds_max, "s");
   }
   if (keep) {
     keep->orig = std::move(co);
@@ -178,7 +180,7 @@ void add_compare_command(CLI::App& app) {
       ->capture_default_str();
   cc->add_option("--mass-sweep", cmd->mass_sweep, "LO:HI:N masses [kg] (Fig. 3.19), e.g. 3300:10700:9");
   cc->add_option("--strategies", cmd->strategies,
-                 "the PHHV's practical strategies, comma-separated: rule (always run), ecms, aecms; each adds "
+                 "the PHHV's practical strategies, comma-separated: rule (always run), ecms, aecms, mpc; each adds "
                  "phhv_<s>_g and gap_<s> (against the DP)")
       ->delimiter(',')
       ->check(CLI::IsMember(ctl::strategy_names()))

@@ -1,4 +1,4 @@
-// `hhv simulate --strategy rule|ecms|aecms --vehicle phhv|original|FILE --cycle X [--mass KG]
+// `hhv simulate --strategy rule|ecms|aecms|mpc --vehicle phhv|original|FILE --cycle X [--mass KG]
 // [--schedule economic|dynamic|dp|FILE] [--schedule-out F.csv] [-o FILE.h5] [--json]`: a practical
 // strategy over a cycle in the forward simulator on the DP's plant (thesis §3.3–3.5,
 // controllers/ems_case.hpp). `--schedule dp` (default) extracts the two-parameter schedule of
@@ -36,7 +36,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->vehicle.add_to(*sc);
   cmd->cycle.add_to(*sc);
   cmd->output.add_to(*sc);
-  sc->add_option("--strategy", cmd->strategy, "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp)")
+  sc->add_option("--strategy", cmd->strategy, "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp), mpc (controllers/mpc.hpp)")
       ->check(CLI::IsMember(ctl::strategy_names()))
       ->capture_default_str();
   cmd->ems.add_to(*sc);
@@ -62,6 +62,10 @@ void add_simulate_command(CLI::App& app) {
     if (schedule) s.add("schedule", schedule->name());
     ctl::add_run_summary(s, r.metrics, c.plant.has_hydraulics());
     s.add("seconds", r.solve_seconds, "s");
+    // wall time: the cycle's seconds per second of simulation, and the steps' mean and worst
+    s.add("real_time_factor", cycle.statistics().duration_s / r.solve_seconds, "1");
+    s.add("step_seconds_mean", r.solve_seconds / static_cast<double>(c.plant.num_steps()), "s");
+    s.add("step_seconds_max", r.step_seconds_max, "s");
     if (!cmd->schedule_out.empty()) schedule->write_csv(cmd->schedule_out);
     if (!cmd->output.output.empty()) {
       ResultFile f(cmd->output.output, command_line(), to_toml(vehicle));

@@ -109,6 +109,20 @@ void EmsCliOptions::add_to(CLI::App& command) {
       ->capture_default_str();
   command.add_option("--ecms-shift-penalty-g", ecms_shift_penalty_g, "ECMS cost of a gear change [g]")
       ->capture_default_str();
+  command.add_option("--mpc-horizon-s", ems.mpc.horizon_s, "MPC preview of the cycle [s]")->capture_default_str();
+  grid_points(command.add_option("--mpc-grid-pressure", ems.mpc.horizon_pressure_points, "MPC sub-DP pressure grid"))
+      ->capture_default_str();
+  grid_points(command.add_option("--mpc-grid-displacement", ems.mpc.horizon_displacement_points,
+                                 "MPC sub-DP displacement grid (odd)"),
+              3)
+      ->capture_default_str();
+  command
+      .add_option("--mpc-terminal-factor-g-per-kWh", mpc_terminal_factor_g_per_kWh,
+                  "MPC worth of HPA energy at the horizon's end [g/kWh] (0: as --ecms-factor-g-per-kWh's default)")
+      ->capture_default_str();
+  command.add_option("--mpc-terminal-gain", ems.mpc.terminal_gain,
+                     "MPC terminal valuation's gain on the HPA energy error (0: linear; as --aecms-gain)")
+      ->capture_default_str();
 }
 
 ctl::EmsOptions EmsCliOptions::resolved() const {
@@ -117,6 +131,7 @@ ctl::EmsOptions EmsCliOptions::resolved() const {
   o.rule.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
   o.ecms.equivalence_factor = ecms_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
   o.ecms.shift_penalty = ecms_shift_penalty_g * 1e-3;
+  o.mpc.terminal_factor = mpc_terminal_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
   auto bar = std::make_shared<ProgressBar>("hhv dp");
   o.dp_progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
   return o;

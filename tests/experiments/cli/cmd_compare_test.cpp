@@ -167,6 +167,22 @@ TEST(CmdCompare, Table31FiguresAreThoseOfSeparateDpAndRuleRuns) {
     EXPECT_TRUE(has_object(out, p)) << p;
 }
 
+TEST(CmdCompare, MpcFiguresAreThoseOfItsSimulateRunWithItsSpeed) {
+  const std::string mpc =
+      " --cycle ece15 --step 2 --mass 7000 --threads 1 --mpc-grid-pressure 41 --mpc-grid-displacement 15" +
+      std::string(kCoarse);
+  const auto sim = run_json("simulate --strategy mpc" + mpc);
+  const auto j = run_json("compare --strategies rule,mpc" + mpc);
+  ASSERT_TRUE(sim.contains("fuel_corrected_g") && j.contains("phhv_mpc_g"));
+  EXPECT_EQ(j["phhv_mpc_g"].get<double>(), sim["fuel_corrected_g"].get<double>());
+  EXPECT_NEAR(j["gap_mpc"].get<double>(), j["phhv_mpc_g"].get<double>() / j["phhv_dp_g"].get<double>() - 1.0, 1e-15);
+  EXPECT_LE(std::abs(j["energy_audit.phhv_mpc"]["residual_relative"].get<double>()), 1e-3);
+  EXPECT_GT(sim["real_time_factor"].get<double>(), 0.0);  // its value is bench/mpc_bench.cpp's
+  EXPECT_GT(sim["step_seconds_max"].get<double>(), 0.0);
+  EXPECT_GE(sim["step_seconds_max"].get<double>(), sim["step_seconds_mean"].get<double>());
+  EXPECT_GT(j["phhv_mpc_real_time_factor"].get<double>(), 0.0);
+}
+
 TEST(CmdCompare, MassSweepGivesOnePointPerMass) {
   const auto r = run_hhv(std::string("compare --cycle ece15 --mass-sweep 3300:10700:2 --json") + kCoarse);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -184,6 +200,9 @@ TEST(CmdCompare, BadInputAndInfeasibleCycles) {
   expect_failure("compare --cycle ece15 --mass 7000 --mass-sweep 3300:10700:3", 2, "not both");
   expect_failure("simulate --cycle ece15 --schedule nosuch.csv", 2, "--schedule = nosuch.csv");
   expect_failure("simulate --cycle ece15 --strategy magic", 2, "--strategy");
+  expect_failure("simulate --cycle ece15 --strategy mpc --mpc-horizon-s 0", 2, "--mpc-horizon-s = 0 must be > 0");
+  expect_failure("simulate --cycle ece15 --strategy mpc --mpc-terminal-factor-g-per-kWh -5", 2,
+                 "--mpc-terminal-factor-g-per-kWh = -5 g/kWh must be >= 0");
   // the NEDC's 120 km/h is beyond the 7000 kg truck without --cap-demand
   expect_failure("simulate --vehicle original --cycle nedc --schedule economic", 3, "step");
 }
