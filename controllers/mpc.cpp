@@ -27,12 +27,12 @@ void MpcOptions::validate() const {
                    "horizon_s = " + format_number(horizon_s) + " must be > 0");
   HHV_THROW_UNLESS(horizon_pressure_points >= 2,
                    "horizon_pressure_points = " + std::to_string(horizon_pressure_points) + " must be >= 2");
-  HHV_THROW_UNLESS(horizon_displacement_points >= 3 && horizon_displacement_points % 2 == 1,
-                   "horizon_displacement_points = " + std::to_string(horizon_displacement_points) +
-                       " must be odd and >= 3");
-  HHV_THROW_UNLESS(std::isfinite(terminal_factor) && terminal_factor >= 0.0,
-                   "terminal_factor = " + format_number(terminal_factor / units::kGramPerKWhToKgPerJ) +
-                       " g/kWh must be >= 0");
+  HHV_THROW_UNLESS(
+      horizon_displacement_points >= 3 && horizon_displacement_points % 2 == 1,
+      "horizon_displacement_points = " + std::to_string(horizon_displacement_points) + " must be odd and >= 3");
+  HHV_THROW_UNLESS(
+      std::isfinite(terminal_factor) && terminal_factor >= 0.0,
+      "terminal_factor = " + format_number(terminal_factor / units::kGramPerKWhToKgPerJ) + " g/kWh must be >= 0");
   HHV_THROW_UNLESS(std::isfinite(terminal_gain) && terminal_gain >= 0.0,
                    "terminal_gain = " + format_number(terminal_gain) + " must be >= 0");
   HHV_THROW_UNLESS(regen_efficiency >= 0.0 && regen_efficiency <= 1.0,
@@ -103,7 +103,9 @@ Control MpcStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, dou
   const std::vector<double> x0{problem_->initial_state(p)};
   const std::size_t m0 = plant.mode_index(mode_);
   // the valuation's target at the speed at the horizon's end
-  const auto set_target = [&](double v) { target_ = std::clamp(e_ref_ - opt_.regen_efficiency * 0.5 * mass_ * v * v, e_min_, e_max_); };
+  const auto set_target = [&](double v) {
+    target_ = std::clamp(e_ref_ - opt_.regen_efficiency * 0.5 * mass_ * v * v, e_min_, e_max_);
+  };
   bool ok = false;
   if (end < n) {
     set_target(plant.steps()[end].v0_mps);

@@ -6,9 +6,10 @@
 // (dp/problems/vehicle_problem.hpp, eq 3.1–3.5) over the preview of steps k … e−1, e = min(k + H,
 // N), H the horizon in steps; the first control of its optimal trajectory (displacement, engine
 // gear or declutched, HPM clutch) is applied, and the next step solves again from where the plant
-// went. The window is a dp::HorizonProblem of one VehicleProblem built at reset() on the plant's
-// tabulated step physics; the sub-problem's grids are the options' (coarser than the full DP's:
-// it is solved once per step).
+// went. The window is a dp::HorizonProblem of one VehicleProblem built at reset() on the plant
+// (its step physics: VehiclePlant::step); the sub-problem's grids are the options' (by default
+// 101 pressures, as many displacements: the displacement resolution is what the gap depends on,
+// docs/ems.md).
 //
 // Terminal valuation at the horizon's end:
 //   e < N   φ(P_e) = s ΔE F((E_t − E(P_e)) / ΔE), the stored energy valued as the A-ECMS values it
@@ -42,12 +43,12 @@
 namespace hhv::ctl {
 
 struct MpcOptions {
-  double horizon_s = 20.0;                ///< s, the preview H (rounded to whole steps, at least one)
+  double horizon_s = 20.0;                        ///< s, the preview H (rounded to whole steps, at least one)
   std::size_t horizon_pressure_points = 101;      ///< state grid of the sub-problem; >= 2
   std::size_t horizon_displacement_points = 101;  ///< displacement grid of the sub-problem; odd, >= 3
-  double terminal_factor = 0.0;           ///< kg/J, s0 of the valuation; 0: reference_equivalence_factor()
-  double terminal_gain = 0.0;             ///< k of the valuation (−); 0: linear
-  double regen_efficiency = 0.6;          ///< η_regen of the valuation's target (−)
+  double terminal_factor = 0.0;                   ///< kg/J, s0 of the valuation; 0: reference_equivalence_factor()
+  double terminal_gain = 0.25;    ///< k of the valuation (−); 0: linear (docs/ems.md: chosen on training cycles)
+  double regen_efficiency = 0.6;  ///< η_regen of the valuation's target (−)
   /// @throws InputError naming the option and the rule.
   void validate() const;
 };
@@ -89,8 +90,8 @@ class MpcStrategy final : public Strategy {
   std::size_t horizon_ = 1;
   double s0_ = 0, e_min_ = 0, e_max_ = 0, p_ref_ = 0, e_ref_ = 0, mass_ = 0, target_ = 0;
   std::unique_ptr<dp::VehicleProblem> problem_;
-  std::unique_ptr<Window> window_;                       // H steps, moved along the cycle
-  std::unique_ptr<dp::DpSolver<Window>> solver_;         // on window_, with the valuation
+  std::unique_ptr<Window> window_;                // H steps, moved along the cycle
+  std::unique_ptr<dp::DpSolver<Window>> solver_;  // on window_, with the valuation
   Mode mode_;
   int gear_ = 1;
   double horizon_steps_used_ = 0, planned_end_ = 0, end_window_ = 0;  // signals of the last step

@@ -50,8 +50,8 @@ Run simulate(const VehiclePlant& plant, Strategy& strategy, const SimOptions& op
     const int gears = static_cast<int>(plant.gears());
     if (!(c.displacement >= -1.0 && c.displacement <= 1.0) || c.gear < 1 || c.gear > gears ||
         (c.mode && (c.mode->gear < 0 || c.mode->gear > gears)))
-      return stop(k, fmt(" chose displacement %g, gear %g (out of range)", c.displacement,
-                         c.mode ? c.mode->gear : c.gear));
+      return stop(
+          k, fmt(" chose displacement %g, gear %g (out of range)", c.displacement, c.mode ? c.mode->gear : c.gear));
     const OperatingPoint o = c.mode ? plant.operating_point_in(d, p, c.displacement, *c.mode, mode)
                                     : plant.operating_point(d, p, c.displacement, c.gear, mode);
     if (!o.feasible) {

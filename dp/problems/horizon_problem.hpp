@@ -48,29 +48,13 @@ class HorizonProblem {
   void evaluate(std::size_t k, const StepCache& cache, const SlabView& slab) const {
     full_.evaluate(first_ + k, cache, slab);
   }
-  std::size_t scratch_size(std::size_t slab_states) const
-    requires HasScratch<P>
-  {
+  std::size_t scratch_size(std::size_t slab_states) const requires HasScratch<P> {
     return full_.scratch_size(slab_states);
   }
-  std::size_t next_state_controls() const
-    requires HasNextStateControls<P>
-  {
-    return full_.next_state_controls();
-  }
-  std::size_t num_modes() const
-    requires HasModes<P>
-  {
-    return full_.num_modes();
-  }
-  std::size_t mode_of_control(std::size_t c) const
-    requires HasModes<P>
-  {
-    return full_.mode_of_control(c);
-  }
-  void transition_costs(std::size_t k, const StepCache& cache, std::span<double> t) const
-    requires HasModes<P>
-  {
+  std::size_t next_state_controls() const requires HasNextStateControls<P> { return full_.next_state_controls(); }
+  std::size_t num_modes() const requires HasModes<P> { return full_.num_modes(); }
+  std::size_t mode_of_control(std::size_t c) const requires HasModes<P> { return full_.mode_of_control(c); }
+  void transition_costs(std::size_t k, const StepCache& cache, std::span<double> t) const requires HasModes<P> {
     full_.transition_costs(first_ + k, cache, t);
   }
 

@@ -36,7 +36,8 @@ void add_simulate_command(CLI::App& app) {
   cmd->vehicle.add_to(*sc);
   cmd->cycle.add_to(*sc);
   cmd->output.add_to(*sc);
-  sc->add_option("--strategy", cmd->strategy, "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp), mpc (controllers/mpc.hpp)")
+  sc->add_option("--strategy", cmd->strategy,
+                 "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp), mpc (controllers/mpc.hpp)")
       ->check(CLI::IsMember(ctl::strategy_names()))
       ->capture_default_str();
   cmd->ems.add_to(*sc);

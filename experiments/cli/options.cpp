@@ -120,8 +120,9 @@ void EmsCliOptions::add_to(CLI::App& command) {
       .add_option("--mpc-terminal-factor-g-per-kWh", mpc_terminal_factor_g_per_kWh,
                   "MPC worth of HPA energy at the horizon's end [g/kWh] (0: as --ecms-factor-g-per-kWh's default)")
       ->capture_default_str();
-  command.add_option("--mpc-terminal-gain", ems.mpc.terminal_gain,
-                     "MPC terminal valuation's gain on the HPA energy error (0: linear; as --aecms-gain)")
+  command
+      .add_option("--mpc-terminal-gain", ems.mpc.terminal_gain,
+                  "MPC terminal valuation's gain on the HPA energy error (0: linear; as --aecms-gain)")
       ->capture_default_str();
 }
 

@@ -61,7 +61,7 @@ TEST(Mpc, ATwentySecondPreviewEndsInTheDpWindowAboveTheDpAndClosesTheAudit) {
   EXPECT_GT(mpc.metrics.fuel, dp.metrics.fuel);
   EXPECT_LT(mpc.metrics.fuel, 1.10 * dp.metrics.fuel);
   EXPECT_LE(std::abs(mpc.metrics.audit.residual_relative), 1e-3);
-  const std::size_t horizon_steps = 10;  // 20 s of 2 s steps
+  const std::size_t horizon_steps = 10;                             // 20 s of 2 s steps
   EXPECT_EQ(mpc.run.extra[0], static_cast<double>(horizon_steps));  // signal horizon_steps of step 0
 }
 
