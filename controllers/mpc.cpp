@@ -84,14 +84,13 @@ dp::DpOptions MpcStrategy::valuation_options() const {
   return o;
 }
 
-Control MpcStrategy::first_control(const VehiclePlant& plant, const dp::DpResult& r, bool& ok) {
-  ok = r.ok();
-  if (!ok) return {0.0, gear_};
+std::optional<Control> MpcStrategy::first_control(const VehiclePlant& plant, const dp::DpResult& r) {
+  if (!r.ok()) return std::nullopt;
   const dp::DpTrajectory& tr = r.trajectory;
   const Mode m = plant.mode_at(tr.mode[1]);
   planned_end_ = hydraulics_ ? tr.x(tr.steps) : 0.0;
   horizon_steps_used_ = static_cast<double>(tr.steps);
-  return {tr.u(0, 0), m.gear > 0 ? m.gear : gear_, m};
+  return Control(tr.u(0, 0), m.gear > 0 ? m.gear : gear_, m);
 }
 
 Control MpcStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, double p) {
@@ -106,12 +105,12 @@ Control MpcStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, dou
   const auto set_target = [&](double v) {
     target_ = std::clamp(e_ref_ - opt_.regen_efficiency * 0.5 * mass_ * v * v, e_min_, e_max_);
   };
-  bool ok = false;
+  const Control no_plan{0.0, gear_};  // the sub-DP found no plan (header)
   if (end < n) {
     set_target(plant.steps()[end].v0_mps);
     window_->set_first_step(k);
     end_window_ = 0;
-    return first_control(plant, solver_->solve(x0, m0), ok);
+    return first_control(plant, solver_->solve(x0, m0)).value_or(no_plan);
   }
   Window tail(*problem_, n - k);
   tail.set_first_step(k);
@@ -124,13 +123,12 @@ Control MpcStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, dou
     o.final_state.window_hi = {w.hi};
     dp::DpSolver<Window> s(tail, o);
     end_window_ = 1;
-    const Control c = first_control(plant, s.solve(x0, m0), ok);
-    if (ok) return c;
+    if (const std::optional<Control> c = first_control(plant, s.solve(x0, m0))) return *c;
   }
   set_target(plant.steps().back().v1_mps);
   end_window_ = 0;
   dp::DpSolver<Window> s(tail, valuation_options());
-  return first_control(plant, s.solve(x0, m0), ok);
+  return first_control(plant, s.solve(x0, m0)).value_or(no_plan);
 }
 
 void MpcStrategy::observe(const OperatingPoint& o) {

@@ -12,14 +12,14 @@
 // docs/ems.md).
 //
 // Terminal valuation at the horizon's end:
-//   e < N   φ(P_e) = s ΔE F((E_t − E(P_e)) / ΔE), the stored energy valued as the A-ECMS values it
+//   e < N   φ(P_e) = s0 ΔE F((E_t − E(P_e)) / ΔE), the stored energy valued as the A-ECMS values it
 //           (controllers/ecms.hpp): F(U) = ∫_0^U clamp(1 + k u, 0, s_max/s0) du, so −dφ/dE is the
 //           A-ECMS's factor s0 · clamp(1 + k (E_t − E)/ΔE, 0, s_max/s0) (k = 0: the linear
 //           eq 3.17-like worth s0 · (E_t − E(P_e)), the fuel the engine would burn to put the
 //           energy back). E the HPA's stored energy (eq 2.16), ΔE = E(P_max) − E(P_min), s0
 //           `terminal_factor` (default reference_equivalence_factor(), the ECMS's 0.85 × best
-//           BSFC), E_t(v) = clamp(E(P_ref) − η_regen ½ M v², E(P_min), E(P_max)) at the speed v
-//           at the horizon's end (room for the braking that speed can give back), P_ref the
+//           BSFC), E_t(v) = clamp(E(P_ref) − η_regen ½ M v², E(P_min), E(P_max)) at the cycle's speed
+//           v at the horizon's end (room for the braking that speed can give back), P_ref the
 //           run's initial pressure.
 //   e = N   the full DP's own end condition: P_N in VehicleProblem::final_window(P_ref), by its
 //           boundary-line method, so that the MPC ends where the DP ends and their fuel compares
@@ -27,11 +27,14 @@
 //           cannot charge or discharge enough), the valuation above at the cycle's final speed.
 // With H >= N and the full DP's grids every step's sub-problem is the tail [k, N) of the full DP:
 // by Bellman's principle its first control is the full DP's forward-pass control at step k, and
-// the run is the DP's (tests/controllers/mpc_test.cpp).
+// the run is the DP's (tests/controllers/mpc_test.cpp). A sub-problem without a feasible control
+// sequence (a preview the powertrain cannot follow from P_k) gives x = 0 in the last gear, the
+// plant's engine choice: the simulator then names the step if that cannot follow either.
 #pragma once
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,8 +83,8 @@ class MpcStrategy final : public Strategy {
   // kg, φ of the header at pressure p for the target energy of the last solve.
   double valuation(double p) const;
   dp::DpOptions valuation_options() const;
-  // The first control of a solved sub-problem; `ok` false when it is infeasible.
-  Control first_control(const VehiclePlant& plant, const dp::DpResult& r, bool& ok);
+  // The first control of a solved sub-problem (and its signals); none when it is infeasible.
+  std::optional<Control> first_control(const VehiclePlant& plant, const dp::DpResult& r);
 
   MpcOptions opt_;
   dp::VehicleProblemOptions problem_options_;
