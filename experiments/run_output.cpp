@@ -10,30 +10,35 @@
 
 namespace hhv::experiments {
 
-void write_run(ResultFile& f, const plant::VehiclePlant& plant, const ctl::Run& run, const DriveCycle& cycle,
-               const std::string& prefix) {
+std::vector<RunSeries> run_series(const ctl::Run& run, const DriveCycle& cycle) {
   const std::size_t n = run.points.size();
   const auto names = plant::signal_names();
   const auto unit = plant::signal_units();
   const std::size_t ns = names.size(), ne = run.extra_names.size();
   std::vector<double> rows(n * ns);
   for (std::size_t k = 0; k < n; ++k) plant::signal_values(run.points[k], std::span<double>(rows.data() + k * ns, ns));
-  const auto series = [&](const std::string& name, const std::vector<double>& v, const std::string& u) {
-    if (prefix.empty())
-      f.write_series(name, v, u);
-    else
-      f.write_dataset(prefix + "/series/" + name, v, {v.size()}, u);
-  };
-  std::vector<double> col(n);
-  for (std::size_t k = 0; k < n; ++k) col[k] = cycle.time_s()[k];
-  series("time_s", col, "s");
+  std::vector<RunSeries> out;
+  out.push_back({"time_s", "s", std::vector<double>(cycle.time_s().begin(), cycle.time_s().begin() + n)});
   for (std::size_t i = 0; i < ns; ++i) {
+    std::vector<double> col(n);
     for (std::size_t k = 0; k < n; ++k) col[k] = rows[k * ns + i];
-    series(names[i], col, unit[i]);
+    out.push_back({names[i], unit[i], std::move(col)});
   }
   for (std::size_t i = 0; i < ne; ++i) {
+    std::vector<double> col(n);
     for (std::size_t k = 0; k < n; ++k) col[k] = run.extra[k * ne + i];
-    series(run.extra_names[i], col, run.extra_units[i]);
+    out.push_back({run.extra_names[i], run.extra_units[i], std::move(col)});
+  }
+  return out;
+}
+
+void write_run(ResultFile& f, const plant::VehiclePlant& plant, const ctl::Run& run, const DriveCycle& cycle,
+               const std::string& prefix) {
+  for (const RunSeries& s : run_series(run, cycle)) {
+    if (prefix.empty())
+      f.write_series(s.name, s.values, s.units);
+    else
+      f.write_dataset(prefix + "/series/" + s.name, s.values, {s.values.size()}, s.units);
   }
   if (plant.has_hydraulics()) {
     std::vector<double> p(run.pressure.size());

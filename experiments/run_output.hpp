@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "controllers/ems_case.hpp"
 #include "controllers/transient/hybrid_system.hpp"
@@ -13,6 +14,14 @@
 #include "core/result_file.hpp"
 
 namespace hhv::experiments {
+
+/// One signal of a run, per step, with its unit.
+struct RunSeries {
+  std::string name, units;
+  std::vector<double> values;
+};
+/// The columns of /series: time_s, the plant's signals (core/plant/signals.hpp), the strategy's extras.
+std::vector<RunSeries> run_series(const ctl::Run& run, const DriveCycle& cycle);
 
 /// <prefix>/series/* (time_s, the plant's signals, the strategy's extras), <prefix>/trajectory and
 /// <prefix>/engine_points; prefix "" writes /series.

@@ -56,20 +56,6 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"pressure_final_tolerance_MPa", "--pressure-tolerance-MPa"},
 };
 
-// The message with every library option named as its flag ("pressure_points = 1 must be >= 2" →
-// "--grid-pressure = 1 must be >= 2"). A name counts at the start or after a space, followed by " ".
-std::string in_flag_terms(std::string message) {
-  for (const auto& [option, flag] : kFlagOfOption) {
-    const std::string key = std::string(option) + " ";
-    for (std::size_t at = message.find(key); at != std::string::npos; at = message.find(key, at + 1)) {
-      if (at > 0 && message[at - 1] != ' ') continue;
-      message.replace(at, key.size() - 1, flag);
-      at += std::string(flag).size() - 1;
-    }
-  }
-  return message;
-}
-
 // An output file that is one of the run's inputs (the same file, by device and inode: a symlink or a
 // hard link too) would be overwritten by the result: refuse it, for every command, before it runs.
 void refuse_output_among_inputs(const CLI::App& command) {
@@ -98,6 +84,18 @@ void install_output_checks(CLI::App& app) {
 }  // namespace
 
 const std::string& command_line() { return g_command_line; }
+
+std::string in_flag_terms(std::string message) {
+  for (const auto& [option, flag] : kFlagOfOption) {
+    const std::string key = std::string(option) + " ";
+    for (std::size_t at = message.find(key); at != std::string::npos; at = message.find(key, at + 1)) {
+      if (at > 0 && message[at - 1] != ' ') continue;
+      message.replace(at, key.size() - 1, flag);
+      at += std::string(flag).size() - 1;
+    }
+  }
+  return message;
+}
 
 int run(int argc, char** argv) {
   g_command_line.clear();

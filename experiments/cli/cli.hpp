@@ -32,6 +32,10 @@ void add_gearshift_command(CLI::App& app);         // experiments/cli/cmd_gearsh
 void add_shift_capability_command(CLI::App& app);  // experiments/cli/cmd_shift_capability.cpp
 void add_ihv_study_command(CLI::App& app);         // experiments/cli/cmd_ihv_study.cpp
 
+/// The message with every library option named as its flag ("pressure_points = 1 must be >= 2" →
+/// "--grid-pressure = 1 must be >= 2"). A name counts at the start or after a space, followed by " ".
+std::string in_flag_terms(std::string message);
+
 /// Parses argv, runs the chosen command and returns the process exit code.
 int run(int argc, char** argv);
 

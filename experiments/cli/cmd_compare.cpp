@@ -16,7 +16,7 @@
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
-#include "experiments/run_output.hpp"
+#include "experiments/ems_reports.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -32,110 +32,16 @@ struct CompareCommand {
   std::vector<std::string> strategies = {"rule"};  // the PHHV's practical strategies besides the DP
 };
 
-struct Point {
-  Summary summary{"compare"};
-  double mass = 0;
-  double original_dp = 0, original_rule = 0, phhv_dp = 0, phhv_rule = 0;  // g
-  double reduction_dp = 0, reduction_rule = 0, gap_phhv = 0, gap_original = 0;
-  double phhv_rule_raw = 0, phhv_rule_p_final = 0, phhv_dp_same_end = 0, recovery_rate = 0;
-  bool lower_bound = true;
-  double distance_m = 0;
-};
+using Point = experiments::CompareReport;
 
-struct Outputs {  // kept for -o of a single comparison
-  std::unique_ptr<ctl::EmsCase> orig, phhv;
-  ctl::EvaluatedRun orig_dp, orig_rule, phhv_dp, phhv_rule;
-  std::unique_ptr<ctl::ShiftSchedule> orig_schedule, phhv_schedule;
-};
-
-Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::optional<double> mass, Outputs* keep) {
+Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::optional<double> mass, bool keep_runs) {
   VehicleOptions hv = cmd.vehicle, ov;
   if (mass) hv.mass_kg = mass;
   const VehicleConfig hybrid = hv.load();
   ov.vehicle = cmd.original;
   ov.mass_kg = hybrid.vehicle.mass;
   ov.data_dir = cmd.vehicle.data_dir;
-  const VehicleConfig original = ov.load();
-  auto co = std::make_unique<ctl::EmsCase>(original, cycle, cmd.ems);
-  auto ch = std::make_unique<ctl::EmsCase>(hybrid, cycle, cmd.ems);
-  HHV_THROW_UNLESS(ch->plant.has_hydraulics(), "--vehicle " + cmd.vehicle.vehicle + " has no hydraulic drive");
-  HHV_THROW_UNLESS(!co->plant.has_hydraulics(), "--original " + cmd.original + " must be a vehicle of kind 'original'");
-  ctl::EvaluatedRun odp = require_completed(ctl::solve_dp(*co, cmd.ems));
-  const ctl::ShiftSchedule os = ctl::make_schedule(*co, cmd.ems, &odp);
-  ctl::EvaluatedRun orule = require_completed(ctl::simulate_rule(*co, cmd.ems, os));
-  ctl::EvaluatedRun hdp = require_completed(ctl::solve_dp(*ch, cmd.ems));
-  const ctl::ShiftSchedule hs = ctl::make_schedule(*ch, cmd.ems, &hdp);
-  ctl::EvaluatedRun hrule = require_completed(ctl::simulate_rule(*ch, cmd.ems, hs));
-  const double pend = hrule.metrics.p_final;
-  const ctl::EvaluatedRun same = require_completed(ctl::solve_dp(*ch, cmd.ems, pend));
-
-  Point p;
-  p.mass = hybrid.vehicle.mass;
-  p.distance_m = cycle.statistics().distance_m;
-  p.original_dp = odp.metrics.fuel * 1e3;
-  p.original_rule = orule.metrics.fuel * 1e3;
-  p.phhv_dp = hdp.metrics.fuel_corrected * 1e3;
-  p.phhv_rule = hrule.metrics.fuel_corrected * 1e3;
-  p.reduction_dp = 1.0 - p.phhv_dp / p.original_dp;
-  p.reduction_rule = 1.0 - p.phhv_rule / p.original_rule;
-  p.gap_phhv = p.phhv_rule / p.phhv_dp - 1.0;
-  p.gap_original = p.original_rule / p.original_dp - 1.0;
-  p.phhv_rule_raw = hrule.metrics.fuel * 1e3;
-  p.phhv_rule_p_final = pend / 1e6;
-  p.phhv_dp_same_end = same.metrics.fuel * 1e3;
-  p.recovery_rate = hrule.metrics.recovery_rate;
-  p.lower_bound = p.phhv_dp_same_end <= p.phhv_rule_raw && p.original_dp <= p.original_rule;
-  Summary& s = p.summary;
-  s.add("cycle", cycle.name()).add("mass_kg", p.mass, "kg");
-  s.add("original_dp_g", p.original_dp, "g").add("original_rule_g", p.original_rule, "g");
-  s.add("phhv_dp_g", p.phhv_dp, "g").add("phhv_rule_g", p.phhv_rule, "g");
-  s.add("reduction_dp", p.reduction_dp, "1").add("reduction_rule", p.reduction_rule, "1");
-  s.add("gap_phhv", p.gap_phhv, "1").add("gap_original", p.gap_original, "1");
-  s.add("phhv_dp_raw_g", hdp.metrics.fuel * 1e3, "g").add("phhv_dp_p_final_MPa", hdp.metrics.p_final / 1e6, "MPa");
-  s.add("phhv_rule_raw_g", p.phhv_rule_raw, "g").add("phhv_rule_p_final_MPa", p.phhv_rule_p_final, "MPa");
-  s.add("phhv_rule_equivalent_fuel_g", hrule.metrics.equivalent_fuel * 1e3, "g");
-  s.add("phhv_rule_hpm_mean_efficiency", hrule.metrics.hpm_mean_efficiency, "1");
-  s.add("phhv_rule_engine_mean_bsfc_g_per_kWh", hrule.metrics.engine_mean_bsfc / units::kGramPerKWhToKgPerJ, "g/kWh");
-  s.add("phhv_dp_same_end_g", p.phhv_dp_same_end, "g");
-  s.add("phhv_dp_same_end_p_final_MPa", same.metrics.p_final / 1e6, "MPa");
-  s.add("lower_bound_holds", p.lower_bound);
-  s.add("braking_energy_kWh", units::J_to_kWh(hrule.metrics.braking_energy), "kWh");
-  s.add("recovered_energy_kWh", units::J_to_kWh(hrule.metrics.recovered_energy), "kWh");
-  s.add("recovery_rate", p.recovery_rate, "1");
-  s.add("braking_energy_hpm_range_kWh", units::J_to_kWh(hrule.metrics.braking_energy_hpm_range), "kWh");
-  s.add("recovery_rate_hpm_range", hrule.metrics.recovery_rate_hpm_range, "1");
-  s.add("hpm_eff_above_075_share", hrule.metrics.hpm_eff_above_075_share, "1");
-  s.add("shift_count_phhv_rule", static_cast<long long>(hrule.metrics.shift_count));
-  s.add("shift_count_original_rule", static_cast<long long>(orule.metrics.shift_count));
-  s.add("capped_steps", static_cast<long long>(hrule.metrics.capped_steps));
-  s.add("schedule", hs.name());
-  s.add("dp_seconds", odp.solve_seconds + hdp.solve_seconds + same.solve_seconds, "s");
-  // one energy audit per run, named as the fuel keys name the runs
-  s.add("energy_audit.original_dp", ctl::energy_audit_values(odp.metrics.audit), "");
-  s.add("energy_audit.original_rule", ctl::energy_audit_values(orule.metrics.audit), "");
-  s.add("energy_audit.phhv_dp", ctl::energy_audit_values(hdp.metrics.audit), "");
-  s.add("energy_audit.phhv_rule", ctl::energy_audit_values(hrule.metrics.audit), "");
-  s.add("energy_audit.phhv_dp_same_end", ctl::energy_audit_values(same.metrics.audit), "");
-  // further strategies on the PHHV: corrected fuel, gap to the DP, audit, per strategy
-  for (const std::string& name : cmd.strategies) {
-    if (name == "rule") continue;
-    const ctl::EvaluatedRun r = require_completed(ctl::simulate_strategy(*ch, cmd.ems, name, nullptr));
-    s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
-    s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
-    s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
-    s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
-  }
-  if (keep) {
-    keep->orig = std::move(co);
-    keep->phhv = std::move(ch);
-    keep->orig_dp = std::move(odp);
-    keep->orig_rule = std::move(orule);
-    keep->phhv_dp = std::move(hdp);
-    keep->phhv_rule = std::move(hrule);
-    keep->orig_schedule = std::make_unique<ctl::ShiftSchedule>(os);
-    keep->phhv_schedule = std::make_unique<ctl::ShiftSchedule>(hs);
-  }
-  return p;
+  return experiments::compare_report(hybrid, ov.load(), cycle, cmd.ems, cmd.strategies, keep_runs);
 }
 
 void print_table(const Point& p) {
@@ -190,20 +96,10 @@ void add_compare_command(CLI::App& app) {
     HHV_THROW_UNLESS(cmd->mass_sweep.empty() || !cmd->vehicle.mass_kg, "give --mass or --mass-sweep, not both");
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
     if (cmd->mass_sweep.empty()) {
-      Outputs keep;
-      const Point p = compare_at(*cmd, cycle, std::nullopt, cmd->output.output.empty() ? nullptr : &keep);
+      const Point p = compare_at(*cmd, cycle, std::nullopt, !cmd->output.output.empty());
       if (!cmd->output.output.empty()) {
-        ResultFile f(cmd->output.output, command_line(), to_toml(keep.phhv->vehicle));
-        experiments::write_run(f, keep.orig->plant, keep.orig_dp.run, cycle, "/original/dp");
-        experiments::write_run(f, keep.orig->plant, keep.orig_rule.run, cycle, "/original/rule");
-        experiments::write_run(f, keep.phhv->plant, keep.phhv_dp.run, cycle, "/phhv/dp");
-        experiments::write_run(f, keep.phhv->plant, keep.phhv_rule.run, cycle, "/phhv/rule");
-        experiments::write_schedule(f, *keep.orig_schedule, "/original/schedule");
-        experiments::write_schedule(f, *keep.phhv_schedule, "/phhv/schedule");
-        experiments::write_braking_curves(f, keep.phhv->plant, "/phhv/braking_rule");
-        experiments::write_gear_distribution(f, keep.orig->plant, keep.orig_dp.run, "/original/dp/gear_distribution");
-        experiments::write_gear_distribution(f, keep.phhv->plant, keep.phhv_dp.run, "/phhv/dp/gear_distribution");
-        f.write_attribute("/original", "config_toml", to_toml(keep.orig->vehicle));
+        ResultFile f(cmd->output.output, command_line(), to_toml(p.phhv_case->vehicle));
+        experiments::write_compare_report(f, p, cycle);
         f.write_summary(p.summary);
         f.commit();
       }
@@ -216,7 +112,7 @@ void add_compare_command(CLI::App& app) {
     for (std::size_t i = 0; i < masses.size(); ++i) {
       std::fprintf(stderr, "hhv compare: %s at %.0f kg (%zu/%zu)\n", cycle.name().c_str(), masses[i], i + 1,
                    masses.size());
-      pts.push_back(compare_at(*cmd, cycle, masses[i], nullptr));
+      pts.push_back(compare_at(*cmd, cycle, masses[i], false));
     }
     const char* keys[] = {"mass_kg",      "original_dp_g",  "original_rule_g", "phhv_dp_g",    "phhv_rule_g",
                           "reduction_dp", "reduction_rule", "gap_phhv",        "gap_original", "recovery_rate"};

@@ -7,10 +7,9 @@
 #include <string>
 
 #include "core/drive_cycle.hpp"
-#include "core/summary.hpp"
-#include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/report.hpp"
+#include "experiments/cycle_report.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -21,23 +20,6 @@ struct CycleInfoOptions {
   double step_s = 0.0;
   bool json = false;
 };
-
-Summary cycle_summary(const DriveCycle& cycle) {
-  const CycleStats s = cycle.statistics();
-  Summary summary("cycle " + cycle.name());
-  summary.add("name", cycle.name())
-      .add("duration_s", s.duration_s, "s")
-      .add("distance_km", s.distance_m / 1000.0, "km")
-      .add("max_speed_kmh", units::mps_to_kmh(s.max_speed_mps), "km/h")
-      .add("mean_speed_kmh", units::mps_to_kmh(s.mean_speed_mps), "km/h")
-      .add("mean_moving_speed_kmh", units::mps_to_kmh(s.mean_moving_speed_mps), "km/h")
-      .add("idle_share", s.idle_share, "1")
-      .add("stops", s.stops)
-      .add("max_accel_mps2", s.max_accel_mps2, "m/s^2")
-      .add("max_decel_mps2", s.max_decel_mps2, "m/s^2")
-      .add("samples", static_cast<long long>(s.samples));
-  return summary;
-}
 
 }  // namespace
 
@@ -55,7 +37,7 @@ void add_cycle_command(CLI::App& app) {
   info->callback([options, step] {
     DriveCycle c = load_drive_cycle(options->cycle, options->data_dir);
     if (step->count() > 0) c = c.resampled(options->step_s);
-    print_summary(std::cout, cycle_summary(c), options->json);
+    print_summary(std::cout, experiments::cycle_summary(c), options->json);
   });
 }
 

@@ -21,6 +21,7 @@
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/ems_reports.hpp"
 #include "experiments/run_output.hpp"
 
 namespace hhv::cli {
@@ -140,7 +141,7 @@ void run_shift_capability(const ShiftCapabilityCommand& c) {
   std::vector<ctl::CycleShiftCapability> results;
   for (const DriveCycle& cycle : cycles) {
     results.push_back(ctl::cycle_shift_capability(vehicle, cycle, ems, pressures));
-    require_completed(results.back().run);
+    experiments::require_completed(results.back().run);
   }
   const std::size_t np = pressures.size();
   const auto& points = results.front().schedule_points;

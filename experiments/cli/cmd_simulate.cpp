@@ -6,14 +6,13 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
-#include <optional>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
-#include "experiments/run_output.hpp"
+#include "experiments/ems_reports.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -43,35 +42,19 @@ void add_simulate_command(CLI::App& app) {
   sc->add_option("--schedule-out", cmd->schedule_out, "write the shift schedule used to this CSV file");
   sc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);
-    const ctl::EmsOptions ems = cmd->ems.resolved();
     const VehicleConfig vehicle = cmd->vehicle.load();
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
-    ctl::EmsCase c(vehicle, cycle, ems);
-    std::optional<ctl::ShiftSchedule> schedule;  // the rule's; the ECMS choose their gears themselves
-    if (cmd->strategy == "rule") {
-      std::optional<ctl::EvaluatedRun> dp_run;
-      if (ctl::schedule_needs_dp(ems)) dp_run = require_completed(ctl::solve_dp(c, ems));
-      schedule = ctl::make_schedule(c, ems, dp_run ? &*dp_run : nullptr);
-    }
-    HHV_THROW_UNLESS(cmd->schedule_out.empty() || schedule, "--schedule-out needs --strategy rule");
-    const ctl::EvaluatedRun r =
-        require_completed(ctl::simulate_strategy(c, ems, cmd->strategy, schedule ? &*schedule : nullptr));
-    Summary s("simulate");
-    s.add("vehicle", vehicle.name).add("cycle", cycle.name()).add("mass_kg", vehicle.vehicle.mass, "kg");
-    s.add("strategy", cmd->strategy);
-    if (schedule) s.add("schedule", schedule->name());
-    ctl::add_run_summary(s, r.metrics, c.plant.has_hydraulics());
-    s.add("seconds", r.solve_seconds, "s");
-    if (!cmd->schedule_out.empty()) schedule->write_csv(cmd->schedule_out);
+    HHV_THROW_UNLESS(cmd->schedule_out.empty() || cmd->strategy == "rule", "--schedule-out needs --strategy rule");
+    const experiments::SimulateReport r =
+        experiments::simulate_report(vehicle, cycle, cmd->ems.resolved(), cmd->strategy);
+    if (!cmd->schedule_out.empty()) r.schedule->write_csv(cmd->schedule_out);
     if (!cmd->output.output.empty()) {
       ResultFile f(cmd->output.output, command_line(), to_toml(vehicle));
-      experiments::write_run(f, c.plant, r.run, cycle, "");
-      if (schedule) experiments::write_schedule(f, *schedule, "/schedule");
-      experiments::write_braking_curves(f, c.plant, "/braking_rule");
-      f.write_summary(s);
+      experiments::write_simulate_report(f, r, cycle);
+      f.write_summary(r.summary);
       f.commit();
     }
-    print_summary(std::cout, s, cmd->output.json);
+    print_summary(std::cout, r.summary, cmd->output.json);
   });
 }
 

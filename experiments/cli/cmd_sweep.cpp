@@ -5,8 +5,6 @@
 // the ranks and rank 0 writes OUT; an error on any rank ends the whole job with its exit code.
 // Progress (points done, rate, ETA) goes to stderr unless --quiet.
 #include <CLI/CLI.hpp>
-#include <chrono>
-#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -22,55 +20,18 @@
 #include "design/sweep_table.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/cli/progress_bar.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/cli/sweep_files.hpp"
 
 namespace hhv::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct SweepCommand {
   std::string study, output;
   int threads = 0;
   bool json = false, quiet = false;
   long long abort_after = -1;  // tests: SIGKILL this process once this many points were checkpointed
-};
-
-std::string format_seconds(double s) {
-  char b[32];
-  if (!std::isfinite(s)) return "?";
-  if (s < 120)
-    std::snprintf(b, sizeof b, "%.0f s", s);
-  else if (s < 7200)
-    std::snprintf(b, sizeof b, "%.1f min", s / 60);
-  else
-    std::snprintf(b, sizeof b, "%.1f h", s / 3600);
-  return b;
-}
-
-// The plan before the first point, then points done, rate and ETA at most once a second (and
-// at the last point).
-class ProgressLines {
- public:
-  void operator()(const design::SweepProgress& p) {
-    if (p.point == nullptr) {
-      std::fprintf(stderr,
-                   "hhv sweep: %zu points, %zu finished before, %zu to do on %d rank(s), %d x %d threads per rank\n",
-                   p.points, p.resumed, p.to_do, p.ranks, p.threads_outer, p.threads_inner);
-      return;
-    }
-    if (Clock::now() - last_ < std::chrono::seconds(1) && p.computed != p.to_do) return;
-    last_ = Clock::now();
-    const double rate = p.elapsed_seconds > 0 ? static_cast<double>(p.computed) / p.elapsed_seconds : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(p.to_do - p.computed) / rate : NAN;
-    std::fprintf(stderr, "hhv sweep: %zu/%zu points done, %.2f points/s, ETA %s\n", p.resumed + p.computed, p.points,
-                 rate, format_seconds(eta).c_str());
-    std::fflush(stderr);
-  }
-
- private:
-  Clock::time_point last_ = Clock::now() - std::chrono::seconds(10);
 };
 
 int exit_code_of(const std::exception& e) {
@@ -92,7 +53,7 @@ void run(const SweepCommand& cmd, const design::MpiContext& mpi) {
   }
   design::SweepOptions options;
   options.cores = cmd.threads;
-  ProgressLines progress_lines;
+  SweepProgressLines progress_lines("hhv sweep");
   options.progress = [&](const design::SweepProgress& p) {
     if (p.point != nullptr) {
       checkpoint->append(*p.point);

@@ -31,6 +31,7 @@
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/cli/vibration_options.hpp"
+#include "experiments/vibration_reports.hpp"
 #include "vibration/calibrate.hpp"
 #include "vibration/modal.hpp"
 #include "vibration/network.hpp"
@@ -51,46 +52,16 @@ struct Output {
   }
 };
 
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
-  return s;
-}
-
-void add_model_items(Summary& s, const Network& n, const System& sys) {
-  s.add("model", n.name);
-  s.add("mode", n.mode.empty() ? std::string("as-file") : n.mode);
-  if (!n.gear_ratios.empty()) {
-    s.add("gear", n.gear);
-    s.add("gear_ratio", n.gear_ratios[static_cast<std::size_t>(n.gear - 1)], "1");
-  }
-  if (const auto* v = n.find_inertia(n.vehicle_node); v != nullptr && v->mass) s.add("vehicle_mass_kg", *v->mass, "kg");
-  s.add("dofs", sys.size());
-}
-
 void run_modes(const ModelOptions& opt, const Output& out) {
   if (!out.output.empty()) check_output_path(out.output);
   const Network n = opt.network();
   const System sys = opt.system(n);
-  const vibration::ModalResult m = vibration::modal_analysis(sys);
-  const std::vector<vibration::DampedMode> dm = vibration::damped_modes(sys);
-  std::vector<double> damped_f, zeta;
-  for (const auto& d : dm) {
-    if (d.overdamped) continue;
-    damped_f.push_back(d.natural_frequency_Hz);
-    zeta.push_back(d.damping_ratio);
-  }
-
-  Summary s("modal");
-  add_model_items(s, n, sys);
-  s.add("rigid_body_modes", m.rigid_modes);
-  vibration::ModalResult const& mr = m;
-  double highest = mr.frequencies_Hz.size() ? mr.frequencies_Hz.maxCoeff() : 0.0;
-  s.add("highest_frequency_Hz", highest, "Hz");
-  s.add("highest_damped_natural_frequency_Hz", damped_f.empty() ? 0.0 : damped_f.back(), "Hz");
-
+  const experiments::ModalReport r = experiments::modal_report(n, sys);
+  const vibration::ModalResult& m = r.modes;
+  const std::vector<double>& damped_f = r.damped_natural_frequencies_Hz;
+  const std::vector<double>& zeta = r.damping_ratios;
   if (out.json) {
-    nlohmann::ordered_json j = to_json(s);
+    nlohmann::ordered_json j = to_json(r.summary);
     j["dof_names"] = sys.dof_names;
     j["frequencies_Hz"] =
         std::vector<double>(m.frequencies_Hz.data(), m.frequencies_Hz.data() + m.frequencies_Hz.size());
@@ -114,25 +85,12 @@ void run_modes(const ModelOptions& opt, const Output& out) {
         std::printf(" %s=%+.3f", sys.dof_names[static_cast<std::size_t>(d)].c_str(), m.plot_shapes(d, k));
       std::printf("\n");
     }
-    print_summary(std::cout, s, false);
+    print_summary(std::cout, r.summary, false);
   }
   if (!out.output.empty()) {
-    ResultFile f(out.output, command_line(), vibration::to_toml(n));
-    const std::size_t nd = static_cast<std::size_t>(sys.size());
-    f.write_dataset("/modes/frequencies_Hz", std::span<const double>(m.frequencies_Hz.data(), nd), {nd}, "Hz");
-    f.write_dataset("/modes/damped_natural_frequencies_Hz", damped_f, {damped_f.size()}, "Hz");
-    f.write_dataset("/modes/damping_ratios", zeta, {zeta.size()}, "1");
-    // Row-major (dof, mode).
-    std::vector<double> shapes, plot;
-    for (int d = 0; d < sys.size(); ++d)
-      for (int k = 0; k < sys.size(); ++k) {
-        shapes.push_back(m.shapes(d, k));
-        plot.push_back(m.plot_shapes(d, k));
-      }
-    f.write_dataset("/modes/shapes_mass_normalized", shapes, {nd, nd}, "1/sqrt(kg*m^2)");
-    f.write_dataset("/modes/shapes_plot", plot, {nd, nd}, "1");
-    f.write_attribute("/modes", "dof_names", join(sys.dof_names));
-    f.write_summary(s);
+    ResultFile f(out.output, command_line(), r.network_toml);
+    experiments::write_modal_report(f, r);
+    f.write_summary(r.summary);
     f.commit();
   }
 }
@@ -154,7 +112,7 @@ void run_frf(const ModelOptions& opt, const FrfOptions& fo, const Output& out) {
   const double two_pi = 2.0 * std::numbers::pi;
 
   Summary s("frf");
-  add_model_items(s, n, sys);
+  experiments::add_model_summary(s, n, sys);
   s.add("input", sys.dof_names[static_cast<std::size_t>(input)]);
   s.add("points", fo.points);
   NamedValues peak_f, peak_amp;
@@ -201,7 +159,7 @@ void run_frf(const ModelOptions& opt, const FrfOptions& fo, const Output& out) {
     const std::size_t nd = static_cast<std::size_t>(sys.size());
     file.write_dataset("/frf/amplitude", amp, {nd, w.size()}, "rad/(N*m)");
     file.write_dataset("/frf/phase", phase, {nd, w.size()}, "rad");
-    file.write_attribute("/frf", "dof_names", join(sys.dof_names));
+    file.write_attribute("/frf", "dof_names", experiments::join_names(sys.dof_names));
     file.write_attribute("/frf", "input", sys.dof_names[static_cast<std::size_t>(input)]);
     file.write_summary(s);
     file.commit();
@@ -293,7 +251,7 @@ void run_response(const ModelOptions& opt, const ExcitationFlags& ef, const Resp
   const std::size_t nd = static_cast<std::size_t>(sys.size()), ns = r.speeds();
 
   Summary s("response");
-  add_model_items(s, n, sys);
+  experiments::add_model_summary(s, n, sys);
   s.add("excitation", ro.excitation);
   s.add("speed_min_rpm", r.range.min_rpm, "rpm").add("speed_max_rpm", r.range.max_rpm, "rpm").add("points", ro.points);
   NamedValues peak, at;
@@ -329,7 +287,7 @@ void run_response(const ModelOptions& opt, const ExcitationFlags& ef, const Resp
     for (std::size_t d = 0; d < nd; ++d)
       f.write_series("amplitude_" + sys.dof_names[d], std::span<const double>(amp.data() + d * ns, ns), "rad/(N*m)");
     f.write_dataset("/response/amplitude", amp, {nd, ns}, "rad/(N*m)");
-    f.write_attribute("/response", "dof_names", join(sys.dof_names));
+    f.write_attribute("/response", "dof_names", experiments::join_names(sys.dof_names));
     f.write_attribute("/response", "excitation", ro.excitation);
     f.write_summary(s);
     f.commit();
@@ -422,7 +380,7 @@ void run_sensitivity(const ModelOptions& base, const SensitivityOptions& so, con
           a.push_back(std::abs(H[i](static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k))));
       f.write_dataset("/points/" + std::to_string(i) + "/frf_amplitude", a, {nd, nf}, "rad/(N*m)");
     }
-    f.write_attribute("/points", "dof_names", join(dofs));
+    f.write_attribute("/points", "dof_names", experiments::join_names(dofs));
     f.write_attribute("/points", "parameter", so.parameter);
     f.write_attribute("/points", "input", fo.input);
     f.write_summary(s);

@@ -40,14 +40,17 @@ void CycleOptions::add_to(CLI::App& command) {
   command.add_option("--step", step_s, "time step [s] the cycle is resampled to")->capture_default_str();
 }
 
-DriveCycle CycleOptions::load(const std::string& data_dir) const {
+DriveCycle on_step(const DriveCycle& c, double step_s) {
   HHV_THROW_UNLESS(std::isfinite(step_s) && step_s > 0.0, "--step must be > 0 s");
-  DriveCycle c = load_drive_cycle(cycle, data_dir);
-  // Resample unless the cycle is already on this step (most are 1 Hz).
   const auto& t = c.time_s();
   bool uniform = true;
   for (std::size_t k = 1; k < t.size() && uniform; ++k) uniform = std::abs(t[k] - t[k - 1] - step_s) < 1e-9;
   return uniform ? c : c.resampled(step_s);
+}
+
+DriveCycle CycleOptions::load(const std::string& data_dir) const {
+  HHV_THROW_UNLESS(std::isfinite(step_s) && step_s > 0.0, "--step must be > 0 s");
+  return on_step(load_drive_cycle(cycle, data_dir), step_s);
 }
 
 CLI::Option* limit_size(CLI::Option* option, double lo, double hi) {
@@ -122,9 +125,46 @@ ctl::EmsOptions EmsCliOptions::resolved() const {
   return o;
 }
 
-const ctl::EvaluatedRun& require_completed(const ctl::EvaluatedRun& run) {
-  if (!run.ok()) throw InfeasibleError(run.run.message);
-  return run;
+void DpCliOptions::add_to(CLI::App& dp) {
+  dp.add_option("--p0-MPa", p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
+  dp.add_option("--p-min-MPa", pmin_MPa, "lower end of the pressure grid [MPa] (default hpa.pressure_min_MPa)");
+  dp.add_option("--p-max-MPa", pmax_MPa, "upper end of the pressure grid [MPa] (default hpa.pressure_max_MPa)");
+  grid_points(dp.add_option("--grid-pressure", ems.problem.pressure_points, "pressure grid points"))
+      ->capture_default_str();
+  grid_points(dp.add_option("--grid-displacement", ems.problem.displacement_points,
+                            "HPM displacement grid points on [-1, 1] (odd: the grid holds x = 0)"),
+              3)
+      ->capture_default_str();
+  thread_count(dp.add_option("--threads", ems.threads, "OpenMP threads (0 = OpenMP default)"))->capture_default_str();
+  dp.add_option("--final-tolerance-MPa", final_tolerance_MPa, "final pressure window [p0, p0 + this] [MPa]")
+      ->capture_default_str();
+  dp.add_flag("--cap-demand", ems.plant.cap_demand,
+              "lower the acceleration of steps beyond the powertrain's capability instead of exit 3");
+  dp.add_option("--engine-stop", engine_stop,
+                "engine while declutched and at standstill: start-stop (off) or idle; default start-stop for "
+                "the PHHV, idle for the original vehicle")
+      ->check(CLI::IsMember({"start-stop", "idle"}));
+  dp.add_option("--shift-penalty-g", shift_penalty_g,
+                "fuel-equivalent cost of one change between coupled gears [g], on top of its rotating energy")
+      ->capture_default_str();
+  dp.add_flag("--save-cost-to-go", save_cost_to_go, "store the cost-to-go J_k(P) in the result file");
+}
+
+ctl::EmsOptions DpCliOptions::resolved() const {
+  HHV_THROW_UNLESS(engine_stop.empty() || engine_stop == "start-stop" || engine_stop == "idle",
+                   "--engine-stop = '" + engine_stop + "' must be start-stop or idle");
+  ctl::EmsOptions o = ems;
+  if (p0_MPa) o.p0 = units::MPa_to_Pa(*p0_MPa);
+  if (pmin_MPa) o.plant.pressure_min = units::MPa_to_Pa(*pmin_MPa);
+  if (pmax_MPa) o.plant.pressure_max = units::MPa_to_Pa(*pmax_MPa);
+  if (!engine_stop.empty())
+    o.plant.engine_stop = engine_stop == "idle" ? plant::EngineStopPolicy::Idle : plant::EngineStopPolicy::StartStop;
+  o.problem.final_tolerance = units::MPa_to_Pa(final_tolerance_MPa);
+  o.problem.shift_penalty = shift_penalty_g * 1e-3;
+  o.keep_cost_to_go = save_cost_to_go;
+  auto bar = std::make_shared<ProgressBar>("hhv dp");
+  o.dp_progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
+  return o;
 }
 
 }  // namespace hhv::cli

@@ -41,6 +41,10 @@ struct CycleOptions {
   DriveCycle load(const std::string& data_dir) const;
 };
 
+/// The cycle on a fixed step: resampled (DriveCycle::resampled) unless every sample is already
+/// `step_s` apart (most cycles are 1 Hz). @throws InputError for a step that is not > 0.
+DriveCycle on_step(const DriveCycle& cycle, double step_s);
+
 /// The check of a size flag against hhv's limits (core/limits.hpp): a whole number in [lo, hi],
 /// parsed as a number first, so "-5" or "1e30" is refused with the range, not wrapped or allocated.
 CLI::Option* limit_size(CLI::Option* option, double lo, double hi);
@@ -76,7 +80,21 @@ struct EmsCliOptions {
   ctl::EmsOptions resolved() const;
 };
 
-/// The run if it completed; @throws InfeasibleError with its message (exit 3) otherwise.
-const ctl::EvaluatedRun& require_completed(const ctl::EvaluatedRun& run);
+/// The options of `hhv dp` (controllers/ems_case.hpp), in the flags' units.
+struct DpCliOptions {
+  ctl::EmsOptions ems;  // grids, threads, cap_demand (SI; the rest is set by resolved())
+  std::optional<double> p0_MPa, pmin_MPa, pmax_MPa;
+  double final_tolerance_MPa = units::Pa_to_MPa(dp::VehicleProblemOptions{}.final_tolerance);
+  double shift_penalty_g = dp::VehicleProblemOptions{}.shift_penalty * 1e3;
+  bool save_cost_to_go = false;
+  std::string engine_stop;  // "", "start-stop" or "idle"; "" = the vehicle kind's default
+
+  /// Adds --p0-MPa, --p-min-MPa, --p-max-MPa, --grid-pressure, --grid-displacement, --threads,
+  /// --final-tolerance-MPa, --cap-demand, --engine-stop, --shift-penalty-g, --save-cost-to-go.
+  void add_to(CLI::App& command);
+  /// The options in SI units, with a DP progress bar on stderr.
+  /// @throws InputError for an unknown engine stop.
+  ctl::EmsOptions resolved() const;
+};
 
 }  // namespace hhv::cli

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 
 namespace hhv::cli {
@@ -27,6 +28,43 @@ void ProgressBar::update(std::size_t done, std::size_t total) {
   const int w = 40, n = pct * w / 100;
   std::fprintf(stderr, "\r%s [%.*s%*s] %3d%%", label_.c_str(), n, "########################################", w - n, "",
                pct);
+  std::fflush(stderr);
+}
+
+}  // namespace hhv::cli
+
+namespace hhv::cli {
+namespace {
+
+std::string format_seconds(double s) {
+  char b[32];
+  if (!std::isfinite(s)) return "?";
+  if (s < 120)
+    std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 7200)
+    std::snprintf(b, sizeof b, "%.1f min", s / 60);
+  else
+    std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  return b;
+}
+
+}  // namespace
+
+SweepProgressLines::SweepProgressLines(std::string label) : label_(std::move(label)) {}
+
+void SweepProgressLines::operator()(const design::SweepProgress& p) {
+  using Clock = std::chrono::steady_clock;
+  if (p.point == nullptr) {
+    std::fprintf(stderr, "%s: %zu points, %zu finished before, %zu to do on %d rank(s), %d x %d threads per rank\n",
+                 label_.c_str(), p.points, p.resumed, p.to_do, p.ranks, p.threads_outer, p.threads_inner);
+    return;
+  }
+  if (Clock::now() - last_ < std::chrono::seconds(1) && p.computed != p.to_do) return;
+  last_ = Clock::now();
+  const double rate = p.elapsed_seconds > 0 ? static_cast<double>(p.computed) / p.elapsed_seconds : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(p.to_do - p.computed) / rate : NAN;
+  std::fprintf(stderr, "%s: %zu/%zu points done, %.2f points/s, ETA %s\n", label_.c_str(), p.resumed + p.computed,
+               p.points, rate, format_seconds(eta).c_str());
   std::fflush(stderr);
 }
 

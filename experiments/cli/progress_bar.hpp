@@ -1,11 +1,14 @@
-// A percentage bar on stderr for long solves: drawn only when stderr is a terminal and the solve
-// has run for more than a second, and ended with a newline when it reaches 100 %, so that one bar
-// serves several solves in a row (hhv compare).
+// Progress on stderr for long runs: a percentage bar for solves, drawn only when stderr is a
+// terminal and the solve has run for more than a second, and ended with a newline when it reaches
+// 100 %, so that one bar serves several solves in a row (hhv compare); and the progress lines of a
+// sweep (points done, rate, ETA), which go to logs as well.
 #pragma once
 
 #include <chrono>
 #include <cstddef>
 #include <string>
+
+#include "design/sweep.hpp"
 
 namespace hhv::cli {
 
@@ -20,6 +23,19 @@ class ProgressBar {
   bool tty_ = false, shown_ = false;
   int last_ = -1;
   std::chrono::steady_clock::time_point t0_;
+};
+
+/// A sweep's design::SweepOptions::progress lines: the plan before the first point, then points
+/// done, rate and ETA at most once a second (and at the last point).
+class SweepProgressLines {
+ public:
+  /// `label` begins each line ("hhv sweep").
+  explicit SweepProgressLines(std::string label);
+  void operator()(const design::SweepProgress& p);
+
+ private:
+  std::string label_;
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now() - std::chrono::seconds(10);
 };
 
 }  // namespace hhv::cli
