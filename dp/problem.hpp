@@ -23,6 +23,10 @@
 //     //           std::size_t mode_of_control(std::size_t c) const; the mode combination c enters
 //     //           void transition_costs(std::size_t k, const StepCache&, std::span<double> t) const;
 //     //             t[a*M + b]: finite cost of entering mode b at step k from mode a
+//     // optional: void prepare_forward_step(std::size_t k, StepCache& cache) const;  the forward
+//     //           pass's preparation instead of prepare_step: it evaluates off-grid points only
+//     //           (slab.on_grid false), so a problem that tabulates a step over the grid nodes
+//     //           (python/: the model's table) can skip that table there.
 //     // optional: std::vector<std::string> signal_names() const;
 //     //           void signals(std::size_t k, const StepCache&, std::span<const double> x,
 //     //                        std::size_t control, std::span<double> out) const;
@@ -88,6 +92,11 @@ concept HasModes = requires(const P& p, std::size_t k, const typename P::StepCac
   { p.num_modes() } -> std::convertible_to<std::size_t>;
   { p.mode_of_control(k) } -> std::convertible_to<std::size_t>;
   p.transition_costs(k, cache, t);
+};
+
+template <class P>
+concept HasForwardPreparation = requires(const P& p, std::size_t k, typename P::StepCache& cache) {
+  p.prepare_forward_step(k, cache);
 };
 
 template <class P>

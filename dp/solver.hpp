@@ -276,9 +276,17 @@ class DpSolver {
 
   bool use_lines() const { return opt_.boundary == BoundaryMethod::kLine; }
 
-  // Step k's invariants into cache slot `slot` (and its transition costs, modes).
-  void prepare(std::size_t k, std::size_t slot) {
-    p_.prepare_step(k, caches_[slot]);
+  // Step k's invariants into cache slot `slot` (and its transition costs, modes); `forward`: for
+  // the forward pass, which evaluates off-grid points only.
+  void prepare(std::size_t k, std::size_t slot, bool forward = false) {
+    if constexpr (HasForwardPreparation<P>) {
+      if (forward)
+        p_.prepare_forward_step(k, caches_[slot]);
+      else
+        p_.prepare_step(k, caches_[slot]);
+    } else {
+      p_.prepare_step(k, caches_[slot]);
+    }
     if constexpr (HasModes<P>)
       p_.transition_costs(k, static_cast<const typename P::StepCache&>(caches_[slot]),
                           std::span<double>(transition_[slot]));
@@ -792,7 +800,7 @@ class DpSolver {
     std::size_t mode = mode0_;
     tr.mode[0] = static_cast<std::uint32_t>(mode);
     for (std::size_t k = 0; k < N_; ++k) {
-      prepare(k, 0);
+      prepare(k, 0, true);
       std::int32_t arg = -1;
       const detail::Line L1 = use_lines() ? lines_[k + 1] : detail::Line{};
       double transition = 0.0;

@@ -368,6 +368,53 @@ TEST(DpSolver, NextStateSharedAcrossControlSubsetIsBitwiseIdentical) {
   }
 }
 
+// A problem with prepare_forward_step(): it records which preparation each pass called and marks
+// the forward pass's caches, whose slabs must all be off-grid points.
+struct ForwardPreparedProblem : AffineProblem {
+  struct StepCache : AffineProblem::StepCache {
+    bool forward = false;
+  };
+  mutable std::vector<std::pair<char, std::size_t>> calls;  // ('b' | 'f', k)
+  mutable bool grid_slab_in_forward = false;
+  void prepare_step(std::size_t k, StepCache& c) const {
+    AffineProblem::prepare_step(k, c);
+    c.forward = false;
+    calls.emplace_back('b', k);
+  }
+  void prepare_forward_step(std::size_t k, StepCache& c) const {
+    AffineProblem::prepare_step(k, c);
+    c.forward = true;
+    calls.emplace_back('f', k);
+  }
+  void evaluate(std::size_t k, const StepCache& c, const SlabView& v) const {
+    grid_slab_in_forward = grid_slab_in_forward || (c.forward && v.on_grid);
+    AffineProblem::evaluate(k, c, v);
+  }
+};
+
+TEST(DpSolver, ForwardPassUsesItsOwnPreparationAndOffGridPointsOnly) {
+  ForwardPreparedProblem p;
+  static_cast<AffineProblem&>(p) = medium_problem(1);
+  const AffineProblem plain = medium_problem(1);
+  DpOptions opt;
+  opt.threads = 1;
+  DpSolver<ForwardPreparedProblem> a(p, opt);
+  DpSolver<AffineProblem> b(plain, opt);
+  const std::vector<double> x0{0.4321};
+  const DpResult& ra = a.solve(x0);
+  const DpResult& rb = b.solve(x0);
+  ASSERT_TRUE(ra.ok() && rb.ok());
+  const std::size_t N = p.steps;
+  ASSERT_EQ(p.calls.size(), 2 * N);
+  for (std::size_t i = 0; i < N; ++i) {
+    EXPECT_EQ(p.calls[i], std::make_pair('b', N - 1 - i));  // backward: every step once, last first
+    EXPECT_EQ(p.calls[N + i], std::make_pair('f', i));      // forward: every step once
+  }
+  EXPECT_FALSE(p.grid_slab_in_forward);
+  EXPECT_EQ(ra.cost, rb.cost);
+  EXPECT_EQ(ra.trajectory.control, rb.trajectory.control);
+}
+
 TEST(DpSolver, FinalStateWindowIsMet) {
   const AffineProblem p = medium_problem(1);
   DpOptions opt;
