@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HHV_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HHV_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(HHV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HHV_PYTHON "Build the Python package (python/) when Python and pybind11 are found" ON)
 # Tuned for the build machine's CPU (binaries not portable): ~15 % faster DP on one thread here.
 # No FMA contraction, so results stay bitwise those of a default build; no AVX-512, whose GCC 12
 # intrinsics headers raise hundreds of false -Wmaybe-uninitialized warnings.
@@ -27,6 +28,8 @@ if(HHV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+include(cmake/hhv_python.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -51,6 +54,9 @@ add_subdirectory(controllers/transient)
 add_subdirectory(vibration)
 add_subdirectory(design)
 add_subdirectory(experiments)
+if(HHV_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 include(cmake/hhv_package.cmake)
 
 if(HHV_BUILD_TESTS)

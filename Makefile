@@ -30,9 +30,10 @@ test: build
 	$(TEST_ENV) ctest --test-dir $(BUILD) $(CTEST_FLAGS)
 
 # ASan + UBSan with assertions on, at -O1 -g1: about half the compile time of -O2 -g, and stack
-# traces still name file and line (CI runs this after `make test`; keep both under 30 min).
+# traces still name file and line (CI runs this after `make test`; keep both under 30 min). Without the
+# Python package: ASan inside the interpreter is not workable (cmake/hhv_python.cmake).
 test-sanitize: deps
-	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DHHV_SANITIZE=ON -DHHV_BUILD_BENCH=OFF
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DHHV_SANITIZE=ON -DHHV_BUILD_BENCH=OFF -DHHV_PYTHON=OFF
 	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	$(TEST_ENV) ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(SANITIZE_BUILD) $(CTEST_FLAGS)
 

@@ -34,6 +34,12 @@ function(hhv_add_module name)
     add_library(${target} INTERFACE)
     set(scope INTERFACE)
   endif()
+  if(sources AND HHV_BUILD_PYTHON)
+    # linked into the Python module (python/), a shared library: -fPIC, and -fno-semantic-interposition
+    # keeps the inlining of the -fPIE code the compiler makes by default, so the DP's speed stays
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
   add_library(hhv::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
   # The repository root is the include root, in the build tree and (as include/) once installed.

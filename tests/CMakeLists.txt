@@ -37,3 +37,16 @@ endif()
 
 # The module layering of docs/architecture.md: no include against its direction.
 add_test(NAME IncludeGraph.NoUpwardEdge COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/include_graph.py)
+
+# The Python package's pytest suites (tests/python/, docs/python.md): one ctest per file, run by the
+# interpreter the module was built for, importing it from build/python.
+if(HHV_BUILD_PYTHON)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(test_file ${python_tests})
+    get_filename_component(stem ${test_file} NAME_WE)
+    add_test(NAME python.${stem} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${stem} PROPERTIES TIMEOUT 300 LABELS python
+                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HHV_BINARY=$<TARGET_FILE:hhv>;HHV_SHARED_DATA=${HHV_SHARED_DATA}")
+  endforeach()
+endif()

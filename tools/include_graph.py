@@ -2,9 +2,9 @@
 """The module include graph of hhv: which module's sources include which module's headers.
 
 Modules are core, plant (core/plant/), control (controllers/control/), dp, vibration, controllers,
-transient (controllers/transient/), design and experiments; an edge A -> B means a file of A
+transient (controllers/transient/), design, experiments and python (the Python package's bindings); an edge A -> B means a file of A
 includes a header of B. The allowed direction (docs/architecture.md) is
-core <- plant <- {dp, controllers, vibration} <- design <- experiments, plus dp <- controllers,
+core <- plant <- {dp, controllers, vibration} <- design <- experiments <- python, plus dp <- controllers,
 vibration <- controllers, core <- control <- transient <- {vibration, plant} and transient <- design. Prints the edges with their counts and every edge against that direction
 (the exit status is 1 if there is one). --dot writes the graph in Graphviz's format.
 
@@ -16,8 +16,8 @@ import re
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-ORDER = ["core", "plant", "control", "dp", "vibration", "controllers", "transient", "design", "experiments"]
-FOLDERS = ["core", "dp", "vibration", "controllers", "design", "experiments"]
+ORDER = ["core", "plant", "control", "dp", "vibration", "controllers", "transient", "design", "experiments", "python"]
+FOLDERS = ["core", "dp", "vibration", "controllers", "design", "experiments", "python"]
 # may use: each module and the modules it may include
 ALLOWED = {
     "core": {"core"},
@@ -28,7 +28,8 @@ ALLOWED = {
     "controllers": {"controllers", "control", "dp", "vibration", "plant", "core"},
     "transient": {"transient", "control", "vibration", "plant", "core"},
     "design": {"design", "transient", "controllers", "control", "dp", "vibration", "plant", "core"},
-    "experiments": set(ORDER),
+    "experiments": set(ORDER) - {"python"},
+    "python": set(ORDER),
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 
