@@ -161,7 +161,7 @@ def main():
     t0 = time.perf_counter()
     solution = solve(data, args.grid_soc, args.grid_u, args.threads)
     seconds = time.perf_counter() - t0
-    print(f"DPM HEV on {args.grid_soc} x {args.grid_u}: fuel {solution.stage_cost.sum():.7f} kg, final SoC "
+    print(f"DPM HEV on {args.grid_soc} x {args.grid_u}: fuel {solution.cost:.7f} kg, final SoC "
           f"{solution.x[-1, 0]:.5f}, solve {solution.solve_seconds:.3f} s ({seconds:.3f} s with the set-up)")
 
 

@@ -40,6 +40,34 @@ def test_two_states_separate_into_two_one_state_problems():
     assert s.u.shape == (8, 2)
 
 
+def test_two_engine_threads_give_the_same_bits():
+    # the second thread evaluates off-grid points of the boundary lines too, taking the GIL from
+    # an OpenMP thread
+    def stage_dependent(x, u, k):
+        return x[:, 0] + u[:, [0]], (u[:, [0]] - np.sin(k)) ** 2 + 0.01 * x[:, 0] ** 2, None
+
+    kw = dict(grid=(-5.0, 5.0, 201), controls=(-1.0, 1.0, 9), steps=30, x0=0.3, final=(1.0, 1.2),
+              boundary="line", progress=False)
+    one, two = hhv.dp_solve(stage_dependent, threads=1, **kw), hhv.dp_solve(stage_dependent, threads=2, **kw)
+    assert two.threads == 2
+    assert one.cost == two.cost
+    np.testing.assert_array_equal(one.x, two.x)
+    np.testing.assert_array_equal(one.boundary_line["lo"], two.boundary_line["lo"])
+
+
+def test_ctrl_c_in_a_solve_raises_keyboard_interrupt():
+    import _thread
+
+    def interrupted(x, u, k):
+        if k == 10:
+            _thread.interrupt_main()  # as SIGINT
+        return move(x, u, k)
+
+    with pytest.raises(KeyboardInterrupt):
+        hhv.dp_solve(interrupted, grid=(0.0, 10.0, 21), controls=(-1.0, 1.0, 5), steps=20, x0=0.0, threads=1,
+                     progress=False)
+
+
 def test_the_model_is_called_once_per_stage_over_the_grid():
     calls = []
 
@@ -117,6 +145,6 @@ def test_dpm_hev_in_python_is_the_cpp_port(shared_data):
     s = example.solve(example.load(shared_data / "dpm_hev_example"), 61, 21, threads=1)
     cli = json.loads(subprocess.run([HHV, "dp-example", "dpm-hev", "--grid-soc", "61", "--grid-u", "21",
                                      "--threads", "1", "--json"], check=True, capture_output=True, text=True).stdout)
-    assert s.stage_cost.sum() == pytest.approx(cli["fuel_kg"], rel=1e-9)
+    assert s.cost == pytest.approx(cli["fuel_kg"], rel=1e-9)  # measured: bitwise equal
     assert s.x[-1, 0] == pytest.approx(cli["soc_final"], rel=1e-9)
     assert s.cost_to_go_initial == pytest.approx(cli["cost_to_go_initial_kg"], rel=1e-9)
