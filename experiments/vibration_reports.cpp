@@ -100,8 +100,8 @@ std::string quarter_car_toml(const vibration::QuarterCarParams& q) {
 
 void write_quarter_car_report(ResultFile& file, const QuarterCarReport& r) {
   const auto& modes = r.modes;
-  file.write_dataset("/quarter_car/frequencies_Hz", modes.natural_frequencies_Hz,
-                     {modes.natural_frequencies_Hz.size()}, "Hz");
+  file.write_dataset("/quarter_car/frequencies_Hz", modes.natural_frequencies_Hz, {modes.natural_frequencies_Hz.size()},
+                     "Hz");
   file.write_dataset("/quarter_car/damping_ratios", modes.damping_ratios, {modes.damping_ratios.size()}, "1");
   file.write_dataset("/quarter_car/undamped_frequencies_Hz", r.undamped_frequencies_Hz, {2}, "Hz");
   file.write_dataset("/frf/frequencies_Hz", r.frequencies_Hz, {r.frequencies_Hz.size()}, "Hz");

@@ -29,10 +29,10 @@ std::string join_names(const std::vector<std::string>& names);
 /// `hhv modal`: the undamped modes and the damped natural frequencies of one assembled system.
 struct ModalReport {
   std::vector<std::string> dof_names;
-  vibration::ModalResult modes;                        ///< undamped, ascending; shapes per column
+  vibration::ModalResult modes;                       ///< undamped, ascending; shapes per column
   std::vector<double> damped_natural_frequencies_Hz;  ///< |λ|/2π of the modes that are not overdamped
-  std::vector<double> damping_ratios;                  ///< of the same modes
-  std::string network_toml;                            ///< the network as run (result files' config_toml)
+  std::vector<double> damping_ratios;                 ///< of the same modes
+  std::string network_toml;                           ///< the network as run (result files' config_toml)
   /// add_model_summary's items, rigid_body_modes, highest_frequency_Hz, highest_damped_natural_frequency_Hz.
   Summary summary{"modal"};
 };
@@ -54,7 +54,7 @@ struct FrfRange {
 struct QuarterCarReport {
   vibration::QuarterCarParams params;
   std::array<double, 2> undamped_frequencies_Hz{};
-  vibration::QuarterCarModes modes;   ///< damped natural frequencies |λ|/2π and damping ratios
+  vibration::QuarterCarModes modes;    ///< damped natural frequencies |λ|/2π and damping ratios
   std::vector<double> frequencies_Hz;  ///< of the FRF
   Eigen::MatrixXcd frf;                ///< vibration::quarter_car_outputs() × frequencies
   /// vehicle, sprung_mass_kg, unsprung_mass_kg, frf_peak_frequency_Hz, frf_peak_amplitude.

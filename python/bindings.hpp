@@ -10,9 +10,9 @@
 #include <pybind11/stl.h>
 
 #include <optional>
-#include <type_traits>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "core/drive_cycle.hpp"

@@ -66,7 +66,8 @@ DriveCycle as_cycle(const py::object& cycle) {
   }
 }
 
-Options::Options(std::string function, py::kwargs kwargs) : function_(std::move(function)), kwargs_(std::move(kwargs)) {}
+Options::Options(std::string function, py::kwargs kwargs)
+    : function_(std::move(function)), kwargs_(std::move(kwargs)) {}
 
 void Options::refuse(const char* name, const py::object& value, const std::string& expected) const {
   throw InputError(function_ + ": " + name + " = " + py::repr(value).cast<std::string>() + " must be " + expected);

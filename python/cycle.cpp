@@ -8,11 +8,12 @@ namespace hhv::python {
 
 void bind_cycle(py::module_& m) {
   py::class_<DriveCycle>(m, "Cycle", "A driving cycle: speed over time, linear between samples.")
-      .def(py::init([](const std::vector<double>& time_s, const std::vector<double>& speed_kmh, const std::string& name) {
-             std::vector<double> speed_mps(speed_kmh.size());
-             for (std::size_t k = 0; k < speed_kmh.size(); ++k) speed_mps[k] = units::kmh_to_mps(speed_kmh[k]);
-             return DriveCycle(name, time_s, std::move(speed_mps), CycleLimits{}, "hhv.Cycle(" + name + ")");
-           }),
+      .def(py::init(
+               [](const std::vector<double>& time_s, const std::vector<double>& speed_kmh, const std::string& name) {
+                 std::vector<double> speed_mps(speed_kmh.size());
+                 for (std::size_t k = 0; k < speed_kmh.size(); ++k) speed_mps[k] = units::kmh_to_mps(speed_kmh[k]);
+                 return DriveCycle(name, time_s, std::move(speed_mps), CycleLimits{}, "hhv.Cycle(" + name + ")");
+               }),
            py::arg("time_s"), py::arg("speed_kmh"), py::arg("name") = "custom",
            "A cycle from sample times (s, strictly increasing) and speeds (km/h, >= 0).")
       .def_static(
@@ -20,15 +21,17 @@ void bind_cycle(py::module_& m) {
           py::arg("name"), py::arg("data_dir") = "",
           "A built-in cycle (nedc, ece15, eudc), a name on the data path (udds, ...) or a CSV file "
           "(time_s,speed_kmh or time_s,speed_mps).")
-      .def("stats", [](const DriveCycle& c) { return to_dict(experiments::cycle_summary(c)); },
-           "Duration, distance, speeds, idle share, stops, accelerations: the keys of `hhv cycle info --json`.")
+      .def(
+          "stats", [](const DriveCycle& c) { return to_dict(experiments::cycle_summary(c)); },
+          "Duration, distance, speeds, idle share, stops, accelerations: the keys of `hhv cycle info --json`.")
       .def("resampled", &DriveCycle::resampled, py::arg("step_s"), "The cycle on a fixed step (linear interpolation).")
       .def_property_readonly("name", &DriveCycle::name)
       .def_property_readonly("time_s", [](const DriveCycle& c) { return to_array(c.time_s()); })
       .def_property_readonly("speed_kmh",
                              [](const DriveCycle& c) {
                                py::array_t<double> a = to_array(c.speed_mps());
-                               for (double& v : std::span<double>(a.mutable_data(), c.samples())) v = units::mps_to_kmh(v);
+                               for (double& v : std::span<double>(a.mutable_data(), c.samples()))
+                                 v = units::mps_to_kmh(v);
                                return a;
                              })
       .def_property_readonly("speed_mps", [](const DriveCycle& c) { return to_array(c.speed_mps()); })

@@ -1,10 +1,11 @@
 // hhv.sweep: `hhv sweep` (design/sweep.hpp, design/sweep_table.hpp) on a study file or on a dict of
 // the same keys, without the GIL; Ctrl-C stops it after the points running (SweepOptions::cancel).
 // No checkpoint: a sweep from Python is resumed by the caller, not by a file.
+#include <toml++/toml.h>
+
 #include <atomic>
 #include <memory>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/error.hpp"
 #include "design/mpi_context.hpp"
@@ -57,7 +58,8 @@ void insert(toml::table& t, const std::string& key, const py::handle& v, const s
 
 toml::array to_toml_array(const py::sequence& s, const std::string& where) {
   toml::array a;
-  for (const py::handle item : s) add_value([&](auto&& node) { a.push_back(std::forward<decltype(node)>(node)); }, item, where);
+  for (const py::handle item : s)
+    add_value([&](auto&& node) { a.push_back(std::forward<decltype(node)>(node)); }, item, where);
   return a;
 }
 
@@ -112,8 +114,9 @@ void bind_design(py::module_& m) {
       .def_property_readonly(
           "timing", [](const SweepRun& r) { return columns_of(design::timing_table(*r.evaluator, r.result)); },
           "Seconds per point and case (plant set-up, DP, rule).")
-      .def_property_readonly("study_toml", [](const SweepRun& r) { return design::to_toml(r.evaluator->study()); },
-                             "The resolved study, every key.")
+      .def_property_readonly(
+          "study_toml", [](const SweepRun& r) { return design::to_toml(r.evaluator->study()); },
+          "The resolved study, every key.")
       .def("to_hdf5", &SweepRun::to_hdf5, py::arg("path"), "Writes `hhv sweep -o`'s file: /points, /timing, /study.");
 
   m.def(

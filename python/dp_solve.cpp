@@ -31,9 +31,8 @@ std::vector<double> axis_points(const py::handle& a, const std::string& what) {
 
 // One axis (an array or a (lo, hi, n) tuple) or a list of them.
 std::vector<py::object> axes_of(const py::object& spec) {
-  const bool one = py::isinstance<py::array>(spec) ||
-                   (py::isinstance<py::tuple>(spec) && py::len(spec) == 3 &&
-                    py::isinstance<py::int_>(spec.cast<py::tuple>()[2]));
+  const bool one = py::isinstance<py::array>(spec) || (py::isinstance<py::tuple>(spec) && py::len(spec) == 3 &&
+                                                       py::isinstance<py::int_>(spec.cast<py::tuple>()[2]));
   std::vector<py::object> out;
   if (one) {
     out.push_back(spec);
@@ -78,8 +77,8 @@ std::vector<double> per_dimension(const py::handle& v, std::size_t dims, const s
   } catch (const py::cast_error&) {
     throw InputError("dp_solve: " + what + " must be a number or one per state dimension");
   }
-  HHV_THROW_UNLESS(out.size() == dims, "dp_solve: " + what + " has " + std::to_string(out.size()) +
-                                           " values for " + std::to_string(dims) + " state dimensions");
+  HHV_THROW_UNLESS(out.size() == dims, "dp_solve: " + what + " has " + std::to_string(out.size()) + " values for " +
+                                           std::to_string(dims) + " state dimensions");
   return out;
 }
 
@@ -146,7 +145,8 @@ py::object solution(const dp::DpResult& r, const ModelProblem& p) {
   d["control_index"] = control;
   d["stage_cost"] = to_array(tr.stage_cost);
   py::array_t<std::int64_t> inf(static_cast<py::ssize_t>(r.infeasible_nodes_per_step.size()));
-  for (std::size_t k = 0; k < r.infeasible_nodes_per_step.size(); ++k) inf.mutable_at(k) = r.infeasible_nodes_per_step[k];
+  for (std::size_t k = 0; k < r.infeasible_nodes_per_step.size(); ++k)
+    inf.mutable_at(k) = r.infeasible_nodes_per_step[k];
   d["infeasible_nodes_per_step"] = inf;
   d["boundary_line"] = py::none();
   if (!r.line_lo.empty()) {

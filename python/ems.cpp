@@ -3,6 +3,7 @@
 // DpCliOptions, EmsCliOptions, CycleOptions' step). The solves run without the GIL.
 #include <memory>
 
+#include "core/format.hpp"
 #include "core/result_file.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/ems_reports.hpp"
@@ -66,7 +67,7 @@ void take_ems_options(Options& o, cli::EmsCliOptions& e) {
 
 // The cycle on the run's step (--step, default 1 s) and the progress option, taken last.
 DriveCycle take_step(Options& o, const py::object& cycle) {
-  double step = 1.0;
+  double step = cli::CycleOptions{}.step_s;
   o.take("step", step);
   return cli::on_step(as_cycle(cycle), step);
 }
@@ -94,8 +95,31 @@ py::dict series_units_of(const RunResult& r) {
   return d;
 }
 
-const char* kRunOptionsDoc =
-    "Options (the command's flags in snake case, the same defaults): ";
+std::string n(double v) { return format_number(v); }
+
+// The docstrings name the defaults of the option structs, so that they cannot drift.
+std::string dp_doc() {
+  const cli::DpCliOptions d;
+  return "The global-optimal fuel by dynamic programming (`hhv dp`, thesis §3.2).\n\n"
+         "Options (the command's flags in snake case, its defaults): p0_MPa, p_min_MPa, p_max_MPa, grid_pressure (" +
+         std::to_string(d.ems.problem.pressure_points) + "), grid_displacement (" +
+         std::to_string(d.ems.problem.displacement_points) + "), threads (0: all cores), final_tolerance_MPa (" +
+         n(d.final_tolerance_MPa) + "), cap_demand (False), engine_stop ('start-stop' | 'idle'), shift_penalty_g (" +
+         n(d.shift_penalty_g) + "), save_cost_to_go (False), step (" + n(cli::CycleOptions{}.step_s) +
+         " s), progress (True: a bar on a terminal's stderr).\n"
+         "vehicle: a Vehicle or a preset name; cycle: a Cycle or a name. Raises InputError, InfeasibleError.";
+}
+
+std::string ems_options_doc() {
+  const cli::EmsCliOptions e;
+  return "Options (the command's flags in snake case, its defaults): schedule ('" + e.ems.rule.schedule +
+         "' | 'economic' | 'dynamic' | a CSV file), hysteresis_kmh (" + n(e.ems.rule.hysteresis_kmh) +
+         "), pressure_reserve_MPa (" + n(e.reserve_MPa) +
+         "), p0_MPa, cap_demand, grid_pressure, grid_displacement, threads (the DP of schedule 'dp'), "
+         "ecms_factor_g_per_kWh (0: 0.85 x the best BSFC), aecms_gain (" +
+         n(e.ems.ecms.adaptation_gain) + "), ecms_shift_penalty_g (0), step (" + n(cli::CycleOptions{}.step_s) +
+         " s), progress (True).";
+}
 
 }  // namespace
 
@@ -129,7 +153,8 @@ void bind_ems(py::module_& m) {
           },
           "hhv.dp with save_cost_to_go=True: J_k at every pressure node, (steps + 1) x nodes (kg); else None.")
       .def_property_readonly("vehicle", [](const RunResult& r) { return r.ems_case().vehicle; })
-      .def_property_readonly("cycle", [](const RunResult& r) { return r.cycle; }, "The cycle as run (on its step).")
+      .def_property_readonly(
+          "cycle", [](const RunResult& r) { return r.cycle; }, "The cycle as run (on its step).")
       .def("to_hdf5", &RunResult::to_hdf5, py::arg("path"),
            "Writes the command's result file (-o): /series, /trajectory, /summary, ... (atomically).");
 
@@ -169,13 +194,7 @@ void bind_ems(py::module_& m) {
         }
         return r;
       },
-      py::arg("vehicle"), py::arg("cycle"),
-      (std::string("The global-optimal fuel by dynamic programming (`hhv dp`, thesis §3.2).\n\n") + kRunOptionsDoc +
-       "p0_MPa, p_min_MPa, p_max_MPa, grid_pressure (231), grid_displacement (101), threads (0: all cores), "
-       "final_tolerance_MPa (0.2), cap_demand (False), engine_stop ('start-stop' | 'idle'), shift_penalty_g (0), "
-       "save_cost_to_go (False), step (1 s), progress (True: a bar on a terminal's stderr).\n"
-       "vehicle: a Vehicle or a preset name; cycle: a Cycle or a name. Raises InputError, InfeasibleError.")
-          .c_str());
+      py::arg("vehicle"), py::arg("cycle"), dp_doc().c_str());
 
   m.def(
       "simulate",
@@ -196,12 +215,9 @@ void bind_ems(py::module_& m) {
         return r;
       },
       py::arg("vehicle"), py::arg("cycle"), py::arg("strategy") = "rule",
-      (std::string("A practical EMS in the forward simulator on the DP's plant (`hhv simulate`): strategy 'rule' "
-                   "(thesis §3.3), 'ecms' or 'aecms'.\n\n") +
-       kRunOptionsDoc +
-       "schedule ('dp' | 'economic' | 'dynamic' | a CSV file), hysteresis_kmh (3), pressure_reserve_MPa (1), "
-       "p0_MPa, cap_demand, grid_pressure, grid_displacement, threads (the DP of schedule 'dp'), "
-       "ecms_factor_g_per_kWh (0: 0.85 x the best BSFC), aecms_gain (2), ecms_shift_penalty_g (0), step, progress.")
+      ("A practical EMS in the forward simulator on the DP's plant (`hhv simulate`): strategy 'rule' (thesis "
+       "§3.3), 'ecms' or 'aecms'.\n\n" +
+       ems_options_doc())
           .c_str());
 
   m.def(
@@ -217,10 +233,9 @@ void bind_ems(py::module_& m) {
         o.finish();
         const VehicleConfig hybrid = as_vehicle(vehicle);
         // a preset original runs at the hybrid's mass, as `hhv compare --original NAME` does
-        VehicleConfig orig = py::isinstance<py::str>(original) ? cli::VehicleOptions{original.cast<std::string>(), {},
-                                                                                     hybrid.vehicle.mass, ""}
-                                                                     .load()
-                                                               : as_vehicle(original);
+        VehicleConfig orig = py::isinstance<py::str>(original)
+                                 ? cli::VehicleOptions{original.cast<std::string>(), {}, hybrid.vehicle.mass, ""}.load()
+                                 : as_vehicle(original);
         {
           py::gil_scoped_release release;
           r.report = std::make_shared<experiments::CompareReport>(
@@ -233,7 +248,7 @@ void bind_ems(py::module_& m) {
       (std::string("The original truck and the PHHV, each by DP and by the rule-based EMS on the same plant "
                    "(`hhv compare` at one mass, Table 3.1). original: a Vehicle, or a preset loaded at the "
                    "vehicle's mass; strategies: the PHHV's practical strategies (rule, ecms, aecms).\n\n") +
-       kRunOptionsDoc + "the options of hhv.simulate.")
+       ems_options_doc())
           .c_str());
 }
 

@@ -60,7 +60,7 @@ struct StridedTable {
 struct ModelOutputs {
   std::array<StridedTable, dp::kMaxStateDims> next{};
   StridedTable cost;
-  StridedTable infeasible;  ///< data == nullptr when the model returned None
+  StridedTable infeasible;         ///< data == nullptr when the model returned None
   std::vector<py::object> arrays;  ///< keeps the viewed arrays alive; released under the GIL
 };
 

@@ -5,8 +5,9 @@
 
 PYBIND11_MODULE(_hhv, m) {
   namespace py = pybind11;
-  m.doc() = "hhv's C++ engine: vehicles, cycles, DP and practical EMS runs, design sweeps, vibration, and the "
-            "generic DP engine on Python models (docs/python.md).";
+  m.doc() =
+      "hhv's C++ engine: vehicles, cycles, DP and practical EMS runs, design sweeps, vibration, and the "
+      "generic DP engine on Python models (docs/python.md).";
   m.attr("__version__") = hhv::kToolVersion;
   m.attr("git_commit") = hhv::git_commit();
   hhv::python::bind_errors(m);

@@ -72,10 +72,12 @@ void bind_vehicle(py::module_& m) {
       .def_static(
           "from_toml", [](const std::string& text, const std::string& source) { return parse_vehicle(text, source); },
           py::arg("text"), py::arg("source") = "toml", "A vehicle from TOML text; `source` names it in messages.")
-      .def("to_toml", [](const VehicleConfig& v) { return to_toml(v); },
-           "Every key in its external unit, as `hhv vehicle show` prints it.")
-      .def("numeric_keys", [](const VehicleConfig& v) { return numeric_keys(v); },
-           "The numeric keys an override or a study axis can set.")
+      .def(
+          "to_toml", [](const VehicleConfig& v) { return to_toml(v); },
+          "Every key in its external unit, as `hhv vehicle show` prints it.")
+      .def(
+          "numeric_keys", [](const VehicleConfig& v) { return numeric_keys(v); },
+          "The numeric keys an override or a study axis can set.")
       .def_property_readonly("name", [](const VehicleConfig& v) { return v.name; })
       .def_property_readonly("kind", [](const VehicleConfig& v) { return v.has_hydraulics() ? "phhv" : "original"; })
       .def_property_readonly("mass_kg", [](const VehicleConfig& v) { return v.vehicle.mass; })

@@ -3,6 +3,7 @@
 // choose it (experiments/cli/vibration_options.hpp).
 #include <complex>
 
+#include "core/format.hpp"
 #include "core/result_file.hpp"
 #include "experiments/cli/vibration_options.hpp"
 #include "experiments/vibration_reports.hpp"
@@ -82,7 +83,8 @@ void bind_vibration(py::module_& m) {
                              [](const QuarterCarRun& r) { return to_array(r.report.modes.damping_ratios); })
       .def_property_readonly("undamped_frequencies_Hz",
                              [](const QuarterCarRun& r) { return to_array(r.report.undamped_frequencies_Hz); })
-      .def_property_readonly("frf_frequencies_Hz", [](const QuarterCarRun& r) { return to_array(r.report.frequencies_Hz); })
+      .def_property_readonly("frf_frequencies_Hz",
+                             [](const QuarterCarRun& r) { return to_array(r.report.frequencies_Hz); })
       .def_property_readonly(
           "frf",
           [](const QuarterCarRun& r) {
@@ -133,8 +135,12 @@ void bind_vibration(py::module_& m) {
                              experiments::quarter_car_report(vibration::load_quarter_car(vehicle), range)};
       },
       py::arg("vehicle") = "cev",
-      "Quarter-vehicle natural frequencies and road FRFs (`hhv quarter-car`, thesis §7.5, Fig. 7.12): vehicle "
-      "cev, iev, ihv or a TOML file. Options: f_min (0.1 Hz), f_max (30 Hz), points (600).");
+      ("Quarter-vehicle natural frequencies and road FRFs (`hhv quarter-car`, thesis §7.5, Fig. 7.12): vehicle "
+       "cev, iev, ihv or a TOML file. Options: f_min (" +
+       format_number(experiments::FrfRange{}.f_min_Hz) + " Hz), f_max (" +
+       format_number(experiments::FrfRange{}.f_max_Hz) + " Hz), points (" +
+       std::to_string(experiments::FrfRange{}.points) + ").")
+          .c_str());
 }
 
 }  // namespace hhv::python
