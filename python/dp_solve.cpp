@@ -70,9 +70,10 @@ dp::ControlGrid control_grid(const py::object& spec) {
 
 // A number per dimension: a scalar (every dimension) or a sequence of `dims`.
 std::vector<double> per_dimension(const py::handle& v, std::size_t dims, const std::string& what) {
-  if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) return std::vector<double>(dims, v.cast<double>());
   std::vector<double> out;
   try {
+    if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
+      return std::vector<double>(dims, v.cast<double>());
     out = v.cast<std::vector<double>>();
   } catch (const py::cast_error&) {
     throw InputError("dp_solve: " + what + " must be a number or one per state dimension");

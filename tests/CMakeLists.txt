@@ -39,7 +39,7 @@ endif()
 add_test(NAME IncludeGraph.NoUpwardEdge COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/include_graph.py)
 
 # The Python package's pytest suites (tests/python/, docs/python.md): one ctest per file, run by the
-# interpreter the module was built for, importing it from build/python.
+# interpreter the module was built for, importing it from build/python (no __pycache__ in the source tree).
 if(HHV_BUILD_PYTHON)
   file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(test_file ${python_tests})
@@ -47,6 +47,6 @@ if(HHV_BUILD_PYTHON)
     add_test(NAME python.${stem} COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python.${stem} PROPERTIES TIMEOUT 300 LABELS python
-                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HHV_BINARY=$<TARGET_FILE:hhv>;HHV_SHARED_DATA=${HHV_SHARED_DATA}")
+                         ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;HHV_BINARY=$<TARGET_FILE:hhv>;HHV_SHARED_DATA=${HHV_SHARED_DATA}")
   endforeach()
 endif()
