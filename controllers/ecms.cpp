@@ -2,6 +2,7 @@
 #include "controllers/ecms.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -11,7 +12,6 @@
 namespace hhv::ctl {
 namespace {
 constexpr double kReferenceHpmEfficiency = 0.85;  // η_ref of s0 (see the header)
-constexpr double kMaxFactorRatio = 3.0;           // s_max / s0 of the A-ECMS
 constexpr std::size_t kGridDisplacements = 21;
 }  // namespace
 
@@ -28,10 +28,14 @@ void EcmsOptions::validate() const {
                    "shift_penalty = " + format_number(shift_penalty) + " must be >= 0");
 }
 
+double reference_equivalence_factor(const VehiclePlant& plant) {
+  return kReferenceHpmEfficiency * plant.sync_fuel_per_joule();
+}
+
 EcmsStrategy::EcmsStrategy(const EcmsOptions& options) : opt_(options) { opt_.validate(); }
 
 void EcmsStrategy::reset(const VehiclePlant& plant) {
-  s0_ = opt_.equivalence_factor > 0.0 ? opt_.equivalence_factor : kReferenceHpmEfficiency * plant.sync_fuel_per_joule();
+  s0_ = opt_.equivalence_factor > 0.0 ? opt_.equivalence_factor : reference_equivalence_factor(plant);
   s_ = s0_;
   mode_ = Mode{};
   gear_ = 1;
@@ -54,7 +58,7 @@ Control EcmsStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, do
   if (hyd && opt_.adaptive) {
     target_ = std::clamp(e_ref_ - opt_.regen_efficiency * 0.5 * mass_ * d.speed * d.speed, e_min_, e_max_);
     const double ratio = 1.0 + opt_.adaptation_gain * (target_ - e) / (e_max_ - e_min_);
-    s_ = s0_ * std::clamp(ratio, 0.0, kMaxFactorRatio);
+    s_ = s0_ * std::clamp(ratio, 0.0, kMaxEquivalenceRatio);
   }
   std::vector<double>& xs = candidates_;
   xs.resize(kGridDisplacements);
@@ -69,22 +73,27 @@ Control EcmsStrategy::decide(const VehiclePlant& plant, const StepPhysics& d, do
   Control best{0.0, gear_};
   double best_cost = std::numeric_limits<double>::infinity();
   const int n = static_cast<int>(plant.gears());
-  const auto consider = [&](double x, int g) {
-    const OperatingPoint o = plant.operating_point(d, p, x, g, mode_);
-    if (!o.feasible) return;
-    if (hyd && !(o.pressure_next >= plant.pressure_min() && o.pressure_next <= plant.pressure_max())) return;
-    double j = o.cost + (hyd ? s_ * (e - plant.hpa().energy(o.pressure_next)) : 0.0);
-    if (o.engine_coupled && g != gear_) j += opt_.shift_penalty;
-    if (j < best_cost) {
-      best_cost = j;
-      best = {x, g};
+  std::array<OperatingPoint, plant::kMaxGears> points;
+  const std::span<OperatingPoint> per_gear(points.data(), static_cast<std::size_t>(n));
+  const auto consider = [&](double x) {
+    plant.operating_points(d, p, x, mode_, per_gear);
+    const OperatingPoint& any = per_gear[0];  // the HPM's part is every gear's
+    if (hyd && !(any.pressure_next >= plant.pressure_min() && any.pressure_next <= plant.pressure_max())) return;
+    const double stored = hyd ? s_ * (e - plant.hpa().energy(any.pressure_next)) : 0.0;
+    for (int g = 1; g <= n; ++g) {
+      const OperatingPoint& o = per_gear[static_cast<std::size_t>(g - 1)];
+      if (!o.feasible) continue;
+      double j = o.cost + stored;
+      if (o.engine_coupled && g != gear_) j += opt_.shift_penalty;
+      if (j < best_cost) {
+        best_cost = j;
+        best = {x, g};
+      }
     }
   };
-  for (int g = 1; g <= n; ++g) {
-    consider(0.0, g);
-    if (hyd)
-      for (double x : xs) consider(x, g);
-  }
+  consider(0.0);
+  if (hyd)
+    for (double x : xs) consider(x);
   return best;
 }
 

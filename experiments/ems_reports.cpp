@@ -1,6 +1,7 @@
 #include "experiments/ems_reports.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "core/units.hpp"
@@ -13,7 +14,7 @@ namespace {
 void check_strategy(const std::string& strategy) {
   const auto& names = ctl::strategy_names();
   HHV_THROW_UNLESS(std::find(names.begin(), names.end(), strategy) != names.end(),
-                   "strategy = " + strategy + " must be one of rule, ecms, aecms");
+                   "strategy = " + strategy + " must be one of rule, ecms, aecms, mpc");
 }
 
 }  // namespace
@@ -99,6 +100,10 @@ SimulateReport simulate_report(const VehicleConfig& vehicle, const DriveCycle& c
   if (r.schedule) s.add("schedule", r.schedule->name());
   ctl::add_run_summary(s, r.run.metrics, c.plant.has_hydraulics());
   s.add("seconds", r.run.solve_seconds, "s");
+  // wall time: the cycle's seconds per second of simulation, and the steps' mean and worst
+  s.add("real_time_factor", cycle.statistics().duration_s / r.run.solve_seconds, "1");
+  s.add("step_seconds_mean", r.run.solve_seconds / static_cast<double>(r.ems_case->plant.num_steps()), "s");
+  s.add("step_seconds_max", r.run.step_seconds_max, "s");
   return r;
 }
 
@@ -111,7 +116,7 @@ void write_simulate_report(ResultFile& f, const SimulateReport& report, const Dr
 
 CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& original, const DriveCycle& cycle,
                              const ctl::EmsOptions& options, const std::vector<std::string>& strategies,
-                             bool keep_runs) {
+                             bool keep_runs, bool decompose) {
   HHV_THROW_UNLESS(phhv.has_hydraulics(), "compare: the vehicle '" + phhv.name + "' has no hydraulic drive");
   HHV_THROW_UNLESS(!original.has_hydraulics(),
                    "compare: the original vehicle '" + original.name + "' must be of kind 'original'");
@@ -174,14 +179,35 @@ CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& ori
   s.add("energy_audit.phhv_dp", ctl::energy_audit_values(hdp.metrics.audit), "");
   s.add("energy_audit.phhv_rule", ctl::energy_audit_values(hrule.metrics.audit), "");
   s.add("energy_audit.phhv_dp_same_end", ctl::energy_audit_values(same.metrics.audit), "");
+  s.add("braking", to_string(options.plant.braking));
   // further strategies on the PHHV: corrected fuel, gap to the DP, audit, per strategy
+  std::optional<ctl::EvaluatedRun> dp_ideal;  // the decomposition's reference, solved once
+  if (decompose && options.plant.braking == BrakingConstraint::kIdeal) dp_ideal = hdp;
   for (const std::string& name : strategies) {
-    if (name == "rule") continue;
-    const ctl::EvaluatedRun r = require_completed(ctl::simulate_strategy(*ch, options, name, nullptr));
-    s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
-    s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
-    s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
-    s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
+    const ctl::EvaluatedRun r =
+        name == "rule" ? hrule : require_completed(ctl::simulate_strategy(*ch, options, name, nullptr));
+    if (name != "rule") {
+      s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
+      s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
+      s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
+      s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
+      s.add("phhv_" + name + "_real_time_factor", cycle.statistics().duration_s / r.solve_seconds, "1");
+      s.add("phhv_" + name + "_step_seconds_max", r.step_seconds_max, "s");
+    }
+    if (!decompose) continue;
+    std::fprintf(stderr, "hhv compare: decomposing the %s gap (%s)\n", name.c_str(), cycle.name().c_str());
+    ctl::EmsOptions quiet = options;
+    quiet.dp_progress = nullptr;
+    if (!dp_ideal) {
+      quiet.plant.braking = BrakingConstraint::kIdeal;
+      ctl::EmsCase ideal(phhv, cycle, quiet);
+      dp_ideal = require_completed(ctl::solve_dp(ideal, quiet));
+      quiet.plant.braking = options.plant.braking;
+    }
+    const ctl::GapDecomposition d =
+        ctl::decompose_gap(phhv, cycle, quiet, r, ctl::strategy_braking(name, options), &*dp_ideal);
+    ctl::add_gap_summary(s, name, d);
+    p.decompositions.emplace_back(name, d);
   }
   if (keep_runs) {
     p.original_case = std::move(co);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "controllers/ems_case.hpp"
+#include "controllers/gap_decomposition.hpp"
 #include "core/drive_cycle.hpp"
 #include "core/result_file.hpp"
 #include "core/summary.hpp"
@@ -64,13 +65,15 @@ struct CompareReport {
   std::unique_ptr<ctl::EmsCase> original_case, phhv_case;
   ctl::EvaluatedRun original_dp_run, original_rule_run, phhv_dp_run, phhv_rule_run;
   std::unique_ptr<ctl::ShiftSchedule> original_schedule, phhv_schedule;
+  std::vector<std::pair<std::string, ctl::GapDecomposition>> decompositions;  ///< per strategy, with `decompose`
 };
 /// `strategies`: the PHHV's practical strategies besides the DP ("rule" always runs; "ecms" and
-/// "aecms" add phhv_<s>_g, phhv_<s>_p_final_MPa, gap_<s> and energy_audit.phhv_<s>).
+/// "aecms" add phhv_<s>_g, phhv_<s>_p_final_MPa, gap_<s> and energy_audit.phhv_<s>). `decompose`:
+/// each strategy's gap in parts (controllers/gap_decomposition.hpp, gap_decomposition.<s>).
 /// @throws InputError when `phhv` has no hydraulic drive or `original` has one, InfeasibleError.
 CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& original, const DriveCycle& cycle,
                              const ctl::EmsOptions& options, const std::vector<std::string>& strategies,
-                             bool keep_runs);
+                             bool keep_runs, bool decompose = false);
 /// /original/{dp,rule,schedule}, /phhv/{dp,rule,schedule,braking_rule}, the DP gear distributions
 /// and the original's configuration; the report must keep its runs.
 void write_compare_report(ResultFile& f, const CompareReport& report, const DriveCycle& cycle);

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/interruption.hpp"
 #include "core/version.hpp"
 
 namespace hhv::cli {
@@ -38,6 +39,12 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"initial_pressure", "--p0-MPa"},
     {"hysteresis_kmh", "--hysteresis-kmh"},
     {"pressure_reserve", "--pressure-reserve-MPa"},
+    // controllers/mpc.hpp
+    {"horizon_s", "--mpc-horizon-s"},
+    {"horizon_pressure_points", "--mpc-grid-pressure"},
+    {"horizon_displacement_points", "--mpc-grid-displacement"},
+    {"terminal_factor", "--mpc-terminal-factor-g-per-kWh"},
+    {"terminal_gain", "--mpc-terminal-gain"},
     {"schedule", "--schedule"},
     {"pressures", "--pressures-MPa"},
     {"override", "--set"},  // core/config: a key=value override of a vehicle
@@ -98,6 +105,7 @@ std::string in_flag_terms(std::string message) {
 }
 
 int run(int argc, char** argv) {
+  install_interruption_handlers();  // before any thread starts: they inherit the blocked signals
   g_command_line.clear();
   for (int i = 0; i < argc; ++i) g_command_line += (i ? " " : "") + shell_quote(argv[i]);
 
@@ -150,6 +158,9 @@ int run(int argc, char** argv) {
   } catch (const InfeasibleError& e) {
     std::cerr << "hhv: infeasible: " << e.what() << "\n";
     return kExitInfeasible;
+  } catch (const OutputError& e) {
+    std::cerr << "hhv: error: " << e.what() << "\n";
+    return kExitOutput;
   } catch (const std::exception& e) {
     std::cerr << "hhv: internal error: " << e.what() << "\n";
     return kExitInternal;

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 
+#include "controllers/gap_decomposition.hpp"
 #include "core/error.hpp"
 #include "core/table.hpp"
 #include "core/units.hpp"
@@ -30,6 +31,7 @@ struct CompareCommand {
   std::string original = "original";
   std::string mass_sweep;
   std::vector<std::string> strategies = {"rule"};  // the PHHV's practical strategies besides the DP
+  bool decompose = false;                          // --decompose: each strategy's gap in parts
 };
 
 using Point = experiments::CompareReport;
@@ -41,7 +43,7 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   ov.vehicle = cmd.original;
   ov.mass_kg = hybrid.vehicle.mass;
   ov.data_dir = cmd.vehicle.data_dir;
-  return experiments::compare_report(hybrid, ov.load(), cycle, cmd.ems, cmd.strategies, keep_runs);
+  return experiments::compare_report(hybrid, ov.load(), cycle, cmd.ems, cmd.strategies, keep_runs, cmd.decompose);
 }
 
 void print_table(const Point& p) {
@@ -58,6 +60,16 @@ void print_table(const Point& p) {
       "pressure %.1f g (lower bound %s); braking recovery %.1f %%\n",
       p.phhv_rule_raw, p.phhv_rule_p_final, p.phhv_dp_same_end, p.lower_bound ? "holds" : "VIOLATED",
       100.0 * p.recovery_rate);
+  if (!p.decompositions.empty()) {
+    std::printf("\n%-12s %8s %8s %8s %8s %8s %8s %8s  (%% of the DP with braking ideal; b: the strategy's)\n",
+                "gap", "braking", "p_end", "gears", "alloc", "rest", "total", "b");
+    for (const auto& [name, d] : p.decompositions) {
+      const double b = 100.0 / d.dp_ideal;
+      std::printf("%-12s %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8s%s%s\n", name.c_str(), b * d.braking_constraint,
+                  b * d.end_pressure_valuation, b * d.gear_choice, b * d.traction_allocation, b * d.remainder,
+                  b * d.total, to_string(d.braking), d.note.empty() ? "" : "  ", d.note.c_str());
+    }
+  }
   std::fflush(stdout);
 }
 
@@ -84,11 +96,14 @@ void add_compare_command(CLI::App& app) {
       ->capture_default_str();
   cc->add_option("--mass-sweep", cmd->mass_sweep, "LO:HI:N masses [kg] (Fig. 3.19), e.g. 3300:10700:9");
   cc->add_option("--strategies", cmd->strategies,
-                 "the PHHV's practical strategies, comma-separated: rule (always run), ecms, aecms; each adds "
+                 "the PHHV's practical strategies, comma-separated: rule (always run), ecms, aecms, mpc; each adds "
                  "phhv_<s>_g and gap_<s> (against the DP)")
       ->delimiter(',')
       ->check(CLI::IsMember(ctl::strategy_names()))
       ->capture_default_str();
+  cc->add_flag("--decompose", cmd->decompose,
+               "split each strategy's gap into braking constraint, end-pressure valuation, gear choice, traction "
+               "allocation and remainder (gap_decomposition.<s>; three to four more DP runs per strategy)");
   cmd->ems_cli.add_to(*cc);
   cc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);

@@ -1,4 +1,4 @@
-// `hhv simulate --strategy rule|ecms|aecms --vehicle phhv|original|FILE --cycle X [--mass KG]
+// `hhv simulate --strategy rule|ecms|aecms|mpc --vehicle phhv|original|FILE --cycle X [--mass KG]
 // [--schedule economic|dynamic|dp|FILE] [--schedule-out F.csv] [-o FILE.h5] [--json]`: a practical
 // strategy over a cycle in the forward simulator on the DP's plant (thesis §3.3–3.5,
 // controllers/ems_case.hpp). `--schedule dp` (default) extracts the two-parameter schedule of
@@ -35,13 +35,14 @@ void add_simulate_command(CLI::App& app) {
   cmd->vehicle.add_to(*sc);
   cmd->cycle.add_to(*sc);
   cmd->output.add_to(*sc);
-  sc->add_option("--strategy", cmd->strategy, "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp)")
+  sc->add_option("--strategy", cmd->strategy, "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp), mpc (controllers/mpc.hpp)")
       ->check(CLI::IsMember(ctl::strategy_names()))
       ->capture_default_str();
   cmd->ems.add_to(*sc);
   sc->add_option("--schedule-out", cmd->schedule_out, "write the shift schedule used to this CSV file");
   sc->callback([cmd] {
     if (!cmd->output.output.empty()) check_output_path(cmd->output.output);
+    if (!cmd->schedule_out.empty()) check_output_path(cmd->schedule_out);
     const VehicleConfig vehicle = cmd->vehicle.load();
     const DriveCycle cycle = cmd->cycle.load(cmd->vehicle.data_dir);
     HHV_THROW_UNLESS(cmd->schedule_out.empty() || cmd->strategy == "rule", "--schedule-out needs --strategy rule");

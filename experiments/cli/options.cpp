@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <memory>
 
 #include "core/error.hpp"
@@ -72,6 +73,18 @@ CLI::Option* grid_points(CLI::Option* option, double lo) {
 
 CLI::Option* thread_count(CLI::Option* option) { return limit_size(option, 0, kMaxThreads); }
 
+CLI::Option* braking_option(CLI::App& command, BrakingConstraint& target) {
+  std::map<std::string, BrakingConstraint> names;
+  for (BrakingConstraint c : {BrakingConstraint::kIdeal, BrakingConstraint::kIBeta, BrakingConstraint::kRearLock})
+    names[to_string(c)] = c;
+  return command
+      .add_option("--braking", target,
+                  "what the HPM may brake: ideal (its own limits), ibeta (the rule's I/beta share, eq 3.12-3.15) or "
+                  "bd (up to the rear-lock line at phi = 0.2, Fig. 3.3); the rule-based EMS keeps its own split")
+      ->transform(CLI::CheckedTransformer(names))
+      ->default_str("ideal");
+}
+
 CLI::Option* add_output_option(CLI::App& command, std::string& target, const std::string& description) {
   return command.add_option("-o,--output", target, description)
       ->check(CLI::Validator([](std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); },
@@ -85,6 +98,7 @@ void OutputOptions::add_to(CLI::App& command, bool output_required) {
 }
 
 void EmsCliOptions::add_to(CLI::App& command) {
+  braking_option(command, ems.plant.braking);
   command
       .add_option("--schedule", ems.rule.schedule,
                   "shift schedule of the rule-based EMS: economic, dynamic, dp (extracted from a DP run of the same "
@@ -112,6 +126,20 @@ void EmsCliOptions::add_to(CLI::App& command) {
       ->capture_default_str();
   command.add_option("--ecms-shift-penalty-g", ecms_shift_penalty_g, "ECMS cost of a gear change [g]")
       ->capture_default_str();
+  command.add_option("--mpc-horizon-s", ems.mpc.horizon_s, "MPC preview of the cycle [s]")->capture_default_str();
+  grid_points(command.add_option("--mpc-grid-pressure", ems.mpc.horizon_pressure_points, "MPC sub-DP pressure grid"))
+      ->capture_default_str();
+  grid_points(command.add_option("--mpc-grid-displacement", ems.mpc.horizon_displacement_points,
+                                 "MPC sub-DP displacement grid (odd)"),
+              3)
+      ->capture_default_str();
+  command
+      .add_option("--mpc-terminal-factor-g-per-kWh", mpc_terminal_factor_g_per_kWh,
+                  "MPC worth of HPA energy at the horizon's end [g/kWh] (0: as --ecms-factor-g-per-kWh's default)")
+      ->capture_default_str();
+  command.add_option("--mpc-terminal-gain", ems.mpc.terminal_gain,
+                     "MPC terminal valuation's gain on the HPA energy error (0: linear; as --aecms-gain)")
+      ->capture_default_str();
 }
 
 ctl::EmsOptions EmsCliOptions::resolved() const {
@@ -120,6 +148,7 @@ ctl::EmsOptions EmsCliOptions::resolved() const {
   o.rule.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
   o.ecms.equivalence_factor = ecms_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
   o.ecms.shift_penalty = ecms_shift_penalty_g * 1e-3;
+  o.mpc.terminal_factor = mpc_terminal_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
   auto bar = std::make_shared<ProgressBar>("hhv dp");
   o.dp_progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
   return o;
@@ -138,6 +167,7 @@ void DpCliOptions::add_to(CLI::App& dp) {
   thread_count(dp.add_option("--threads", ems.threads, "OpenMP threads (0 = OpenMP default)"))->capture_default_str();
   dp.add_option("--final-tolerance-MPa", final_tolerance_MPa, "final pressure window [p0, p0 + this] [MPa]")
       ->capture_default_str();
+  braking_option(dp, ems.plant.braking);
   dp.add_flag("--cap-demand", ems.plant.cap_demand,
               "lower the acceleration of steps beyond the powertrain's capability instead of exit 3");
   dp.add_option("--engine-stop", engine_stop,

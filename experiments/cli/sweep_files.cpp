@@ -1,6 +1,7 @@
 #include "experiments/cli/sweep_files.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <system_error>
 
@@ -43,13 +44,21 @@ void add_rows_of_result_file(const design::Evaluator& ev, const std::filesystem:
 
 }  // namespace
 
-std::vector<design::PointRecord> finished_points(const design::Evaluator& ev, const std::filesystem::path& output) {
+std::vector<design::PointRecord> finished_points(const design::Evaluator& ev, const std::filesystem::path& output,
+                                                 const std::map<std::size_t, design::PointRecord>& checkpointed) {
   std::map<std::size_t, design::PointRecord> done;
   add_rows_of_result_file(ev, output, done);
   const std::size_t total = ev.study().num_points();
-  for (auto& [i, r] : design::Checkpoint::read(design::Checkpoint::path_for(output), ev.study().fingerprint(),
-                                               ev.columns().size(), ev.timing_columns().size()))
-    if (i < total) done[i] = std::move(r);
+  for (const auto& [i, r] : checkpointed) {
+    if (i >= total) continue;
+    const auto earlier = done.find(i);
+    HHV_THROW_UNLESS(earlier == done.end() || std::memcmp(earlier->second.row.data(), r.row.data(),
+                                                           r.row.size() * sizeof(double)) == 0,
+                     design::Checkpoint::path_for(output).string() + ": point " + std::to_string(i) +
+                         " has other results than in " + output.string() +
+                         ": they are of two studies; remove the checkpoint to start afresh");
+    done[i] = r;
+  }
   std::vector<design::PointRecord> out;
   for (auto& [i, r] : done) out.push_back(std::move(r));
   return out;
