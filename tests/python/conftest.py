@@ -23,7 +23,7 @@ def cli_json(*args):
 
 def without_timings(summary):
     """The summary without the keys that measure time (not reproducible)."""
-    return {k: v for k, v in summary.items() if not (k.endswith("seconds") or k.endswith("seconds_total"))}
+    return {k: v for k, v in summary.items() if "seconds" not in k and not k.endswith("real_time_factor")}
 
 
 @pytest.fixture
