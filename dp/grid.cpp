@@ -2,6 +2,7 @@
 #include "dp/grid.hpp"
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 
 namespace hhv::dp {
 
@@ -15,6 +16,9 @@ StateGrid::StateGrid(std::vector<Axis> axes) : axes_(std::move(axes)) {
     strides_.push_back(size_);
     size_ *= a.size();
   }
+  require_memory(static_cast<double>(size_) * static_cast<double>(axes_.size()) * sizeof(double),
+                 "dp grid: the coordinates of " + std::to_string(size_) + " nodes x " + std::to_string(axes_.size()) +
+                     " axes");
   coords_.assign(axes_.size(), std::vector<double>(size_));
   for (std::size_t i = 0; i < size_; ++i)
     for (std::size_t d = 0; d < axes_.size(); ++d) coords_[d][i] = axes_[d][(i / strides_[d]) % axes_[d].size()];

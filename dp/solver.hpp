@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "dp/dp_options.hpp"
 #include "dp/dp_result.hpp"
 #include "dp/grid.hpp"
@@ -76,6 +77,9 @@ class DpSolver {
       }
       for (auto& t : transition_) t.assign(M_ * M_, 0.0);
     }
+    require_memory(stored_bytes(), "dp: the cost-to-go" + std::string(opt_.store_policy ? " and policy" : "") + " of " +
+                                       std::to_string(N_) + " steps x " + std::to_string(ns_) + " states" +
+                                       (M_ > 1 ? " x " + std::to_string(M_) + " modes" : ""));
     S_ = opt_.slab_states > 0 ? std::min(opt_.slab_states, ns_) : detail::auto_slab_states(nc_, D_, ns_);
     nblocks_ = (ns_ + S_ - 1) / S_;
     if (opt_.storage == CostToGoStorage::kFloat)
@@ -252,6 +256,15 @@ class DpSolver {
     v.cost = b.cost.data();
     v.scratch = std::span<double>(b.scratch);
     return v;
+  }
+
+  // The per-step arrays of a solve (cost-to-go, policy), from the sizes alone: checked against
+  // the machine before they are allocated.
+  double stored_bytes() const {
+    const double cells = static_cast<double>(M_) * static_cast<double>(ns_);
+    const double j = opt_.storage == CostToGoStorage::kFloat ? sizeof(float) : sizeof(double);
+    return (static_cast<double>(N_) + 1.0) * cells * j +
+           (opt_.store_policy ? static_cast<double>(N_) * cells * sizeof(std::int32_t) : 0.0);
   }
 
   std::size_t memory_bytes() const {

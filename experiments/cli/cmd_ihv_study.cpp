@@ -144,13 +144,15 @@ void run_ihv_study(const IhvStudyCommand& c) {
     HHV_THROW_UNLESS(static_cast<std::size_t>(configs.back().kind) == i,
                      "--" + std::string(kKinds[i]) + " " + c.vehicles[i] + " is not a vehicle of kind " + kKinds[i]);
   }
-  std::vector<ctl::EvRun> runs;
-  for (std::size_t i = 0; i < 3; ++i) {
+  // The IHV first: its 2-D grid is the largest, so a grid beyond the machine's memory is refused
+  // before anything is computed.
+  std::vector<ctl::EvRun> runs(3);
+  for (const std::size_t i : {2, 0, 1}) {
     const plant::EvPlant plant(configs[i], cycle, c.data_dir);
     auto bar = std::make_shared<ProgressBar>("hhv ihv-study " + std::string(kKinds[i]));
     o.progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
-    runs.push_back(ctl::run_ev_dp(plant, o));
-    if (!runs.back().completed()) throw InfeasibleError(runs.back().message);
+    runs[i] = ctl::run_ev_dp(plant, o);
+    if (!runs[i].completed()) throw InfeasibleError(runs[i].message);
   }
   const double e_cev = runs[0].energy, e_iev = runs[1].energy, e_ihv = runs[2].energy;
   Json j;

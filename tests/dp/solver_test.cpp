@@ -8,6 +8,7 @@
 #include <cstring>
 #include <functional>
 
+#include "core/memory.hpp"
 #include "tests/dp/test_problems.hpp"
 
 namespace hhv::dp {
@@ -87,6 +88,17 @@ TEST(DpGrid, BadGridsAreInputErrors) {
     Axis::uniform(0, 1, 1);
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("at least 2 points"), std::string::npos);
+  }
+}
+
+TEST(DpGrid, AGridBeyondTheMachinesMemoryIsRefusedBeforeAllocating) {
+  // 10^5 x 10^5 nodes: 149 GiB of coordinates
+  try {
+    StateGrid(std::vector<Axis>(2, Axis::uniform(-1.0, 1.0, 100000)));
+    if (usable_memory_bytes() < 1.6e11) ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("dp grid: the coordinates of 10000000000 nodes x 2 axes needs 149 GiB", 0), 0u)
+        << e.what();
   }
 }
 
@@ -478,6 +490,25 @@ TEST(DpSolver, BadInputIsInputError) {
     s.solve(std::vector<double>{1.5});
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("outside the state grid"), std::string::npos);
+  }
+}
+
+TEST(DpSolver, ACostToGoBeyondTheMachinesMemoryIsRefusedBeforeAllocating) {
+  // 4000 x 4000 nodes (256 MB of coordinates) over enough steps that the cost-to-go would need
+  // four times the machine's memory: refused from the sizes alone
+  AffineProblem p = medium_problem(2);
+  p.grid = StateGrid(std::vector<Axis>(2, Axis::uniform(-1.0, 1.0, 4000)));
+  p.steps = static_cast<std::size_t>(4.0 * usable_memory_bytes() / (16e6 * sizeof(double)));
+  p.a.assign(p.steps, 0.9);
+  p.w.assign(p.steps, 1.0);
+  p.limit.assign(p.steps, 0.8);
+  try {
+    DpSolver<AffineProblem> s(p, DpOptions{});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("dp: the cost-to-go of " + std::to_string(p.steps) + " steps x 16000000 states needs ", 0), 0u) << m;
+    EXPECT_NE(m.find(" GiB this machine gives the process"), std::string::npos) << m;
   }
 }
 

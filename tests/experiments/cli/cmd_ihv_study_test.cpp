@@ -37,6 +37,13 @@ TEST(IhvStudyCommand, BadInputIsOneLineWithTheRightExitCodeAndNoFile) {
   test::expect_failure("ihv-study --cycle nedc --set cev:front.machine=no_such_motor", 2, "no_such_motor");
 }
 
+TEST(IhvStudyCommand, AGridBeyondTheMachinesMemoryExitsTwoSayingWhatItNeeds) {
+  HHV_REQUIRE_SHARED_DATA("electric_machines");
+  // 10^5 SoC x 10^5 pressure nodes: refused from the sizes, in well under a second, not bad_alloc
+  test::expect_failure("ihv-study --cycle nedc --grid-soc 100000 --grid-pressure 100000 --threads 1", 2,
+                       "nodes x 2 axes needs 149 GiB, more than the ");
+}
+
 TEST(IhvStudyCommand, APackThatCannotDeliverTheCyclesPeakPowerExitsThreeNamingTheStep) {
   HHV_REQUIRE_SHARED_DATA("electric_machines");
   test::expect_failure("ihv-study --cycle wltc_class3b --grid-soc 11 --grid-pressure 17 --oil-volume-points 9 --threads 1 "
