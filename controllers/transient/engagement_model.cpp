@@ -25,6 +25,8 @@ void EstimatorOptions::validate() const {
   positive("clutch_torque_noise", clutch_torque_noise);
   positive("hpm_torque_noise", hpm_torque_noise);
   positive("speed_noise", speed_noise);
+  positive("friction_factor_noise", friction_factor_noise);
+  positive("friction_factor_sigma", friction_factor_sigma);
   positive("engine_torque_lag", engine_torque_lag);
   positive("clutch_torque_lag", clutch_torque_lag);
   positive("hpm_torque_lag", hpm_torque_lag);
@@ -33,16 +35,47 @@ void EstimatorOptions::validate() const {
   if (runs < 1) throw ParameterError("runs", format_printf("runs = %d must be >= 1", runs));
 }
 
+namespace {
+
+// The engine's brake torque target, its command held within [T_drag(ω), T_max(ω)] as the plant's
+// fuelling does, and that target's slope in ω (the tables' slope where it is held).
+struct EngineTarget {
+  double torque = 0.0, slope = 0.0;
+};
+EngineTarget engine_target(const EngineModel& e, double w, double command) {
+  constexpr double h = 0.5;  // rad/s, within one segment of the tables (rpm steps of 50–100)
+  const double s = std::abs(w);
+  const double drag = e.drag_torque(s), top = e.max_torque(s);
+  if (command < drag) return {drag, (e.drag_torque(s + h) - e.drag_torque(s - h)) / (2.0 * h)};
+  if (command > top) return {top, (e.max_torque(s + h) - e.max_torque(s - h)) / (2.0 * h)};
+  return {command, 0.0};
+}
+
+double drag_slope(const EngineModel& e, double w) {
+  constexpr double h = 0.5;  // rad/s
+  return (e.drag_torque(std::abs(w) + h) - e.drag_torque(std::abs(w) - h)) / (2.0 * h);
+}
+
+}  // namespace
+
 Eigen::VectorXd EngagementModel::f(const Eigen::VectorXd& x, const Eigen::Vector3d& u) const {
-  Eigen::VectorXd d = A * x + Bu * u;
+  Eigen::VectorXd d = A * x;
   const double w = x(wheel);
   d(wheel) -= (rolling + aero * w * std::abs(w)) / inertia_wheel;
+  // T_e is the brake torque: the combustion's lag plus the drag's change with the engine speed.
+  d(te) += engine_target(*engine_map, x(engine), u(0)).torque / engine_lag + drag_slope(*engine_map, x(engine)) * d(engine);
+  d(tc) += x(phi) * clutch_gain * std::max(u(1), 0.0) / clutch_lag;
+  d(th) += u(2) / hpm_lag;
   return d;
 }
 
-Eigen::MatrixXd EngagementModel::jacobian(const Eigen::VectorXd& x) const {
+Eigen::MatrixXd EngagementModel::jacobian(const Eigen::VectorXd& x, const Eigen::Vector3d& u) const {
   Eigen::MatrixXd J = A;
   J(wheel, wheel) -= 2.0 * aero * std::abs(x(wheel)) / inertia_wheel;  // eq (6.35)
+  // The drag's second derivative (the tables are piecewise linear: zero within a segment) is left out.
+  J.row(te) += drag_slope(*engine_map, x(engine)) * A.row(engine);
+  J(te, engine) += engine_target(*engine_map, x(engine), u(0)).slope / engine_lag;
+  J(tc, phi) += clutch_gain * std::max(u(1), 0.0) / clutch_lag;
   return J;
 }
 
@@ -57,10 +90,11 @@ EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string
   EngagementModel m;
   m.dofs = sys.size();
   m.shafts = static_cast<int>(sys.elements.size());
-  m.n = m.dofs + m.shafts + EngagementModel::kTorques;
+  m.n = m.dofs + m.shafts + EngagementModel::kTorques + 1;
   m.te = m.dofs + m.shafts;
   m.tc = m.te + 1;
   m.th = m.te + 2;
+  m.phi = m.te + 3;
   m.engine = sys.dof_of("engine");
   m.clutch = sys.dof_of("clutch");
   m.input = sys.dof_of("input");
@@ -94,10 +128,12 @@ EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string
   m.A(m.te, m.te) = -1.0 / o.engine_torque_lag;
   m.A(m.tc, m.tc) = -1.0 / o.clutch_torque_lag;
   m.A(m.th, m.th) = -1.0 / o.hpm_torque_lag;
-  m.Bu = Eigen::MatrixXd::Zero(m.n, EngagementModel::kTorques);
-  m.Bu(m.te, 0) = 1.0 / o.engine_torque_lag;
-  m.Bu(m.tc, 1) = (1.0 + o.clutch_model_error) / o.clutch_torque_lag;
-  m.Bu(m.th, 2) = 1.0 / o.hpm_torque_lag;
+  m.engine_lag = o.engine_torque_lag;
+  m.clutch_lag = o.clutch_torque_lag;
+  m.hpm_lag = o.hpm_torque_lag;
+  m.clutch_gain = 1.0 + o.clutch_model_error;
+  m.engine_map = std::make_shared<const EngineModel>(vehicle.engine);
+  m.friction_factor_sigma = o.friction_factor_sigma;
   const auto& v = vehicle.vehicle;
   m.rolling = v.mass * units::kGravity * v.rolling_resistance * v.wheel_radius;
   m.aero = 0.5 * v.air_density * v.frontal_area * v.drag_coefficient * std::pow(v.wheel_radius, 3);
@@ -113,18 +149,31 @@ EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string
   m.Qc(m.te, m.te) = o.engine_torque_noise * o.engine_torque_noise;
   m.Qc(m.tc, m.tc) = o.clutch_torque_noise * o.clutch_torque_noise;
   m.Qc(m.th, m.th) = o.hpm_torque_noise * o.hpm_torque_noise;
+  m.Qc(m.phi, m.phi) = o.friction_factor_noise * o.friction_factor_noise;
   return m;
 }
 
-// One step of the discretized model: x⁺ and F (header).
-void EngagementModel::step(const Eigen::VectorXd& x, const Eigen::Vector3d& u, double dt, Eigen::VectorXd& x_next,
-                           Eigen::MatrixXd& F) const {
-  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
-  M.topLeftCorner(n, n) = jacobian(x) * dt;
-  M.topRightCorner(n, 1) = f(x, u) * dt;
+Eigen::MatrixXd EngagementModel::input_jacobian(const Eigen::VectorXd& x, const Eigen::Vector3d& u) const {
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, kTorques);
+  const double w = std::abs(x(engine));
+  B(te, 0) = u(0) >= engine_map->drag_torque(w) && u(0) <= engine_map->max_torque(w) ? 1.0 / engine_lag : 0.0;
+  B(tc, 1) = u(1) > 0.0 ? x(phi) * clutch_gain / clutch_lag : 0.0;
+  B(th, 2) = 1.0 / hpm_lag;
+  return B;
+}
+
+// One step (header): with w = [δx, a, b], δx' = A δx + f a + B u̇ b, a' = 0, b' = a, from w = [0, 1, 0]
+// (a = 1, b = t) δx(Δt) is the column of f in e^{MΔt}, F its top-left block.
+void EngagementModel::step(const Eigen::VectorXd& x, const Eigen::Vector3d& u, const Eigen::Vector3d& u_rate, double dt,
+                           Eigen::VectorXd& x_next, Eigen::MatrixXd& F) const {
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 2, n + 2);
+  M.topLeftCorner(n, n) = jacobian(x, u) * dt;
+  M.block(0, n, n, 1) = f(x, u) * dt;
+  M.block(0, n + 1, n, 1) = input_jacobian(x, u) * u_rate * dt;
+  M(n + 1, n) = dt;
   const Eigen::MatrixXd E = M.exp();
   F = E.topLeftCorner(n, n);
-  x_next = x + E.topRightCorner(n, 1);
+  x_next = x + E.block(0, n, n, 1);
 }
 
 // Van Loan: Q_d = F₂₂ᵀ F₁₂ of expm([[−A, Q_c], [0, Aᵀ]] Δt).
@@ -143,7 +192,14 @@ Eigen::MatrixXd EngagementModel::initial_covariance() const {
   for (int d = 0; d < dofs; ++d) s(d) = 2.0;                 // rad/s
   for (int e = 0; e < shafts; ++e) s(dofs + e) = 2e-4;       // rad
   s(te) = s(tc) = s(th) = 30.0;                              // N·m
+  s(phi) = friction_factor_sigma;
   return s.cwiseAbs2().asDiagonal();
+}
+
+Eigen::VectorXd EngagementModel::initial_estimate(const Eigen::VectorXd& x_true, control::NormalNoise& noise) const {
+  Eigen::VectorXd x = x_true + gaussian(noise, initial_covariance().llt().matrixL());
+  x(phi) = 1.0;
+  return x;
 }
 
 Eigen::VectorXd gaussian(control::NormalNoise& noise, const Eigen::MatrixXd& L) {

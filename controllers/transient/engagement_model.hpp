@@ -4,24 +4,37 @@
 // clutch engaged, the engine clutch slipping: vibration::assemble of the same network, so the filter
 // and the simulator share J, C, K). Its state, like the simulator's, is the DOF speeds and the shaft
 // twists instead of eq (6.24)'s angles (the angles' common part is unobservable and no torque
-// depends on it), plus the engine, clutch and HPM torques:
-//     x = [ω (7), δ (5), T_e, T_c, T_h]   (15 states),
+// depends on it), plus the engine, clutch and HPM torques and, beyond the thesis, the clutch's
+// friction factor φ (a random-walk parameter state):
+//     x = [ω (7), δ (5), T_e, T_c, T_h, φ]   (16 states),
 //     J ω̇ = B_T [T_e, T_c, T_h] − Gᵀ (K δ + C G ω) − T_L(ω_w) e_w,   δ̇ = G ω,
-//     Ṫ_e = (T_e,cmd − T_e)/τ_e + w_e,  Ṫ_c = (T_c,cmd − T_c)/τ_c + w_c,  Ṫ_h = (T_h,ref − T_h)/τ_h + w_h,
-// the commands being the inputs of eq (6.25)–(6.28) and w white process noise. T_L of eq (2.2) is the
-// nonlinearity (aerodynamic drag, quadratic in ω_w); its derivative enters the Jacobian (eq 6.35).
-// Discretization at the sample interval: the linearization's exact solution, x⁺ = x + Γ f(x) with
-// Γ = ∫₀^Δt e^{Aτ} dτ, and F = e^{AΔt} (one matrix exponential of the augmented [A f; 0 0]), and the
-// process noise by Van Loan's method. Measurements, eq (6.30): engine, AMT-input, HPM and wheel
+//     Ṫ_e = (sat(T_e,cmd) − T_e)/τ_e + T_drag'(ω_e) ω̇_e + w_e,   sat = clamp to [T_drag(ω_e), T_max(ω_e)],
+//     Ṫ_c = (φ κ max(T_c,cmd, 0) − T_c)/τ_c + w_c,   Ṫ_h = (T_h,ref − T_h)/τ_h + w_h,   φ̇ = w_φ,
+// the commands being the inputs of eq (6.25)–(6.28) and w white process noise. The engine torque is
+// the brake torque (the ECU's measurement): combustion after the 50 ms lag of a command that cannot go
+// below the motoring drag nor above full load, plus the drag T_drag(ω_e) of the engine map, whose
+// change with the speed is the T_drag' ω̇_e term. The clutch presses but cannot pull (max(·, 0)); κ is
+// the model's torque per command, 1 + clutch_model_error: our clutch model is that far off (a dry
+// clutch's μ varies ±15–25 % with temperature and wear), and φ, estimated with the rest, corrects it
+// (the true φ is 1/κ). A constant bias is what white process noise models worst: as a state it is
+// learnt from the engine's speed and torque while the clutch slips. The nonlinearities: T_L of eq (2.2)
+// (aerodynamic drag, quadratic in ω_w; eq 6.35), the engine's saturation and drag, and φ × command;
+// their derivatives enter the Jacobian.
+// Discretization at the sample interval: the linearization's exact solution with the commands
+// ramping at their last rate (first-order hold), x⁺ = x + Γ₁ f(x, u) + Γ₂ B u̇ with
+// Γ₁ = ∫₀^Δt e^{Aτ} dτ, Γ₂ = ∫₀^Δt e^{Aτ} (Δt − τ) dτ, B = ∂f/∂u, and F = e^{AΔt} (one matrix
+// exponential of an augmented matrix), and the process noise by Van Loan's method. Measurements, eq (6.30): engine, AMT-input, HPM and wheel
 // speeds, engine and HPM torques, with white Gaussian noise of realistic sensor levels (below).
 #pragma once
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "controllers/control/ekf.hpp"
+#include "core/engine.hpp"
 #include "core/vehicle_config.hpp"
 
 namespace hhv::transient {
@@ -41,17 +54,38 @@ struct SensorNoise {
 
 struct EstimatorOptions {
   SensorNoise noise;
-  /// Process noise on the torque states (1σ of w, N·m/√s): the torques' unmodelled dynamics.
-  double engine_torque_noise = 300.0;
-  double clutch_torque_noise = 300.0;
-  double hpm_torque_noise = 600.0;
-  double speed_noise = 0.5;     ///< rad/s/√s on every speed (unmodelled torques)
+  /// Process noise (1σ of w): the modelling errors left once the clutch's friction is a state, each
+  /// from the error of its torque's model alone (driven by the true commands) against the simulated
+  /// 3→4 upshift's torques over the engagement. A torque model off by σ_e (RMS) gets q = 2 σ_e²/τ, the
+  /// white noise whose stationary spread through the torque's lag τ (q τ/2) is σ_e²:
+  ///  - engine and clutch: the commands are held over the 1 ms sample (zero-order hold) while the
+  ///    LQR's vary continuously, so the torque lags by Δt/2, an error Ṫ Δt/2: 0.25 N·m RMS on the
+  ///    engine (mostly at its drag, slowly varying) and 0.95 N·m on the clutch (Ṫ_c up to 8 kN·m/s):
+  ///    q = 1.6 and 7.8 N·m/√s, rounded up to 2 and 8;
+  ///  - HPM: its displacement control (hpm_actuator.hpp: spool, control cylinder, swashplate, angle
+  ///    loop) is not a first-order lag; against the best one (τ_h = 30 ms) its torque is off by
+  ///    7.8 N·m RMS: q = 64 N·m/√s, rounded up to 65.
+  double engine_torque_noise = 0.3;   ///< N·m/√s
+  double clutch_torque_noise = 0.4;   ///< N·m/√s
+  double hpm_torque_noise = 65.0;     ///< N·m/√s
+  /// rad/s/√s on every speed: the torques on the DOFs that the model lacks. The network, its road load
+  /// and its friction elements are the simulator's, the torques' errors are in their own noise: what
+  /// is left is the speeds' one-step prediction error against the simulation, SPEED_ARGUMENT.
+  double speed_noise = 0.006;
+  /// φ's random walk, 1/√s: μ drifts within an engagement with the facing's temperature (of the
+  /// order of −0.1 %/K for organic facings; the engagement's 2 kJ heat the facings' surface by some
+  /// 10 K) and with the slip speed (a few % over the slip range): a few % over the 0.33 s
+  /// engagement. 0.05/√s spreads 2.9 % over it.
+  double friction_factor_noise = 0.005;
+  double friction_factor_sigma = 0.15;  ///< φ's initial 1σ about 1: μ's ±15–25 % (clutch_model_error)
   double engine_torque_lag = 0.05;  ///< s, τ_e (the plant's)
   double clutch_torque_lag = 0.03;  ///< s, τ_c (the clutch actuator's)
-  double hpm_torque_lag = 0.06;     ///< s, τ_h (a first-order fit of the HPM's displacement response)
-  /// The estimator's clutch model is this far off the clutch (its torque per command 1 + this): a dry
-  /// clutch's friction coefficient varies by ±15–25 % with temperature and wear, which is why the
-  /// torque must be estimated, not computed from the command.
+  /// s, τ_h: the linear time constant of the HPM's displacement loop (28 ms, hpm_actuator.hpp; the
+  /// engagement's small changes do not saturate its spool), with the spool's 1–2 ms.
+  double hpm_torque_lag = 0.03;
+  /// The estimator's clutch model is this far off the clutch (its torque per command κ = 1 + this):
+  /// a dry clutch's friction coefficient varies by ±15–25 % with temperature and wear, which is why
+  /// the torque must be estimated, not computed from the command; the state φ learns the factor.
   double clutch_model_error = 0.15;
   int runs = 50;                ///< Monte-Carlo runs (noise seeds seed, seed + 1, ...)
   std::uint64_t seed = 1;
@@ -65,24 +99,35 @@ struct EngagementModel {
   int dofs = 0, shafts = 0, n = 0;
   int engine = 0, clutch = 0, input = 0, hpm = 0, wheel = 0;  ///< DOF indices
   int te = 0, tc = 0, th = 0;  ///< state indices of the torques
-  Eigen::MatrixXd A;           ///< linear part, n×n
-  Eigen::MatrixXd Bu;          ///< command inputs [T_e,cmd, T_c,cmd, T_h,ref], n×3
+  int phi = 0;                 ///< state index of the clutch's friction factor φ
+  Eigen::MatrixXd A;           ///< linear part, n×n (the torques' and φ's inputs are in f)
+  double engine_lag = 0.05, clutch_lag = 0.03, hpm_lag = 0.06;  ///< s, τ_e, τ_c, τ_h
+  double clutch_gain = 1.0;    ///< κ, the model's clutch torque per command
+  std::shared_ptr<const EngineModel> engine_map;  ///< T_drag(ω), T_max(ω)
   double rolling = 0.0;        ///< N·m at the wheels, moving forward
   double aero = 0.0;           ///< N·m per (rad/s)² at the wheels
   double inertia_wheel = 1.0;  ///< kg·m²
+  double friction_factor_sigma = 0.15;  ///< φ's initial 1σ
   Eigen::MatrixXd H, R, Qc;    ///< measurement matrix, its noise, the continuous process noise
   std::vector<std::string> dof_node;  ///< the simulator's node for each DOF speed
   std::vector<std::string> shaft;     ///< element names, in state order
 
   Eigen::VectorXd f(const Eigen::VectorXd& x, const Eigen::Vector3d& u) const;
-  Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const;
-  /// One step of the discretized model: x⁺ and F.
-  void step(const Eigen::VectorXd& x, const Eigen::Vector3d& u, double dt, Eigen::VectorXd& x_next,
-            Eigen::MatrixXd& F) const;
+  Eigen::MatrixXd jacobian(const Eigen::VectorXd& x, const Eigen::Vector3d& u) const;
+  /// ∂f/∂u, n×3.
+  Eigen::MatrixXd input_jacobian(const Eigen::VectorXd& x, const Eigen::Vector3d& u) const;
+  /// One step of the discretized model, the commands ramping from u at u_rate over it (a first-order
+  /// hold, the rate being the commands' over the last sample: the LQR's commands vary continuously,
+  /// and held constant they would lag by half a sample): x⁺ and F.
+  void step(const Eigen::VectorXd& x, const Eigen::Vector3d& u, const Eigen::Vector3d& u_rate, double dt,
+            Eigen::VectorXd& x_next, Eigen::MatrixXd& F) const;
   /// Van Loan's discrete process noise at the linearization A.
   Eigen::MatrixXd discrete_noise(const Eigen::MatrixXd& A, double dt) const;
-  /// The initial estimate's covariance: 2 rad/s, 0.2 mrad, 30 N·m (1σ).
+  /// The initial estimate's covariance: 2 rad/s, 0.2 mrad, 30 N·m, friction_factor_sigma (1σ).
   Eigen::MatrixXd initial_covariance() const;
+  /// A filter's initial estimate about the true state: the physical states drawn from
+  /// initial_covariance(), φ at its nominal 1 (the clutch's true friction is not known).
+  Eigen::VectorXd initial_estimate(const Eigen::VectorXd& x_true, control::NormalNoise& noise) const;
 };
 
 /// @throws InputError for a driveline without the nodes (engine, clutch, input, hpm, vehicle).

@@ -446,6 +446,7 @@ class GearShiftSystem final : public HybridSystem {
     x(model_->te) = m.engine_torque;
     x(model_->tc) = m.engine_clutch_torque;
     x(model_->th) = m.hpm_torque;
+    x(model_->phi) = 1.0 / model_->clutch_gain;  // the plant's clutch gives its command; the model's κ times that
     return x;
   }
 
@@ -454,23 +455,27 @@ class GearShiftSystem final : public HybridSystem {
     noise_.emplace(o_.estimator.seed);
     const Eigen::MatrixXd P0 = model_->initial_covariance();
     const Eigen::VectorXd x_true = model_state(y, c.m);
-    ekf_.emplace(x_true + gaussian(*noise_, P0.llt().matrixL()), P0);
-    Qd_ = model_->discrete_noise(model_->jacobian(x_true), o_.estimator_interval);
-    R_chol_ = model_->R.llt().matrixL();
+    ekf_.emplace(model_->initial_estimate(x_true, *noise_), P0);
     u_ = Eigen::Vector3d(c.cmd.engine_torque, y[tc_], c.hpm_torque_ref);
+    u_rate_.setZero();
+    Qd_ = model_->discrete_noise(model_->jacobian(x_true, u_), o_.estimator_interval);
+    R_chol_ = model_->R.llt().matrixL();
     next_sample_ = t + o_.estimator_interval;
   }
 
-  // One EKF sample: predict over the interval with the commands held, update with the measurements.
+  // One EKF sample: predict over the interval with the commands ramping at their last rate, update
+  // with the measurements.
   void estimator_sample(double t, std::span<const double> y) {
     const Control c = control(t, y);
     Eigen::VectorXd x_pred;
     Eigen::MatrixXd F;
-    model_->step(ekf_->state(), u_, o_.estimator_interval, x_pred, F);
+    model_->step(ekf_->state(), u_, u_rate_, o_.estimator_interval, x_pred, F);
     ekf_->predict(x_pred, F, Qd_);
     const Eigen::VectorXd z = model_->H * model_state(y, c.m) + gaussian(*noise_, R_chol_);
     ekf_->update(z, model_->H * ekf_->state(), model_->H, model_->R);
-    u_ = Eigen::Vector3d(c.cmd.engine_torque, y[tc_], c.hpm_torque_ref);
+    const Eigen::Vector3d u(c.cmd.engine_torque, y[tc_], c.hpm_torque_ref);
+    u_rate_ = (u - u_) / o_.estimator_interval;
+    u_ = u;
     next_sample_ += o_.estimator_interval;
   }
 
@@ -493,7 +498,7 @@ class GearShiftSystem final : public HybridSystem {
   std::optional<control::Ekf> ekf_;
   std::optional<control::NormalNoise> noise_;
   Eigen::MatrixXd Qd_, R_chol_;
-  Eigen::Vector3d u_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d u_ = Eigen::Vector3d::Zero(), u_rate_ = Eigen::Vector3d::Zero();  // the held commands, their last rate
   double next_sample_ = 0.0;
   bool sample_only_ = false;  // the last event was the estimator's sample alone
   std::vector<ShiftPhaseRecord> phases_;

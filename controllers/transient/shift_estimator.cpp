@@ -17,8 +17,10 @@ struct Truth {
   std::vector<double> time;
   std::vector<Eigen::VectorXd> x;
   std::vector<Eigen::Vector3d> u;
+  std::vector<Eigen::Vector3d> u_rate;  // over the last sample (0 at the first)
 };
 
+// φ_true: the clutch's torque per command is 1, the model's κ.
 Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
   const auto& tr = run.trajectory;
   const auto phase = tr.column("phase");
@@ -37,9 +39,12 @@ Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
     x(m.te) = te[k];
     x(m.tc) = tc[k];
     x(m.th) = th[k];
+    x(m.phi) = 1.0 / m.clutch_gain;
     t.time.push_back(tr.time[k]);
     t.x.push_back(x);
     t.u.emplace_back(ue[k], uc[k], uh[k]);
+    t.u_rate.push_back(t.u.size() > 1 ? Eigen::Vector3d((t.u.back() - t.u[t.u.size() - 2]) / (tr.time[k] - t.time[t.time.size() - 2]))
+                                      : Eigen::Vector3d::Zero());
   }
   HHV_THROW_UNLESS(t.time.size() >= 10, "estimator: the run has no clutch engagement to estimate (" +
                                             std::to_string(t.time.size()) + " samples)");
@@ -48,26 +53,30 @@ Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
 
 struct RunFigures {
   double se_speed = 0.0, se_torque = 0.0, ol_speed = 0.0, ol_torque = 0.0;
+  double friction_factor = 0.0, friction_factor_true = 0.0;  // the last step's estimate and truth
   std::vector<double> nees, nis;  // per step
   std::vector<double> speed_est, speed_sigma, torque_est, torque_sigma, ol_speed_series, ol_torque_series;
+  std::vector<double> factor_est, factor_sigma;
 };
 
-// One filter run over `truth` (or, when `synthetic`, over a truth it draws from the model itself).
+// One filter run over `truth` (or, when `synthetic`, over a truth it draws from the model itself,
+// its friction factor from the filter's prior).
 RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed, bool synthetic, const Eigen::MatrixXd& Qd,
                       bool keep_series) {
   control::NormalNoise noise(seed);
   const double dt = truth.time[1] - truth.time[0];
   const Eigen::MatrixXd P0 = m.initial_covariance();
-  const Eigen::MatrixXd L0 = P0.llt().matrixL(), LQ = Qd.llt().matrixL(), LR = m.R.llt().matrixL();
+  const Eigen::MatrixXd LQ = Qd.llt().matrixL(), LR = m.R.llt().matrixL();
   if (synthetic) {
+    truth.x[0](m.phi) = 1.0 + m.friction_factor_sigma * noise();
     Eigen::MatrixXd F;
     for (std::size_t k = 0; k + 1 < truth.x.size(); ++k) {
       Eigen::VectorXd next;
-      m.step(truth.x[k], truth.u[k], dt, next, F);
+      m.step(truth.x[k], truth.u[k], truth.u_rate[k], dt, next, F);
       truth.x[k + 1] = next + gaussian(noise, LQ);
     }
   }
-  const Eigen::VectorXd x0 = truth.x[0] + gaussian(noise, L0);
+  const Eigen::VectorXd x0 = m.initial_estimate(truth.x[0], noise);
   control::Ekf ekf(x0, P0);
   Eigen::VectorXd open_loop = x0;
   RunFigures r;
@@ -75,9 +84,9 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
   for (std::size_t k = 0; k < steps; ++k) {
     Eigen::VectorXd x_pred, ol_next;
     Eigen::MatrixXd F, F_ol;
-    m.step(ekf.state(), truth.u[k], dt, x_pred, F);
+    m.step(ekf.state(), truth.u[k], truth.u_rate[k], dt, x_pred, F);
     ekf.predict(x_pred, F, Qd);
-    m.step(open_loop, truth.u[k], dt, ol_next, F_ol);
+    m.step(open_loop, truth.u[k], truth.u_rate[k], dt, ol_next, F_ol);
     open_loop = ol_next;
     const Eigen::VectorXd z = m.H * truth.x[k + 1] + gaussian(noise, LR);
     r.nis.push_back(ekf.update(z, m.H * ekf.state(), m.H, m.R));
@@ -97,8 +106,12 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
       r.torque_sigma.push_back(std::sqrt(ekf.covariance()(m.tc, m.tc)));
       r.ol_speed_series.push_back(open_loop(m.clutch));
       r.ol_torque_series.push_back(open_loop(m.tc));
+      r.factor_est.push_back(x(m.phi));
+      r.factor_sigma.push_back(std::sqrt(ekf.covariance()(m.phi, m.phi)));
     }
   }
+  r.friction_factor = ekf.state()(m.phi);
+  r.friction_factor_true = truth.x.back()(m.phi);
   const double n = static_cast<double>(steps);
   r.se_speed /= n;
   r.se_torque /= n;
@@ -114,7 +127,7 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   const EngagementModel m = engagement_model(vehicle, run.options.powertrain.driveline, run.options.to_gear, options);
   const Truth truth = truth_of(run, m);
   const double dt = truth.time[1] - truth.time[0];
-  const Eigen::MatrixXd Qd = m.discrete_noise(m.jacobian(truth.x[0]), dt);
+  const Eigen::MatrixXd Qd = m.discrete_noise(m.jacobian(truth.x[0], truth.u[0]), dt);
   std::vector<RunFigures> figures(options.runs);
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < options.runs; ++r)
@@ -122,8 +135,10 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   EstimationResult out;
   out.runs = options.runs;
   out.samples = static_cast<int>(truth.x.size()) - 1;
-  double ss = 0.0, st = 0.0, os = 0.0, ot = 0.0;
+  double ss = 0.0, st = 0.0, os = 0.0, ot = 0.0, ff = 0.0, fe = 0.0;
   for (const auto& f : figures) {  // in run order: the same sums on any thread count
+    ff += f.friction_factor;
+    fe += (f.friction_factor - f.friction_factor_true) * (f.friction_factor - f.friction_factor_true);
     ss += f.se_speed;
     st += f.se_torque;
     os += f.ol_speed;
@@ -134,6 +149,9 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   out.rms_clutch_torque = std::sqrt(st / runs);
   out.open_loop_rms_clutch_speed = std::sqrt(os / runs);
   out.open_loop_rms_clutch_torque = std::sqrt(ot / runs);
+  out.friction_factor_true = figures.front().friction_factor_true;
+  out.friction_factor_mean = ff / runs;
+  out.friction_factor_rms_error = std::sqrt(fe / runs);
   // Bar-Shalom's test: at every step the mean over the runs of the NEES (NIS) is χ²(n N)/N; the
   // share of steps within the 95 % bounds, and the mean over the steps.
   out.nees_bounds = control::mean_chi_square_bounds_95(m.n, options.runs);
@@ -159,6 +177,8 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   out.clutch_torque_sigma = f0.torque_sigma;
   out.open_loop_clutch_speed = f0.ol_speed_series;
   out.open_loop_clutch_torque = f0.ol_torque_series;
+  out.friction_factor_estimate = f0.factor_est;
+  out.friction_factor_sigma = f0.factor_sigma;
   return out;
 }
 

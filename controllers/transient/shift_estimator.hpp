@@ -1,7 +1,7 @@
 // EKF state estimation during the clutch engagement of a gear shift (thesis §6.3, eq 6.23–6.38) on
 // the model of engagement_model.hpp: Monte-Carlo runs over a simulated shift (the truth), the RMS
-// errors of the unmeasured clutch speed and torque beside the model alone's, and the consistency
-// tests (NEES, NIS).
+// errors of the unmeasured clutch speed and torque beside the model alone's, the clutch's friction
+// factor learnt, and the consistency tests (NEES, NIS; Bar-Shalom et al. 2001, §5.4).
 #pragma once
 
 #include <string>
@@ -19,16 +19,20 @@ struct EstimationResult {
   double rms_clutch_torque = 0.0;       ///< N·m
   double open_loop_rms_clutch_speed = 0.0;   ///< the model alone (no measurement update)
   double open_loop_rms_clutch_torque = 0.0;
-  double nees_mean = 0.0;               ///< mean over the window of the runs' mean NEES (n = 15 if consistent)
+  double nees_mean = 0.0;               ///< mean over the window of the runs' mean NEES (n = 16 if consistent)
   double nis_mean = 0.0;                ///< the same of the NIS (m = 6 if consistent)
   control::ChiSquareBounds nees_bounds{}, nis_bounds{};  ///< 95 % bounds of one step's mean over the runs
   double nees_in_bounds = 0.0;          ///< share of the steps whose mean NEES lies within its bounds
   double nis_in_bounds = 0.0;
+  /// The clutch's friction factor φ at the engagement's end: the truth (1/κ on the simulated shift;
+  /// the first run's draw on the model), the runs' mean estimate and their RMS error.
+  double friction_factor_true = 0.0, friction_factor_mean = 0.0, friction_factor_rms_error = 0.0;
   int runs = 0;
   int samples = 0;                      ///< per run
   std::vector<double> time;             ///< s, first run
   std::vector<double> clutch_speed_estimate, clutch_speed_sigma, clutch_torque_estimate, clutch_torque_sigma;
   std::vector<double> open_loop_clutch_speed, open_loop_clutch_torque;
+  std::vector<double> friction_factor_estimate, friction_factor_sigma;
 };
 
 /// Runs the EKF over the clutch engagement of a completed PHHV shift (the truth), `options.runs`
