@@ -23,8 +23,9 @@
 // Discretization at the sample interval: the linearization's exact solution with the commands
 // ramping at their last rate (first-order hold), x⁺ = x + Γ₁ f(x, u) + Γ₂ B u̇ with
 // Γ₁ = ∫₀^Δt e^{Aτ} dτ, Γ₂ = ∫₀^Δt e^{Aτ} (Δt − τ) dτ, B = ∂f/∂u, and F = e^{AΔt} (one matrix
-// exponential of an augmented matrix), and the process noise by Van Loan's method. Measurements, eq (6.30): engine, AMT-input, HPM and wheel
-// speeds, engine and HPM torques, with white Gaussian noise of realistic sensor levels (below).
+// exponential of an augmented matrix), and the process noise by Van Loan's method.
+// Measurements, eq (6.30): engine, AMT-input, HPM and wheel speeds, engine and HPM torques, with
+// white Gaussian noise of realistic sensor levels (below).
 #pragma once
 
 #include <Eigen/Dense>
@@ -54,28 +55,36 @@ struct SensorNoise {
 
 struct EstimatorOptions {
   SensorNoise noise;
-  /// Process noise (1σ of w): the modelling errors left once the clutch's friction is a state, each
-  /// from the error of its torque's model alone (driven by the true commands) against the simulated
-  /// 3→4 upshift's torques over the engagement. A torque model off by σ_e (RMS) gets q = 2 σ_e²/τ, the
-  /// white noise whose stationary spread through the torque's lag τ (q τ/2) is σ_e²:
-  ///  - engine and clutch: the commands are held over the 1 ms sample (zero-order hold) while the
-  ///    LQR's vary continuously, so the torque lags by Δt/2, an error Ṫ Δt/2: 0.25 N·m RMS on the
-  ///    engine (mostly at its drag, slowly varying) and 0.95 N·m on the clutch (Ṫ_c up to 8 kN·m/s):
-  ///    q = 1.6 and 7.8 N·m/√s, rounded up to 2 and 8;
+  /// Process noise (1σ of w), sized from the modelling errors left once the clutch's friction is a
+  /// state, each measured on the simulated 3→4 upshift's engagement (the default shift): a torque
+  /// model alone, driven by the true commands from the true initial torque, is off the simulated
+  /// torque by σ_e (RMS), and gets q = 2 σ_e²/τ, the white noise whose stationary spread through the
+  /// torque's lag τ (q τ/2) is σ_e²:
+  ///  - engine: 0.040 N·m (what the first-order hold of the commands misses; the drag's table slope):
+  ///    q = 0.25 N·m/√s, rounded up to 0.3;
+  ///  - clutch, with the true φ: 0.041 N·m, the same cause: q = 0.33, rounded up to 0.4;
   ///  - HPM: its displacement control (hpm_actuator.hpp: spool, control cylinder, swashplate, angle
-  ///    loop) is not a first-order lag; against the best one (τ_h = 30 ms) its torque is off by
-  ///    7.8 N·m RMS: q = 64 N·m/√s, rounded up to 65.
+  ///    loop, x = tan α / tan α_max) is not a first-order lag; against the best one (τ_h = 30 ms) its
+  ///    torque is off by 7.97 N·m RMS, mostly one way (the model 6.6 N·m above on average):
+  ///    q = 65 N·m/√s.
+  /// These errors are slow (a lag-one autocorrelation near 1), which white noise of their size
+  /// overstates: the filter comes out conservative in its NEES (docs/transient-control.md).
   double engine_torque_noise = 0.3;   ///< N·m/√s
   double clutch_torque_noise = 0.4;   ///< N·m/√s
   double hpm_torque_noise = 65.0;     ///< N·m/√s
   /// rad/s/√s on every speed: the torques on the DOFs that the model lacks. The network, its road load
-  /// and its friction elements are the simulator's, the torques' errors are in their own noise: what
-  /// is left is the speeds' one-step prediction error against the simulation, SPEED_ARGUMENT.
+  /// and its friction elements are the simulator's, so what is left is each speed's one-step error
+  /// against the simulation from the true state, as white noise (RMS/√Δt): 0.0003–0.0026 on the engine,
+  /// input, output, final drive and vehicle, 0.0052 on the clutch disc (its torque's error within the
+  /// step), rounded up to 0.006; the HPM rotor's 0.036 is its torque's error, which that torque's noise
+  /// covers (its one-step spread 0.009 rad/s against the error's 0.0011).
   double speed_noise = 0.006;
-  /// φ's random walk, 1/√s: μ drifts within an engagement with the facing's temperature (of the
-  /// order of −0.1 %/K for organic facings; the engagement's 2 kJ heat the facings' surface by some
-  /// 10 K) and with the slip speed (a few % over the slip range): a few % over the 0.33 s
-  /// engagement. 0.05/√s spreads 2.9 % over it.
+  /// φ's random walk, 1/√s: the simulated clutch's μ is constant, a real one drifts with the
+  /// facings' temperature. One engagement's 1.95 kJ heat the 2 mm of cast iron they reach in 0.33 s
+  /// (√(α t), α = 1.2·10⁻⁵ m²/s) under 0.14 m² of facing (radii 0.10–0.18 m, two faces; 2 kg) by
+  /// ≈ 2 K; μ of an organic facing changes by the order of 0.1 %/K (a fifth between 100 and 300 °C):
+  /// 0.2 % over the engagement. 0.005/√s spreads 0.29 % over it. A facing whose μ depends on the
+  /// slip speed (a few % over the slip range; the simulator's does not) would need ≈ 0.05/√s.
   double friction_factor_noise = 0.005;
   double friction_factor_sigma = 0.15;  ///< φ's initial 1σ about 1: μ's ±15–25 % (clutch_model_error)
   double engine_torque_lag = 0.05;  ///< s, τ_e (the plant's)

@@ -115,6 +115,10 @@ void run_gearshift(const GearShiftCommand& c) {
       j["nis_mean"] = ekf->nis_mean;
       j["nees_in_bounds_share"] = ekf->nees_in_bounds;
       j["nis_in_bounds_share"] = ekf->nis_in_bounds;
+      j["nees_bounds"] = {ekf->nees_bounds.low, ekf->nees_bounds.high};
+      j["nis_bounds"] = {ekf->nis_bounds.low, ekf->nis_bounds.high};
+      j["ekf_clutch_friction_factor"] = ekf->friction_factor_mean;
+      j["true_clutch_friction_factor"] = ekf->friction_factor_true;
       j["model_consistency"] = {{"nees_mean", consistency->nees_mean},
                                 {"nis_mean", consistency->nis_mean},
                                 {"nees_in_bounds_share", consistency->nees_in_bounds},
@@ -146,9 +150,10 @@ void run_gearshift(const GearShiftCommand& c) {
     }
     if (ekf)
       std::printf("EKF over the engagement (%d runs): clutch speed RMS %.3f rad/s (model alone %.3f), clutch torque "
-                  "RMS %.2f N·m (model alone %.2f); NEES %.2f, NIS %.2f\n",
+                  "RMS %.2f N·m (model alone %.2f); NEES %.2f, NIS %.2f; clutch friction factor %.4f (true %.4f)\n",
                   ekf->runs, ekf->rms_clutch_speed, ekf->open_loop_rms_clutch_speed, ekf->rms_clutch_torque,
-                  ekf->open_loop_rms_clutch_torque, ekf->nees_mean, ekf->nis_mean);
+                  ekf->open_loop_rms_clutch_torque, ekf->nees_mean, ekf->nis_mean, ekf->friction_factor_mean,
+                  ekf->friction_factor_true);
   }
   if (!c.out.output.empty()) {
     ResultFile file(c.out.output, command_line(), to_toml(vehicles[0].second));
@@ -169,6 +174,8 @@ void run_gearshift(const GearShiftCommand& c) {
       put("clutch_torque_sigma_Nm", ekf->clutch_torque_sigma, "N*m");
       put("open_loop_clutch_speed_rad_per_s", ekf->open_loop_clutch_speed, "rad/s");
       put("open_loop_clutch_torque_Nm", ekf->open_loop_clutch_torque, "N*m");
+      put("clutch_friction_factor_estimate", ekf->friction_factor_estimate, "1");
+      put("clutch_friction_factor_sigma", ekf->friction_factor_sigma, "1");
     }
     file.commit();
   }
