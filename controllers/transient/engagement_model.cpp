@@ -37,23 +37,29 @@ void EstimatorOptions::validate() const {
 
 namespace {
 
+// The slope in ω of an engine curve (T_drag, T_max) at |ω|, over ±0.5 rad/s: within one segment of
+// the tables (rpm steps of 50–100).
+template <class Curve>
+double slope(const Curve& curve, double w) {
+  constexpr double h = 0.5;  // rad/s
+  return (curve(std::abs(w) + h) - curve(std::abs(w) - h)) / (2.0 * h);
+}
+
 // The engine's brake torque target, its command held within [T_drag(ω), T_max(ω)] as the plant's
-// fuelling does, and that target's slope in ω (the tables' slope where it is held).
+// fuelling does, and that target's slope in ω (the curve's where it is held).
 struct EngineTarget {
   double torque = 0.0, slope = 0.0;
 };
 EngineTarget engine_target(const EngineModel& e, double w, double command) {
-  constexpr double h = 0.5;  // rad/s, within one segment of the tables (rpm steps of 50–100)
-  const double s = std::abs(w);
-  const double drag = e.drag_torque(s), top = e.max_torque(s);
-  if (command < drag) return {drag, (e.drag_torque(s + h) - e.drag_torque(s - h)) / (2.0 * h)};
-  if (command > top) return {top, (e.max_torque(s + h) - e.max_torque(s - h)) / (2.0 * h)};
+  const auto drag = [&e](double s) { return e.drag_torque(s); };
+  const auto top = [&e](double s) { return e.max_torque(s); };
+  if (command < drag(std::abs(w))) return {drag(std::abs(w)), slope(drag, w)};
+  if (command > top(std::abs(w))) return {top(std::abs(w)), slope(top, w)};
   return {command, 0.0};
 }
 
 double drag_slope(const EngineModel& e, double w) {
-  constexpr double h = 0.5;  // rad/s
-  return (e.drag_torque(std::abs(w) + h) - e.drag_torque(std::abs(w) - h)) / (2.0 * h);
+  return slope([&e](double s) { return e.drag_torque(s); }, w);
 }
 
 }  // namespace
