@@ -42,8 +42,8 @@ EstimationResult estimate_engagement(const VehicleConfig& vehicle, const GearShi
                                      const EstimatorOptions& options);
 
 /// The filter's consistency on its own model: a truth drawn from the model with its process noise
-/// (over the same engagement's inputs), filtered `options.runs` times; the NEES and NIS means must lie
-/// within their χ² 95 % bounds.
+/// (over the same engagement's inputs, its friction factor from the filter's prior), filtered
+/// `options.runs` times; the NEES and NIS means must lie within their χ² 95 % bounds.
 EstimationResult model_consistency(const VehicleConfig& vehicle, const GearShiftRun& truth, const EstimatorOptions& options);
 
 }  // namespace hhv::transient
