@@ -33,8 +33,10 @@ double Ekf::update(const Eigen::VectorXd& z, const Eigen::VectorXd& h, const Eig
 }
 
 double Ekf::nees(const Eigen::VectorXd& x_true) const {
-  const Eigen::VectorXd e = x_ - x_true;
-  return e.dot(P_.llt().solve(e));
+  const Eigen::Index k = x_true.size();
+  HHV_THROW_UNLESS(k > 0 && k <= x_.size(), "ekf: the NEES's true state is longer than the estimate");
+  const Eigen::VectorXd e = x_.head(k) - x_true;
+  return e.dot(P_.topLeftCorner(k, k).llt().solve(e));
 }
 
 ChiSquareBounds mean_chi_square_bounds_95(int dof, int runs) {

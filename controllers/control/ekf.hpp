@@ -23,7 +23,9 @@ class Ekf {
   /// Update with measurement z, its prediction h(x), Jacobian H and noise covariance R. Returns the
   /// NIS νᵀ S⁻¹ ν of the innovation ν = z − h(x).
   double update(const Eigen::VectorXd& z, const Eigen::VectorXd& h, const Eigen::MatrixXd& H, const Eigen::MatrixXd& R);
-  /// NEES (x − x_true)ᵀ P⁻¹ (x − x_true) of the current estimate.
+  /// NEES (x − x_true)ᵀ P⁻¹ (x − x_true) of the current estimate, over its leading x_true.size()
+  /// states (their marginal covariance, P's leading block): states without a true value, such as a
+  /// model-error bias, are left at the end.
   double nees(const Eigen::VectorXd& x_true) const;
 
  private:

@@ -27,6 +27,8 @@ void EstimatorOptions::validate() const {
   positive("speed_noise", speed_noise);
   positive("friction_factor_noise", friction_factor_noise);
   positive("friction_factor_sigma", friction_factor_sigma);
+  positive("hpm_bias_noise", hpm_bias_noise);
+  positive("hpm_bias_sigma", hpm_bias_sigma);
   positive("engine_torque_lag", engine_torque_lag);
   positive("clutch_torque_lag", clutch_torque_lag);
   positive("hpm_torque_lag", hpm_torque_lag);
@@ -96,11 +98,13 @@ EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string
   EngagementModel m;
   m.dofs = sys.size();
   m.shafts = static_cast<int>(sys.elements.size());
-  m.n = m.dofs + m.shafts + EngagementModel::kTorques + 1;
+  m.n = m.dofs + m.shafts + EngagementModel::kTorques + 2;
   m.te = m.dofs + m.shafts;
   m.tc = m.te + 1;
   m.th = m.te + 2;
   m.phi = m.te + 3;
+  m.hpm_bias = m.te + 4;
+  m.nees_states = m.n - 1;
   m.engine = sys.dof_of("engine");
   m.clutch = sys.dof_of("clutch");
   m.input = sys.dof_of("input");
@@ -134,12 +138,14 @@ EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string
   m.A(m.te, m.te) = -1.0 / o.engine_torque_lag;
   m.A(m.tc, m.tc) = -1.0 / o.clutch_torque_lag;
   m.A(m.th, m.th) = -1.0 / o.hpm_torque_lag;
+  m.A(m.th, m.hpm_bias) = 1.0 / o.hpm_torque_lag;  // b_h offsets the lag's target
   m.engine_lag = o.engine_torque_lag;
   m.clutch_lag = o.clutch_torque_lag;
   m.hpm_lag = o.hpm_torque_lag;
   m.clutch_gain = 1.0 + o.clutch_model_error;
   m.engine_map = std::make_shared<const EngineModel>(vehicle.engine);
   m.friction_factor_sigma = o.friction_factor_sigma;
+  m.hpm_bias_sigma = o.hpm_bias_sigma;
   const auto& v = vehicle.vehicle;
   m.rolling = v.mass * units::kGravity * v.rolling_resistance * v.wheel_radius;
   m.aero = 0.5 * v.air_density * v.frontal_area * v.drag_coefficient * std::pow(v.wheel_radius, 3);
@@ -156,6 +162,7 @@ EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string
   m.Qc(m.tc, m.tc) = o.clutch_torque_noise * o.clutch_torque_noise;
   m.Qc(m.th, m.th) = o.hpm_torque_noise * o.hpm_torque_noise;
   m.Qc(m.phi, m.phi) = o.friction_factor_noise * o.friction_factor_noise;
+  m.Qc(m.hpm_bias, m.hpm_bias) = o.hpm_bias_noise * o.hpm_bias_noise;
   return m;
 }
 
@@ -199,12 +206,14 @@ Eigen::MatrixXd EngagementModel::initial_covariance() const {
   for (int e = 0; e < shafts; ++e) s(dofs + e) = 2e-4;       // rad
   s(te) = s(tc) = s(th) = 30.0;                              // N·m
   s(phi) = friction_factor_sigma;
+  s(hpm_bias) = hpm_bias_sigma;
   return s.cwiseAbs2().asDiagonal();
 }
 
 Eigen::VectorXd EngagementModel::initial_estimate(const Eigen::VectorXd& x_true, control::NormalNoise& noise) const {
   Eigen::VectorXd x = x_true + gaussian(noise, initial_covariance().llt().matrixL());
   x(phi) = 1.0;
+  x(hpm_bias) = 0.0;
   return x;
 }
 

@@ -5,11 +5,13 @@
 // and the simulator share J, C, K). Its state, like the simulator's, is the DOF speeds and the shaft
 // twists instead of eq (6.24)'s angles (the angles' common part is unobservable and no torque
 // depends on it), plus the engine, clutch and HPM torques and, beyond the thesis, the clutch's
-// friction factor φ (a random-walk parameter state):
-//     x = [ω (7), δ (5), T_e, T_c, T_h, φ]   (16 states),
+// friction factor φ (a random-walk parameter state) and a bias b_h of the HPM's torque model (a random
+// walk):
+//     x = [ω (7), δ (5), T_e, T_c, T_h, φ, b_h]   (17 states),
 //     J ω̇ = B_T [T_e, T_c, T_h] − Gᵀ (K δ + C G ω) − T_L(ω_w) e_w,   δ̇ = G ω,
 //     Ṫ_e = (sat(T_e,cmd) − T_e)/τ_e + T_drag'(ω_e) ω̇_e + w_e,   sat = clamp to [T_drag(ω_e), T_max(ω_e)],
-//     Ṫ_c = (φ κ max(T_c,cmd, 0) − T_c)/τ_c + w_c,   Ṫ_h = (T_h,ref − T_h)/τ_h + w_h,   φ̇ = w_φ,
+//     Ṫ_c = (φ κ max(T_c,cmd, 0) − T_c)/τ_c + w_c,   Ṫ_h = (T_h,ref + b_h − T_h)/τ_h + w_h,
+//     φ̇ = w_φ,   ḃ_h = w_b,
 // the commands being the inputs of eq (6.25)–(6.28) and w white process noise. The engine torque is
 // the brake torque (the ECU's measurement): combustion after the 50 ms lag of a command that cannot go
 // below the motoring drag nor above full load, plus the drag T_drag(ω_e) of the engine map, whose
@@ -17,7 +19,12 @@
 // the model's torque per command, 1 + clutch_model_error: our clutch model is that far off (a dry
 // clutch's μ varies ±15–25 % with temperature and wear), and φ, estimated with the rest, corrects it
 // (the true φ is 1/κ). A constant bias is what white process noise models worst: as a state it is
-// learnt from the engine's speed and torque while the clutch slips. The nonlinearities: T_L of eq (2.2)
+// learnt from the engine's speed and torque while the clutch slips. b_h is the same remedy for the HPM:
+// its displacement control (hpm_actuator.hpp) is no first-order lag, and what the lag misses is slow
+// and mostly one-signed (its rise, against the reset spring, slower than its fall); as the offset of
+// the lag's target it is learnt from the measured HPM torque. Its truth is defined by the model,
+// b_h = T_h + τ_h Ṫ_h − T_h,ref, but it is no physical state: the NEES is over the other 16
+// (nees_states), b_h being the last. The nonlinearities: T_L of eq (2.2)
 // (aerodynamic drag, quadratic in ω_w; eq 6.35), the engine's saturation and drag, and φ × command;
 // their derivatives enter the Jacobian.
 // Discretization at the sample interval: the linearization's exact solution with the commands
@@ -56,29 +63,43 @@ struct SensorNoise {
 struct EstimatorOptions {
   SensorNoise noise;
   /// Process noise (1σ of w), sized from the modelling errors left once the clutch's friction is a
-  /// state, each measured on the simulated 3→4 upshift's engagement (the default shift): a torque
-  /// model alone, driven by the true commands from the true initial torque, is off the simulated
-  /// torque by σ_e (RMS), and gets q = 2 σ_e²/τ, the white noise whose stationary spread through the
-  /// torque's lag τ (q τ/2) is σ_e²:
-  ///  - engine: 0.040 N·m (what the first-order hold of the commands misses; the drag's table slope):
-  ///    q = 0.25 N·m/√s, rounded up to 0.3;
-  ///  - clutch, with the true φ: 0.041 N·m, the same cause: q = 0.33, rounded up to 0.4;
+  /// state, each measured on the simulated 3→4 upshift's engagement (the default shift) from its
+  /// second sample on (the first has no command rate for the hold and spans the phase's switch: its
+  /// errors, 0.18 N·m on T_e, 0.29 on T_c, 0.003 rad/s on the clutch disc, are the initial
+  /// covariance's to cover, and they dominated the RMS of T_e and of the speeds): a torque model
+  /// alone, driven by the true commands from the true torque, is off the simulated torque by σ_e
+  /// (RMS), and gets q = 2 σ_e²/τ, the white noise whose stationary spread through the torque's lag τ
+  /// (q τ/2) is σ_e²:
+  ///  - engine: 0.0076 N·m (what the first-order hold of the commands misses; the drag's table
+  ///    slope): q = 0.048 N·m/√s, rounded up to 0.05 (0.041 N·m and 0.3 with the first sample);
+  ///  - clutch, with the true φ: 0.044 N·m, the same cause: q = 0.36, rounded up to 0.4;
   ///  - HPM: its displacement control (hpm_actuator.hpp: spool, control cylinder, swashplate, angle
   ///    loop, x = tan α / tan α_max) is not a first-order lag; against the best one (τ_h = 30 ms) its
-  ///    torque is off by 7.97 N·m RMS, mostly one way (the model 6.6 N·m above on average):
-  ///    q = 65 N·m/√s.
-  /// These errors are slow (a lag-one autocorrelation near 1), which white noise of their size
-  /// overstates: the filter comes out conservative in its NEES (docs/transient-control.md).
-  double engine_torque_noise = 0.3;   ///< N·m/√s
+  ///    torque is off by 7.97 N·m RMS, mostly one way (the model 6.6 N·m above on average). White
+  ///    noise of that size (q = 65 N·m/√s) overstates a slow error (the NEES 11 of 16), so the slow
+  ///    part is the bias state b_h (hpm_bias_noise) and only the rest is white: with the true b_h
+  ///    held over a step, the lag's one-step error is 0.0022 N·m RMS (0.0036 over the first 85 ms,
+  ///    0.0004 over the last), q = 0.0022/√Δt = 0.068 N·m/√s (the speeds' rule), rounded up to 0.1.
+  double engine_torque_noise = 0.05;  ///< N·m/√s
   double clutch_torque_noise = 0.4;   ///< N·m/√s
-  double hpm_torque_noise = 65.0;     ///< N·m/√s
+  double hpm_torque_noise = 0.1;      ///< N·m/√s
+  /// b_h's random walk, N·m/√s, from the bias's change in the simulated shift: b_h = T_h + τ_h Ṫ_h −
+  /// T_h,ref along the engagement lies in [−13.3, +1.3] N·m (RMS 9.0) and changes by 2.4 N·m RMS over
+  /// τ_h = 30 ms, the time over which the filter sees it (through the lag): a walk spreading as much
+  /// over τ_h has q = 2.4²/0.03 = 193 N·m²/s, 13.9 N·m/√s, rounded up to 15. (Over 10 ms the same rule
+  /// gives 10, over 0.2 s 22: the bias is smooth, a walk matches it at one scale only.) A random walk,
+  /// not a Gauss–Markov process: the bias is one-signed (mean −7.7 N·m), nothing pulls it to zero.
+  double hpm_bias_noise = 15.0;
+  double hpm_bias_sigma = 10.0;  ///< N·m, b_h's initial 1σ about 0: the bias's RMS over the engagement, 9.0
   /// rad/s/√s on every speed: the torques on the DOFs that the model lacks. The network, its road load
   /// and its friction elements are the simulator's, so what is left is each speed's one-step error
-  /// against the simulation from the true state, as white noise (RMS/√Δt): 0.0003–0.0026 on the engine,
-  /// input, output, final drive and vehicle, 0.0052 on the clutch disc (its torque's error within the
-  /// step), rounded up to 0.006; the HPM rotor's 0.036 is its torque's error, which that torque's noise
-  /// covers (its one-step spread 0.009 rad/s against the error's 0.0011).
-  double speed_noise = 0.006;
+  /// against the simulation from the true state (b_h's included, from the second sample on), as white
+  /// noise (RMS/√Δt): engine 0.000035, clutch disc 0.0013, AMT input 0.0025, output 0.00078, final
+  /// drive 0.00039, HPM rotor 0.00019 (0.036 before b_h: its torque's error), vehicle 10⁻⁷; the
+  /// largest for all, rounded up to 0.003 (0.006 before: the first sample's clutch-disc error). Each DOF
+  /// its own value (first sample included) made the filter overconfident (the NEES 29 of 16: the
+  /// one-step rule understates slow errors).
+  double speed_noise = 0.003;
   /// φ's random walk, 1/√s: the simulated clutch's μ is constant, a real one drifts with the
   /// facings' temperature. One engagement's 1.95 kJ heat the 2 mm of cast iron they reach in 0.33 s
   /// (√(α t), α = 1.2·10⁻⁵ m²/s) under 0.14 m² of facing (radii 0.10–0.18 m, two faces; 2 kg) by
@@ -109,7 +130,9 @@ struct EngagementModel {
   int engine = 0, clutch = 0, input = 0, hpm = 0, wheel = 0;  ///< DOF indices
   int te = 0, tc = 0, th = 0;  ///< state indices of the torques
   int phi = 0;                 ///< state index of the clutch's friction factor φ
-  Eigen::MatrixXd A;           ///< linear part, n×n (the torques' and φ's inputs are in f)
+  int hpm_bias = 0;            ///< state index of the HPM torque model's bias b_h, the last
+  int nees_states = 0;         ///< the states with a true value, the leading n − 1 (all but b_h)
+  Eigen::MatrixXd A;           ///< linear part, n×n, b_h's term in it (the torques' and φ's inputs are in f)
   double engine_lag = 0.05, clutch_lag = 0.03, hpm_lag = 0.06;  ///< s, τ_e, τ_c, τ_h
   double clutch_gain = 1.0;    ///< κ, the model's clutch torque per command
   std::shared_ptr<const EngineModel> engine_map;  ///< T_drag(ω), T_max(ω)
@@ -117,6 +140,7 @@ struct EngagementModel {
   double aero = 0.0;           ///< N·m per (rad/s)² at the wheels
   double inertia_wheel = 1.0;  ///< kg·m²
   double friction_factor_sigma = 0.15;  ///< φ's initial 1σ
+  double hpm_bias_sigma = 10.0;         ///< N·m, b_h's initial 1σ
   Eigen::MatrixXd H, R, Qc;    ///< measurement matrix, its noise, the continuous process noise
   std::vector<std::string> dof_node;  ///< the simulator's node for each DOF speed
   std::vector<std::string> shaft;     ///< element names, in state order
@@ -132,10 +156,11 @@ struct EngagementModel {
             Eigen::VectorXd& x_next, Eigen::MatrixXd& F) const;
   /// Van Loan's discrete process noise at the linearization A.
   Eigen::MatrixXd discrete_noise(const Eigen::MatrixXd& A, double dt) const;
-  /// The initial estimate's covariance: 2 rad/s, 0.2 mrad, 30 N·m, friction_factor_sigma (1σ).
+  /// The initial estimate's covariance: 2 rad/s, 0.2 mrad, 30 N·m, friction_factor_sigma,
+  /// hpm_bias_sigma (1σ).
   Eigen::MatrixXd initial_covariance() const;
   /// A filter's initial estimate about the true state: the physical states drawn from
-  /// initial_covariance(), φ at its nominal 1 (the clutch's true friction is not known).
+  /// initial_covariance(), φ at its nominal 1 (the clutch's true friction is not known), b_h at 0.
   Eigen::VectorXd initial_estimate(const Eigen::VectorXd& x_true, control::NormalNoise& noise) const;
 };
 

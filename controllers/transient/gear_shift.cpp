@@ -447,6 +447,7 @@ class GearShiftSystem final : public HybridSystem {
     x(model_->tc) = m.engine_clutch_torque;
     x(model_->th) = m.hpm_torque;
     x(model_->phi) = 1.0 / model_->clutch_gain;  // the plant's clutch gives its command; the model's κ times that
+    x(model_->hpm_bias) = 0.0;  // measured by none and its estimate starts at 0: its value is not needed here
     return x;
   }
 

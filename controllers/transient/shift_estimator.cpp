@@ -20,7 +20,8 @@ struct Truth {
   std::vector<Eigen::Vector3d> u_rate;  // over the last sample (0 at the first)
 };
 
-// φ_true: the clutch's torque per command is 1, the model's κ.
+// φ_true: the clutch's torque per command is 1, the model's κ. b_h's value is the one that makes the
+// HPM's lag exact, T_h + τ_h Ṫ_h − T_h,ref (Ṫ_h by central differences of the 1 kHz samples).
 Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
   const auto& tr = run.trajectory;
   const auto phase = tr.column("phase");
@@ -40,6 +41,8 @@ Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
     x(m.tc) = tc[k];
     x(m.th) = th[k];
     x(m.phi) = 1.0 / m.clutch_gain;
+    const std::size_t before = k > 0 ? k - 1 : k, after = k + 1 < tr.time.size() ? k + 1 : k;
+    x(m.hpm_bias) = th[k] + m.hpm_lag * (th[after] - th[before]) / (tr.time[after] - tr.time[before]) - uh[k];
     t.time.push_back(tr.time[k]);
     t.x.push_back(x);
     t.u.emplace_back(ue[k], uc[k], uh[k]);
@@ -52,7 +55,7 @@ Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
 }
 
 struct RunFigures {
-  double se_speed = 0.0, se_torque = 0.0, ol_speed = 0.0, ol_torque = 0.0;
+  double se_speed = 0.0, se_torque = 0.0, ol_speed = 0.0, ol_torque = 0.0, se_bias = 0.0;
   double friction_factor = 0.0, friction_factor_true = 0.0;  // the last step's estimate and truth
   std::vector<double> nees, nis;  // per step
   std::vector<double> speed_est, speed_sigma, torque_est, torque_sigma, ol_speed_series, ol_torque_series;
@@ -60,7 +63,7 @@ struct RunFigures {
 };
 
 // One filter run over `truth` (or, when `synthetic`, over a truth it draws from the model itself,
-// its friction factor from the filter's prior).
+// its friction factor and HPM bias from the filter's prior).
 RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed, bool synthetic, const Eigen::MatrixXd& Qd,
                       bool keep_series) {
   control::NormalNoise noise(seed);
@@ -69,6 +72,7 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
   const Eigen::MatrixXd LQ = Qd.llt().matrixL(), LR = m.R.llt().matrixL();
   if (synthetic) {
     truth.x[0](m.phi) = 1.0 + m.friction_factor_sigma * noise();
+    truth.x[0](m.hpm_bias) = m.hpm_bias_sigma * noise();
     Eigen::MatrixXd F;
     for (std::size_t k = 0; k + 1 < truth.x.size(); ++k) {
       Eigen::VectorXd next;
@@ -90,7 +94,7 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
     open_loop = ol_next;
     const Eigen::VectorXd z = m.H * truth.x[k + 1] + gaussian(noise, LR);
     r.nis.push_back(ekf.update(z, m.H * ekf.state(), m.H, m.R));
-    r.nees.push_back(ekf.nees(truth.x[k + 1]));
+    r.nees.push_back(ekf.nees(truth.x[k + 1].head(m.nees_states)));
     const auto& x = ekf.state();
     const auto& t = truth.x[k + 1];
     const double es = x(m.clutch) - t(m.clutch), et = x(m.tc) - t(m.tc);
@@ -99,6 +103,7 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
     r.se_torque += et * et;
     r.ol_speed += os * os;
     r.ol_torque += ot * ot;
+    r.se_bias += (x(m.hpm_bias) - t(m.hpm_bias)) * (x(m.hpm_bias) - t(m.hpm_bias));
     if (keep_series) {
       r.speed_est.push_back(x(m.clutch));
       r.speed_sigma.push_back(std::sqrt(ekf.covariance()(m.clutch, m.clutch)));
@@ -117,6 +122,7 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
   r.se_torque /= n;
   r.ol_speed /= n;
   r.ol_torque /= n;
+  r.se_bias /= n;
   return r;
 }
 
@@ -135,7 +141,7 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   EstimationResult out;
   out.runs = options.runs;
   out.samples = static_cast<int>(truth.x.size()) - 1;
-  double ss = 0.0, st = 0.0, os = 0.0, ot = 0.0, ff = 0.0, fe = 0.0;
+  double ss = 0.0, st = 0.0, os = 0.0, ot = 0.0, ff = 0.0, fe = 0.0, sb = 0.0;
   for (const auto& f : figures) {  // in run order: the same sums on any thread count
     ff += f.friction_factor;
     fe += (f.friction_factor - f.friction_factor_true) * (f.friction_factor - f.friction_factor_true);
@@ -143,18 +149,20 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
     st += f.se_torque;
     os += f.ol_speed;
     ot += f.ol_torque;
+    sb += f.se_bias;
   }
   const double runs = options.runs;
   out.rms_clutch_speed = std::sqrt(ss / runs);
   out.rms_clutch_torque = std::sqrt(st / runs);
   out.open_loop_rms_clutch_speed = std::sqrt(os / runs);
   out.open_loop_rms_clutch_torque = std::sqrt(ot / runs);
+  out.rms_hpm_bias = std::sqrt(sb / runs);
   out.friction_factor_true = figures.front().friction_factor_true;
   out.friction_factor_mean = ff / runs;
   out.friction_factor_rms_error = std::sqrt(fe / runs);
   // Bar-Shalom's test: at every step the mean over the runs of the NEES (NIS) is χ²(n N)/N; the
   // share of steps within the 95 % bounds, and the mean over the steps.
-  out.nees_bounds = control::mean_chi_square_bounds_95(m.n, options.runs);
+  out.nees_bounds = control::mean_chi_square_bounds_95(m.nees_states, options.runs);
   out.nis_bounds = control::mean_chi_square_bounds_95(EngagementModel::kMeasurements, options.runs);
   int nees_in = 0, nis_in = 0;
   for (int k = 0; k < out.samples; ++k) {

@@ -1,7 +1,7 @@
 // EKF state estimation during the clutch engagement of a gear shift (thesis §6.3, eq 6.23–6.38) on
 // the model of engagement_model.hpp: Monte-Carlo runs over a simulated shift (the truth), the RMS
 // errors of the unmeasured clutch speed and torque beside the model alone's, the clutch's friction
-// factor learnt, and the consistency tests (NEES, NIS; Bar-Shalom et al. 2001, §5.4).
+// factor and the HPM's torque bias learnt, and the consistency tests (NEES, NIS; Bar-Shalom et al. 2001, §5.4).
 #pragma once
 
 #include <string>
@@ -19,7 +19,10 @@ struct EstimationResult {
   double rms_clutch_torque = 0.0;       ///< N·m
   double open_loop_rms_clutch_speed = 0.0;   ///< the model alone (no measurement update)
   double open_loop_rms_clutch_torque = 0.0;
-  double nees_mean = 0.0;               ///< mean over the window of the runs' mean NEES (n = 16 if consistent)
+  double rms_hpm_bias = 0.0;            ///< N·m, the estimate of b_h against its defined value
+  /// Mean over the window of the runs' mean NEES, over the states with a true value (all but b_h:
+  /// 16 if consistent).
+  double nees_mean = 0.0;
   double nis_mean = 0.0;                ///< the same of the NIS (m = 6 if consistent)
   control::ChiSquareBounds nees_bounds{}, nis_bounds{};  ///< 95 % bounds of one step's mean over the runs
   double nees_in_bounds = 0.0;          ///< share of the steps whose mean NEES lies within its bounds

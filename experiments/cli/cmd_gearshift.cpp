@@ -111,6 +111,7 @@ void run_gearshift(const GearShiftCommand& c) {
       j["ekf_rms_clutch_torque_Nm"] = ekf->rms_clutch_torque;
       j["open_loop_rms_clutch_speed_rad_s"] = ekf->open_loop_rms_clutch_speed;
       j["open_loop_rms_clutch_torque_Nm"] = ekf->open_loop_rms_clutch_torque;
+      j["ekf_rms_hpm_torque_bias_Nm"] = ekf->rms_hpm_bias;
       j["nees_mean"] = ekf->nees_mean;
       j["nis_mean"] = ekf->nis_mean;
       j["nees_in_bounds_share"] = ekf->nees_in_bounds;

@@ -1,6 +1,6 @@
 // The engagement EKF of thesis §6.3: consistent on its own model; on the simulated shift its NIS
-// consistent, its NEES not overconfident, the clutch's friction factor learnt, better than the model
-// alone; deterministic for any thread count.
+// consistent, its NEES's mean within its bounds (not yet step by step), the clutch's friction factor
+// and the HPM's torque bias learnt, better than the model alone; deterministic for any thread count.
 #include "controllers/transient/shift_estimator.hpp"
 
 #include <gtest/gtest.h>
@@ -36,30 +36,33 @@ TEST(ShiftEstimator, NeesAndNisStayWithinTheirChiSquareBoundsOnTheFiltersOwnMode
   EXPECT_GT(r.samples, 100);
   EXPECT_GE(r.nees_in_bounds, 0.9) << "mean NEES " << r.nees_mean;
   EXPECT_GE(r.nis_in_bounds, 0.9) << "mean NIS " << r.nis_mean;
-  EXPECT_NEAR(r.nees_mean, 16.0, 1.6);  // n = 16
+  EXPECT_NEAR(r.nees_mean, 16.0, 1.6);  // over the 16 states with a true value (b_h's is drawn too)
   EXPECT_NEAR(r.nis_mean, 6.0, 0.6);
 }
 
-TEST(ShiftEstimator, OnTheSimulatedShiftTheNisIsConsistentAndTheNeesNotOverconfident) {
-  // The truth is the hybrid simulation, not the filter's model: what is left of the mismatch after the
-  // friction factor became a state is slow (the HPM's actuator response above all), and white process
-  // noise of its size overstates it, so the NEES lies below n (docs/transient-control.md): 11.2 of 16,
-  // 16.7 % of the steps within the bounds; the NIS 5.80 of 6, 91.8 % of the steps.
+TEST(ShiftEstimator, OnTheSimulatedShiftTheNisIsConsistentAndTheNeesMeanWithinItsBounds) {
+  // The truth is the hybrid simulation, not the filter's model. With the clutch's friction factor and
+  // the HPM's torque bias as states, the NIS is consistent, 5.98 of 6 (97.0 % of the steps), and the
+  // NEES's mean over the window lies within its bounds, 16.9 in [14.5, 17.6] over the 16 states with a
+  // true value; but only 17.3 % of the steps do: the mean is that of an overconfident spell (up to 64,
+  // 60–130 ms into the engagement, in the driveline's twist directions) and a conservative stretch
+  // (6–9 over the last 200 ms) (docs/transient-control.md).
   const EstimationResult& r = on_the_shift();
   ASSERT_EQ(r.runs, 50);
   EXPECT_GE(r.nis_mean, r.nis_bounds.low);
   EXPECT_LE(r.nis_mean, r.nis_bounds.high);
-  EXPECT_GE(r.nis_in_bounds, 0.85);
-  EXPECT_LE(r.nees_mean, r.nees_bounds.high);  // not overconfident
-  EXPECT_GE(r.nees_mean, 10.0);                // conservative by less than 1.6×
-  EXPECT_GE(r.nees_in_bounds, 0.12);
+  EXPECT_GE(r.nis_in_bounds, 0.93);
+  EXPECT_GE(r.nees_mean, r.nees_bounds.low);
+  EXPECT_LE(r.nees_mean, r.nees_bounds.high);
+  EXPECT_GE(r.nees_in_bounds, 0.15);
+  EXPECT_LT(r.rms_hpm_bias, 4.0);  // N·m: 2.47, against the bias's own 9.0 RMS
 }
 
 TEST(ShiftEstimator, LearnsTheClutchsFrictionFactorThatItsModelHasWrong) {
   // The model's clutch gives 1.15 × the command, the simulated one 1 ×: φ must end at 1/1.15.
   const EstimationResult& r = on_the_shift();
   EXPECT_DOUBLE_EQ(r.friction_factor_true, 1.0 / 1.15);
-  EXPECT_NEAR(r.friction_factor_mean, 1.0 / 1.15, 0.002);  // 0.8698 against 0.8696
+  EXPECT_NEAR(r.friction_factor_mean, 1.0 / 1.15, 0.002);  // 0.8697 against 0.8696
   EXPECT_LT(r.friction_factor_rms_error, 0.003);           // 0.0008
   EXPECT_LT(r.friction_factor_sigma.back(), 0.005);        // from 0.15
 }
@@ -68,8 +71,8 @@ TEST(ShiftEstimator, EstimatesTheUnmeasuredClutchSpeedAndTorqueBetterThanTheMode
   const EstimationResult& r = on_the_shift();
   EXPECT_LT(r.rms_clutch_speed, 0.05 * r.open_loop_rms_clutch_speed);
   EXPECT_LT(r.rms_clutch_torque, 0.25 * r.open_loop_rms_clutch_torque);
-  EXPECT_LT(r.rms_clutch_speed, 0.2);   // rad/s: 0.141
-  EXPECT_LT(r.rms_clutch_torque, 5.0);  // N·m: 4.34
+  EXPECT_LT(r.rms_clutch_speed, 0.2);   // rad/s: 0.137
+  EXPECT_LT(r.rms_clutch_torque, 5.0);  // N·m: 4.46
 }
 
 TEST(ShiftEstimator, TheSameSeedGivesTheSameBitsOnOneThreadAndOnTwo) {
