@@ -1,5 +1,6 @@
-// The engagement EKF of thesis §6.3: consistent on its own model, better than the model alone on
-// the simulated shift, and deterministic for any thread count.
+// The engagement EKF of thesis §6.3: consistent on its own model; on the simulated shift its NIS
+// consistent, its NEES's mean within its bounds (not yet step by step), the clutch's friction factor
+// and the HPM's torque bias learnt, better than the model alone; deterministic for any thread count.
 #include "controllers/transient/shift_estimator.hpp"
 
 #include <gtest/gtest.h>
@@ -21,6 +22,12 @@ const GearShiftRun& upshift() {
   return run;
 }
 
+// The EKF over the simulated shift, 50 seeded runs (the issue's ≥ 50).
+const EstimationResult& on_the_shift() {
+  static const EstimationResult r = estimate_engagement(phhv(), upshift(), EstimatorOptions{});
+  return r;
+}
+
 TEST(ShiftEstimator, NeesAndNisStayWithinTheirChiSquareBoundsOnTheFiltersOwnModel) {
   ASSERT_TRUE(upshift().completed);
   EstimatorOptions o;
@@ -29,18 +36,43 @@ TEST(ShiftEstimator, NeesAndNisStayWithinTheirChiSquareBoundsOnTheFiltersOwnMode
   EXPECT_GT(r.samples, 100);
   EXPECT_GE(r.nees_in_bounds, 0.9) << "mean NEES " << r.nees_mean;
   EXPECT_GE(r.nis_in_bounds, 0.9) << "mean NIS " << r.nis_mean;
-  EXPECT_NEAR(r.nees_mean, 15.0, 1.5);
+  EXPECT_NEAR(r.nees_mean, 16.0, 1.6);  // over the 16 states with a true value (b_h's is drawn too)
   EXPECT_NEAR(r.nis_mean, 6.0, 0.6);
 }
 
+TEST(ShiftEstimator, OnTheSimulatedShiftTheNisIsConsistentAndTheNeesMeanWithinItsBounds) {
+  // The truth is the hybrid simulation, not the filter's model. With the clutch's friction factor and
+  // the HPM's torque bias as states, the NIS is consistent, 5.98 of 6 (97.0 % of the steps), and the
+  // NEES's mean over the window lies within its bounds, 16.9 in [14.5, 17.6] over the 16 states with a
+  // true value; but only 17.3 % of the steps do: the mean is that of an overconfident spell (up to 64,
+  // 60–130 ms into the engagement, in the driveline's twist directions) and a conservative stretch
+  // (6–9 over the last 200 ms) (docs/transient-control.md).
+  const EstimationResult& r = on_the_shift();
+  ASSERT_EQ(r.runs, 50);
+  EXPECT_GE(r.nis_mean, r.nis_bounds.low);
+  EXPECT_LE(r.nis_mean, r.nis_bounds.high);
+  EXPECT_GE(r.nis_in_bounds, 0.93);
+  EXPECT_GE(r.nees_mean, r.nees_bounds.low);
+  EXPECT_LE(r.nees_mean, r.nees_bounds.high);
+  EXPECT_GE(r.nees_in_bounds, 0.15);
+  EXPECT_LT(r.rms_hpm_bias, 4.0);  // N·m: 2.47, against the bias's own 9.0 RMS
+}
+
+TEST(ShiftEstimator, LearnsTheClutchsFrictionFactorThatItsModelHasWrong) {
+  // The model's clutch gives 1.15 × the command, the simulated one 1 ×: φ must end at 1/1.15.
+  const EstimationResult& r = on_the_shift();
+  EXPECT_DOUBLE_EQ(r.friction_factor_true, 1.0 / 1.15);
+  EXPECT_NEAR(r.friction_factor_mean, 1.0 / 1.15, 0.002);  // 0.8697 against 0.8696
+  EXPECT_LT(r.friction_factor_rms_error, 0.003);           // 0.0008
+  EXPECT_LT(r.friction_factor_sigma.back(), 0.005);        // from 0.15
+}
+
 TEST(ShiftEstimator, EstimatesTheUnmeasuredClutchSpeedAndTorqueBetterThanTheModelAlone) {
-  EstimatorOptions o;
-  o.runs = 10;
-  const EstimationResult r = estimate_engagement(phhv(), upshift(), o);
-  EXPECT_LT(r.rms_clutch_speed, 0.5 * r.open_loop_rms_clutch_speed);
-  EXPECT_LT(r.rms_clutch_torque, 0.5 * r.open_loop_rms_clutch_torque);
-  EXPECT_LT(r.rms_clutch_speed, 2.0);    // rad/s
-  EXPECT_LT(r.rms_clutch_torque, 60.0);  // N·m
+  const EstimationResult& r = on_the_shift();
+  EXPECT_LT(r.rms_clutch_speed, 0.05 * r.open_loop_rms_clutch_speed);
+  EXPECT_LT(r.rms_clutch_torque, 0.25 * r.open_loop_rms_clutch_torque);
+  EXPECT_LT(r.rms_clutch_speed, 0.2);   // rad/s: 0.137
+  EXPECT_LT(r.rms_clutch_torque, 5.0);  // N·m: 4.46
 }
 
 TEST(ShiftEstimator, TheSameSeedGivesTheSameBitsOnOneThreadAndOnTwo) {
