@@ -13,6 +13,7 @@ packages=(
   libsundials-dev libslicot-dev
   python3-h5py python3-matplotlib python3-numpy python3-scipy
   python3-dev pybind11-dev python3-pybind11 python3-pytest
+  chromium
 )
 
 missing=()

@@ -43,6 +43,16 @@ if(NOT HHV_SANITIZE)
   set_tests_properties(ReadmeExamples.Run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
+# `hhv reproduce --quick` rendered by headless Chromium (tests/experiments/reproduce_page_test.py): every
+# figure present and not blank, no console error; skipped without Chromium. Not in the sanitizer
+# build, for the reason above.
+if(NOT HHV_SANITIZE)
+  add_test(NAME Reproduce.QuickPageInChromium
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments/reproduce_page_test.py --hhv $<TARGET_FILE:hhv>)
+  set_tests_properties(Reproduce.QuickPageInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                       ENVIRONMENT "HHV_SHARED_DATA=${HHV_SHARED_DATA}")
+endif()
+
 # The fuzz harnesses of fuzz/ replay their committed corpus (the shipped files, the hostile cases
 # of issue 19 and every input a fuzzing run found), here and in the sanitizer build; `make fuzz`
 # fuzzes them with libFuzzer (fuzz/CMakeLists.txt).

@@ -10,13 +10,13 @@ pressure the rule-based run had (markers: compensable or not). Needs Debian's py
 python3-matplotlib (/usr/bin/python3).
 """
 import argparse
+import os
+import sys
 
 import h5py
-import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from hhvplot import capability, style  # noqa: E402
 
 
 def main():
@@ -26,30 +26,7 @@ def main():
     args = ap.parse_args()
     out = args.out or args.file.rsplit(".", 1)[0] + ".png"
     with h5py.File(args.file, "r") as f:
-        pressures = f["pressures_MPa"][:]
-        cycles = list(f["cycles"].keys())
-        fig, ax = plt.subplots(1, len(cycles), figsize=(6 * len(cycles), 5), squeeze=False)
-        for a, name in zip(ax[0], cycles):
-            e = f["cycles"][name]["shift_events"]
-            v = e["speed_kmh"][:]
-            req = e["required_N"][:] / 1e3
-            avail = e["available_N"][:] / 1e3
-            order = np.argsort(v)
-            for j, p in enumerate(pressures):
-                a.plot(v[order], avail[order, j], lw=1.5, label=f"HPM available at {p:g} MPa")
-            a.scatter(v, e["available_actual_N"][:] / 1e3, s=8, color="grey", label="HPM available at the run's pressure")
-            ok = e["compensable_actual"][:] > 0
-            a.scatter(v[ok], req[ok], s=14, marker="o", color="tab:green", label="required, compensable at the run's pressure")
-            a.scatter(v[~ok], req[~ok], s=14, marker="x", color="tab:red", label="required, not compensable")
-            a.set_title(f"{name}: {len(v)} gear changes")
-            a.set_xlabel("vehicle speed [km/h]")
-            a.set_ylabel("traction force [kN]")
-            a.grid(alpha=0.3)
-            a.legend(fontsize=7)
-        fig.suptitle("HPM torque-compensation capability at gear changes (thesis Fig. 6.11-6.13 analogue)")
-        fig.tight_layout()
-        fig.savefig(out, dpi=110)
-    print(out)
+        print(style.save_png(capability.shift_capability(f), out))
 
 
 if __name__ == "__main__":

@@ -130,6 +130,7 @@ int run(int argc, char** argv) {
   add_gearshift_command(app);
   add_shift_capability_command(app);
   add_ihv_study_command(app);
+  add_reproduce_command(app);
   install_output_checks(app);
 
   try {

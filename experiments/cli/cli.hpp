@@ -31,6 +31,7 @@ void add_transient_commands(CLI::App& app);        // experiments/cli/cmd_transi
 void add_gearshift_command(CLI::App& app);         // experiments/cli/cmd_gearshift.cpp
 void add_shift_capability_command(CLI::App& app);  // experiments/cli/cmd_shift_capability.cpp
 void add_ihv_study_command(CLI::App& app);         // experiments/cli/cmd_ihv_study.cpp
+void add_reproduce_command(CLI::App& app);         // experiments/cli/cmd_reproduce.cpp
 
 /// The message with every library option named as its flag ("pressure_points = 1 must be >= 2" →
 /// "--grid-pressure = 1 must be >= 2"). A name counts at the start or after a space, followed by " ".

@@ -60,7 +60,10 @@ nlohmann::ordered_json run_json(const transient::ModeSwitchRun& run) {
   j["feedback"] = run.options.speed_feedback ? "pid" : "none";
   nlohmann::ordered_json phases = nlohmann::ordered_json::array();
   for (const auto& p : run.phases)
-    phases.push_back({{"name", transient::phase_name(p.phase)}, {"start_s", p.start}, {"end_s", p.end}});
+    phases.push_back({{"name", transient::phase_name(p.phase)},
+                      {"start_s", p.start},
+                      {"end_s", p.end},
+                      {"duration_s", p.end - p.start}});
   j["phases"] = phases;
   const auto& m = run.metrics;
   j["max_abs_jerk_m_per_s3"] = m.max_abs_jerk;

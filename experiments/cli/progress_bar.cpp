@@ -69,3 +69,25 @@ void SweepProgressLines::operator()(const design::SweepProgress& p) {
 }
 
 }  // namespace hhv::cli
+
+namespace hhv::cli {
+
+ExperimentProgress::ExperimentProgress() : tty_(isatty(2) != 0) {}
+
+void ExperimentProgress::operator()(const experiments::ReproduceProgress& p) {
+  const std::size_t done = p.index + (p.finished ? 1 : 0);
+  const std::string eta = format_seconds(p.eta_seconds);
+  if (tty_) {
+    const int w = 30, n = static_cast<int>(w * done / p.total);
+    std::fprintf(stderr, "\r\033[Khhv reproduce [%.*s%*s] %zu/%zu %s%s, ETA %s", n, "##############################",
+                 w - n, "", done, p.total, p.finished ? "done " : "", p.experiment->name.c_str(), eta.c_str());
+    if (p.finished && done == p.total) std::fprintf(stderr, "\n");
+  } else if (p.finished) {
+    std::fprintf(stderr, "hhv reproduce: %zu/%zu %s: %s in %.1f s, ETA %s\n", done, p.total,
+                 p.experiment->name.c_str(), p.exit_code == 0 ? "done" : ("exit " + std::to_string(p.exit_code)).c_str(),
+                 p.seconds, eta.c_str());
+  }
+  std::fflush(stderr);
+}
+
+}  // namespace hhv::cli

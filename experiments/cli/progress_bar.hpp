@@ -1,7 +1,8 @@
 // Progress on stderr for long runs: a percentage bar for solves, drawn only when stderr is a
 // terminal and the solve has run for more than a second, and ended with a newline when it reaches
 // 100 %, so that one bar serves several solves in a row (hhv compare); and the progress lines of a
-// sweep (points done, rate, ETA), which go to logs as well.
+// sweep (points done, rate, ETA), which go to logs as well; and the progress of `hhv reproduce` over
+// its experiments (a bar with the experiment's name and the ETA on a terminal, lines otherwise).
 #pragma once
 
 #include <chrono>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "design/sweep.hpp"
+#include "experiments/reproduce.hpp"
 
 namespace hhv::cli {
 
@@ -36,6 +38,17 @@ class SweepProgressLines {
  private:
   std::string label_;
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now() - std::chrono::seconds(10);
+};
+
+/// `hhv reproduce`'s experiments: on a terminal one bar redrawn as each starts and ends; otherwise
+/// one line per experiment when it ends (its exit code and time), with the ETA of the rest.
+class ExperimentProgress {
+ public:
+  ExperimentProgress();
+  void operator()(const experiments::ReproduceProgress& p);
+
+ private:
+  bool tty_ = false;
 };
 
 }  // namespace hhv::cli

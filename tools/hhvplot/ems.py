@@ -1,0 +1,50 @@
+"""Energy management (chapter 3) from `hhv compare -o F.h5`: the four runs of Table 3.1 (original
+truck and PHHV, each by DP and by the rule-based EMS) over the cycle, and a --mass-sweep's fuel
+and reduction against the vehicle's mass (Fig. 3.19)."""
+import numpy as np
+
+from hhvplot import style
+
+RUNS = (("original", "dp", "original, DP"), ("original", "rule", "original, rule-based"),
+        ("phhv", "dp", "PHHV, DP"), ("phhv", "rule", "PHHV, rule-based"))
+
+
+def compare(f):
+    """Cumulative fuel of the four runs, the PHHV's HPA pressure and the speed (Fig. 3.1, 3.10)."""
+    fig, ax = style.subplots(3, 1, figsize=(11, 8.5), sharex=True)
+    for vehicle, strategy, label in RUNS:
+        s = f[f"/{vehicle}/{strategy}/series"]
+        t = s["time_s"][()]
+        ax[0].plot(t, np.cumsum(s["fuel_g"][()]), label=label, ls="-" if strategy == "dp" else "--")
+        if vehicle == "phhv":
+            ax[1].plot(t, s["pressure_MPa"][()], label=label, ls="-" if strategy == "dp" else "--")
+    s = f["/phhv/dp/series"]
+    ax[2].plot(s["time_s"][()], s["speed_kmh"][()], "k", lw=0.8, label="cycle (as followed)")
+    ax[0].set_ylabel("cumulative fuel [g]")
+    ax[1].set_ylabel("HPA pressure [MPa]")
+    ax[2].set_ylabel("speed [km/h]")
+    ax[2].set_xlabel("time [s]")
+    for a in ax:
+        style.legend(a)
+    fig.tight_layout()
+    return fig
+
+
+def mass_sweep(f):
+    """Fuel of the four runs and the PHHV's reduction against the mass (Fig. 3.19)."""
+    p = {k: f["/points/" + k][()] for k in f["/points"].keys()}
+    m = p["mass_kg"]
+    fig, ax = style.subplots(1, 2, figsize=(11, 4.2))
+    for key, label in (("original_dp_g", "original, DP"), ("original_rule_g", "original, rule-based"),
+                       ("phhv_dp_g", "PHHV, DP"), ("phhv_rule_g", "PHHV, rule-based")):
+        ax[0].plot(m, p[key], "o-" if "dp" in key else "s--", label=label)
+    ax[0].set_xlabel("vehicle mass [kg]")
+    ax[0].set_ylabel("fuel, PHHV eq (3.17)-corrected [g]")
+    ax[1].plot(m, 100 * p["reduction_dp"], "o-", label="DP")
+    ax[1].plot(m, 100 * p["reduction_rule"], "s--", label="rule-based")
+    ax[1].set_xlabel("vehicle mass [kg]")
+    ax[1].set_ylabel("PHHV fuel reduction [%]")
+    style.legend(ax[0])
+    style.legend(ax[1])
+    fig.tight_layout()
+    return fig
