@@ -5,7 +5,7 @@ SANITIZE_BUILD ?= build-sanitize
 JOBS ?= $(shell nproc)
 CTEST_FLAGS ?= --output-on-failure -j$(JOBS) --timeout 600
 
-.PHONY: all deps build demo test test-sanitize bench readme-examples fuzz clean
+.PHONY: all deps build demo reproduce test test-sanitize bench readme-examples fuzz clean
 
 all: build
 
@@ -21,6 +21,11 @@ build: deps $(BUILD)/CMakeCache.txt
 demo: build
 	@mkdir -p results
 	./$(BUILD)/hhv compare --cycle nedc --mass 7000 --cap-demand -o results/demo.h5
+	@echo "every thesis study beside hhv's: make reproduce (under a minute) writes results/reproduce/index.html"
+
+# `hhv reproduce --quick`: the thesis's figures beside hhv's, one page (docs/reproduce.md).
+reproduce: build
+	./$(BUILD)/hhv reproduce --quick -o results/reproduce
 
 # ctest runs $(JOBS) tests at once on $(JOBS) cores, and OpenMP's spinning barriers then cost a
 # scheduler slice each (a 1800-step DP: 7 s instead of 7 ms); passive waiting halves the suite's time.

@@ -43,7 +43,7 @@ Experiment fuel_economy_table3_1() {
       within_percent("phhv_rule_engine_mean_bsfc_g_per_kWh", 232.9, "g/kWh", 5,
                      "PHHV rule-based: mean engine BSFC", "§3.5, eq (3.17)"),
       within("recovery_rate", 0.774, "1", 0.01, "braking energy recovered (1.03 of 1.33 kWh)", "§3.5, Fig. 3.18")};
-  e.seconds = 12;
+  e.seconds = 8;
   e.quick_seconds = 1;
   return e;
 }
@@ -63,7 +63,7 @@ Experiment mass_sweep_fig3_19() {
   e.thesis_figure =
       "Fig. 3.19: fuel of the original truck and the PHHV from no load (3300 kg) to full load (10700 kg); the "
       "PHHV's saving is lower at low mass and falls slightly at the largest";
-  e.seconds = 60;
+  e.seconds = 30;
   e.quick_seconds = 3;
   return e;
 }

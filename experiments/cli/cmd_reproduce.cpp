@@ -96,7 +96,7 @@ void add_reproduce_command(CLI::App& app) {
     const std::filesystem::path page = o.output_dir / "index.html";
     const std::filesystem::path log = o.output_dir / "data" / "report.log";
     const experiments::ChildResult rendered = experiments::run_child(
-        kPython, {script.string(), o.output_dir.string()}, o.output_dir / "data" / "report.out", log);
+        kPython, {"-B", script.string(), o.output_dir.string()}, o.output_dir / "data" / "report.out", log);
     if (rendered.exit_code != 0)
       throw OutputError(page.string() + ": cannot render the report (tools/report.py exit " +
                         std::to_string(rendered.exit_code) + "): " + experiments::last_line(log));

@@ -86,6 +86,9 @@ void ExperimentProgress::operator()(const experiments::ReproduceProgress& p) {
     std::fprintf(stderr, "hhv reproduce: %zu/%zu %s: %s in %.1f s, ETA %s\n", done, p.total,
                  p.experiment->name.c_str(), p.exit_code == 0 ? "done" : ("exit " + std::to_string(p.exit_code)).c_str(),
                  p.seconds, eta.c_str());
+  } else {
+    std::fprintf(stderr, "hhv reproduce: %zu/%zu %s started, ETA %s\n", p.index + 1, p.total, p.experiment->name.c_str(),
+                 eta.c_str());
   }
   std::fflush(stderr);
 }

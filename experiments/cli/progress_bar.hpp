@@ -41,7 +41,7 @@ class SweepProgressLines {
 };
 
 /// `hhv reproduce`'s experiments: on a terminal one bar redrawn as each starts and ends; otherwise
-/// one line per experiment when it ends (its exit code and time), with the ETA of the rest.
+/// a line when each starts and one when it ends (its exit code and time), each with the ETA.
 class ExperimentProgress {
  public:
   ExperimentProgress();
