@@ -129,7 +129,8 @@ def tolerance(fig):
     if fig["tolerance_percent"] > 0:
         return f"±{fig['tolerance_percent']:g} %"
     if fig["unit"] == "1":
-        return "exactly" if fig["tolerance"] == 0 else f"±{100 * fig['tolerance']:g} points"
+        points = 100 * fig["tolerance"]
+        return "exactly" if points == 0 else f"±{points:g} point" + ("" if points == 1 else "s")
     return "exactly" if fig["tolerance"] == 0 else f"±{fig['tolerance']:g} {fig['unit']}"
 
 

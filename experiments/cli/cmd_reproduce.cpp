@@ -94,6 +94,7 @@ void add_reproduce_command(CLI::App& app) {
     write_file_atomically(o.output_dir / "results.json", results.dump(1) + "\n");
 
     const std::filesystem::path page = o.output_dir / "index.html";
+    if (!cmd->quiet) std::fprintf(stderr, "hhv reproduce: drawing %s\n", page.c_str());
     const std::filesystem::path log = o.output_dir / "data" / "report.log";
     const experiments::ChildResult rendered = experiments::run_child(
         kPython, {"-B", script.string(), o.output_dir.string()}, o.output_dir / "data" / "report.out", log);
