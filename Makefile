@@ -21,7 +21,7 @@ build: deps $(BUILD)/CMakeCache.txt
 demo: build
 	@mkdir -p results
 	./$(BUILD)/hhv compare --cycle nedc --mass 7000 --cap-demand -o results/demo.h5
-	@echo "every thesis study beside hhv's: make reproduce (under a minute) writes results/reproduce/index.html"
+	@echo "every thesis study beside hhv's: make reproduce (about 20 s) writes results/reproduce/index.html"
 
 # `hhv reproduce --quick`: the thesis's figures beside hhv's, one page (docs/reproduce.md).
 reproduce: build

@@ -12,7 +12,7 @@ Experiment ihv_energy_table7_4() {
   e.summary =
       "CEV, IEV and in-wheel hydraulic hybrid (IHV) battery energy by DP on WLTC class 3b (docs/ihv-case-study.md)";
   e.command = {"ihv-study", "--cycle", "wltc_class3b"};
-  e.quick_command = {"ihv-study", "--cycle", "wltc_class3b", "--grid-soc", "51", "--grid-pressure", "51"};
+  e.quick_command = {"ihv-study", "--cycle", "wltc_class3b", "--grid-soc", "31", "--grid-pressure", "31"};
   e.inputs_note =
       "Table 7.1 (the benchmark SUV) and Table 7.4's absolute figures did not survive; the SUV is a Jaguar "
       "I-PACE EV400 with Table 7.5's masses (data/vehicles/suv_*.toml), the maps are scaled ADVISOR and "
@@ -23,7 +23,7 @@ Experiment ihv_energy_table7_4() {
   e.expected = {within("ihv_vs_cev", 0.40, "1", 0.01, "IHV energy above the CEV's", "§7.4.4"),
                 within("ihv_vs_iev", 0.34, "1", 0.01, "IHV energy above the IEV's", "§7.4.4")};
   e.seconds = 10;
-  e.quick_seconds = 4;
+  e.quick_seconds = 2;
   return e;
 }
 
