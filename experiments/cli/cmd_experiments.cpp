@@ -2,6 +2,7 @@
 // and cross-check with the command that runs it (and its quick form, for hhv reproduce --quick) and
 // the figures its source reports, with the tolerance each is compared within.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -75,7 +76,10 @@ void add_experiments_command(CLI::App& app) {
       if (!e->quick_command.empty()) std::cout << "  quick: " << command_text(e->quick_command, e->name) << "\n";
       if (!e->inputs_note.empty()) std::cout << "  inputs: " << e->inputs_note << "\n";
       for (const auto& f : e->expected) {
-        std::printf("  expected %s = %g %s  [%s]", f.key.c_str(), f.value, f.unit.c_str(), f.source.c_str());
+        if (std::isnan(f.value))
+          std::printf("  expected %s: lost  [%s]", f.key.c_str(), f.source.c_str());
+        else
+          std::printf("  expected %s = %g %s  [%s]", f.key.c_str(), f.value, f.unit.c_str(), f.source.c_str());
         if (!f.not_reproducible.empty())
           std::printf("  not reproducible: %s", f.not_reproducible.c_str());
         else if (f.tolerance_percent > 0)
