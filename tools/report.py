@@ -200,7 +200,8 @@ def counts_html(counts, failed):
             f'<span class="differs">{counts["differs"]} differ</span>'
             f'<span class="notrep">{counts["not reproducible"]} not reproducible</span>'
             f'<span class="missing">{counts["missing"]} missing</span>'
-            f'<span class="{"failed" if failed else "agrees"}">{failed} experiments failed</span></p>')
+            f'<span class="{"failed" if failed else "agrees"}">{failed} experiment{"" if failed == 1 else "s"} '
+            'failed</span></p>')
 
 
 def page(directory, results, errors):
