@@ -41,6 +41,10 @@ if(NOT HHV_SANITIZE)
   add_test(NAME ReadmeExamples.Run COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/readme_examples.py
            --hhv $<TARGET_FILE:hhv> --source ${PROJECT_SOURCE_DIR})
   set_tests_properties(ReadmeExamples.Run PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  # docs/cli.md lists every key of every command's --json (tools/cli_reference.py; ~2 s)
+  add_test(NAME CliReference.Check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/cli_reference.py
+           --hhv $<TARGET_FILE:hhv> --source ${PROJECT_SOURCE_DIR} --check ${PROJECT_SOURCE_DIR}/docs/cli.md)
+  set_tests_properties(CliReference.Check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 # The fuzz harnesses of fuzz/ replay their committed corpus (the shipped files, the hostile cases
