@@ -140,7 +140,12 @@ VehicleProblem::Window VehicleProblem::final_window(double p0) const {
   // the boundary line starts from the nodes inside the window: reach up to the first node ≥ p0
   const auto first = std::lower_bound(ax.points().begin(), ax.points().end(), p0 - snap);
   if (first != ax.points().end() && *first > hi + snap) hi = *first;
-  return {std::min(p0, hi), hi};
+  // At the range's top the window keeps its width below p0: a window of no width at p_max is met
+  // only by never using the HPA (no sampled displacement lands on the node exactly), which made
+  // the DP from 40 MPa a DP without its hybrid, and the DP to a rule's end at 40 MPa infeasible.
+  double lo = std::min(p0, hi);
+  if (hi - lo < 0.5 * options_.final_tolerance) lo = std::max(ax.lo(), hi - options_.final_tolerance);
+  return {lo, hi};
 }
 
 double VehicleProblem::fuel_of_stage(double stage_cost, std::size_t mode_before, std::size_t mode_after) const {

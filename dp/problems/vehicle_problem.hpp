@@ -79,7 +79,8 @@ class VehicleProblem {
   /// The initial mode: the engine declutched, the HPM clutch open.
   std::size_t initial_mode() const;
   /// The final window of the PHHV: [p0, p0 + final_tolerance] inside the grid, its top raised to
-  /// the first node at or above p0 when it holds none (a grid coarser than the tolerance).
+  /// the first node at or above p0 when it holds none (a grid coarser than the tolerance); where
+  /// the grid's top cuts it to less than half the tolerance, [top − final_tolerance, top].
   struct Window {
     double lo = 0, hi = 0;
   };

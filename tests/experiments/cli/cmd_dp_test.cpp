@@ -161,6 +161,22 @@ TEST(CmdDp, FinalWindowWidensToOneGridSpacingOnACoarseGrid) {
   EXPECT_LE(j["p_final_MPa"].get<double>(), j["final_window_MPa"]["hi"].get<double>() + 1e-9);
 }
 
+// At the HPA's top the window keeps its width below it: [39.8, 40] MPa. A window of no width at
+// 40 MPa was met only by never using the HPA.
+TEST(CmdDp, FinalWindowAtTheTopOfTheRangeKeepsItsWidthBelowIt) {
+  const std::string grid = " --cycle ece15 --grid-pressure 47 --grid-displacement 11 --threads 1 --json";
+  const auto top = run_hhv("dp --vehicle phhv --p0-MPa 40" + grid);
+  ASSERT_EQ(top.exit_code, 0) << top.err;
+  const auto j = nlohmann::json::parse(top.out);
+  EXPECT_DOUBLE_EQ(j["final_window_MPa"]["lo"].get<double>(), 39.8);
+  EXPECT_DOUBLE_EQ(j["final_window_MPa"]["hi"].get<double>(), 40.0);
+  EXPECT_GE(j["p_final_MPa"].get<double>(), 39.8 - 1e-9);
+  EXPECT_GT(j["hpm_shaft_energy_out_kWh"].get<double>(), 0.05);  // the hybrid is used
+  const auto original = run_hhv("dp --vehicle original" + grid);
+  ASSERT_EQ(original.exit_code, 0) << original.err;
+  EXPECT_LT(j["fuel_corrected_g"].get<double>(), nlohmann::json::parse(original.out)["fuel_g"].get<double>());
+}
+
 TEST(CmdDp, CompareTablePrintsTheReduction) {
   const auto r =
       run_hhv("dp --vehicle phhv --compare-with original --cycle ece15 --grid-pressure 47 --grid-displacement 11");
