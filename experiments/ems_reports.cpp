@@ -195,17 +195,15 @@ CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& ori
       s.add("phhv_" + name + "_step_seconds_max", r.step_seconds_max, "s");
     }
     if (!decompose) continue;
-    std::fprintf(stderr, "hhv compare: decomposing the %s gap (%s)\n", name.c_str(), cycle.name().c_str());
-    ctl::EmsOptions quiet = options;
-    quiet.dp_progress = nullptr;
+    ctl::EmsOptions decomposition = options;  // the decomposition's DP runs report on the caller's progress
     if (!dp_ideal) {
-      quiet.plant.braking = BrakingConstraint::kIdeal;
-      ctl::EmsCase ideal(phhv, cycle, quiet);
-      dp_ideal = require_completed(ctl::solve_dp(ideal, quiet));
-      quiet.plant.braking = options.plant.braking;
+      decomposition.plant.braking = BrakingConstraint::kIdeal;
+      ctl::EmsCase ideal(phhv, cycle, decomposition);
+      dp_ideal = require_completed(ctl::solve_dp(ideal, decomposition));
+      decomposition.plant.braking = options.plant.braking;
     }
     const ctl::GapDecomposition d =
-        ctl::decompose_gap(phhv, cycle, quiet, r, ctl::strategy_braking(name, options), &*dp_ideal);
+        ctl::decompose_gap(phhv, cycle, decomposition, r, ctl::strategy_braking(name, options), &*dp_ideal);
     ctl::add_gap_summary(s, name, d);
     p.decompositions.emplace_back(name, d);
   }

@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/interruption.hpp"
 #include "core/version.hpp"
+#include "experiments/cli/progress_bar.hpp"
 
 namespace hhv::cli {
 namespace {
@@ -82,6 +83,14 @@ void refuse_output_among_inputs(const CLI::App& command) {
   }
 }
 
+// --quiet on every command that runs (the leaves of the command tree), unless it has its own.
+void add_quiet_flags(CLI::App& app) {
+  const auto subs = app.get_subcommands([](CLI::App*) { return true; });
+  if (subs.empty() && app.get_option_no_throw("--quiet") == nullptr)
+    app.add_flag_callback("--quiet", [] { set_quiet(true); }, "no progress on stderr");
+  for (CLI::App* sub : subs) add_quiet_flags(*sub);
+}
+
 void install_output_checks(CLI::App& app) {
   for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
     sub->parse_complete_callback([sub] { refuse_output_among_inputs(*sub); });
@@ -130,7 +139,9 @@ int run(int argc, char** argv) {
   add_gearshift_command(app);
   add_shift_capability_command(app);
   add_ihv_study_command(app);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) add_quiet_flags(*sub);
   install_output_checks(app);
+  set_quiet(false);
 
   try {
     app.parse(argc, argv);

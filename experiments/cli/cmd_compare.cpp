@@ -16,6 +16,7 @@
 #include "core/units.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/cli/progress_bar.hpp"
 #include "experiments/cli/report.hpp"
 #include "experiments/ems_reports.hpp"
 
@@ -125,8 +126,9 @@ void add_compare_command(CLI::App& app) {
     const std::vector<double> masses = parse_sweep(cmd->mass_sweep);
     std::vector<Point> pts;
     for (std::size_t i = 0; i < masses.size(); ++i) {
-      std::fprintf(stderr, "hhv compare: %s at %.0f kg (%zu/%zu)\n", cycle.name().c_str(), masses[i], i + 1,
-                   masses.size());
+      if (!quiet())
+        std::fprintf(stderr, "hhv compare: %s at %.0f kg (%zu/%zu)\n", cycle.name().c_str(), masses[i], i + 1,
+                     masses.size());
       pts.push_back(compare_at(*cmd, cycle, masses[i], false));
     }
     const char* keys[] = {"mass_kg",      "original_dp_g",  "original_rule_g", "phhv_dp_g",    "phhv_rule_g",

@@ -25,6 +25,7 @@
 #include "design/study.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
+#include "experiments/cli/progress_bar.hpp"
 #include "experiments/cli/report.hpp"
 
 namespace hhv::cli {
@@ -37,6 +38,7 @@ struct OptimizeCommand {
 };
 
 void print_progress(const design::Study& study, const design::OptimizeProgress& p) {
+  if (quiet()) return;
   switch (p.event) {
     case design::OptimizeEvent::kEvaluation: {
       std::string x;

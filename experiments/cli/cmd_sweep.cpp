@@ -30,7 +30,7 @@ namespace {
 struct SweepCommand {
   std::string study, output;
   int threads = 0;
-  bool json = false, quiet = false;
+  bool json = false;
   long long abort_after = -1;  // tests: SIGKILL this process once this many points were checkpointed
 };
 
@@ -64,7 +64,7 @@ void run(const SweepCommand& cmd, const design::MpiContext& mpi) {
         std::raise(SIGKILL);
       }
     }
-    if (!cmd.quiet) progress_lines(p);
+    progress_lines(p);
   };
   const design::SweepResult result = design::evaluate_sweep(evaluator, std::move(finished), options, mpi);
   if (!root) return;
@@ -85,7 +85,6 @@ void add_sweep_command(CLI::App& app) {
   thread_count(c->add_option("--threads", cmd->threads, "cores of this process/rank (0 = study.threads or all)"))
       ->capture_default_str();
   c->add_flag("--json", cmd->json, "print the summary as JSON");
-  c->add_flag("--quiet", cmd->quiet, "no progress on stderr");
   c->add_option("--abort-after", cmd->abort_after, "testing: SIGKILL the process after N checkpointed points")
       ->group("");  // hidden
   c->callback([cmd] {

@@ -6,12 +6,18 @@
 #include <cstdio>
 
 namespace hhv::cli {
+namespace {
+bool g_quiet = false;
+}  // namespace
+
+void set_quiet(bool quiet) { g_quiet = quiet; }
+bool quiet() { return g_quiet; }
 
 ProgressBar::ProgressBar(std::string label)
     : label_(std::move(label)), tty_(isatty(2) != 0), t0_(std::chrono::steady_clock::now()) {}
 
 void ProgressBar::update(std::size_t done, std::size_t total) {
-  if (!tty_ || total == 0) return;
+  if (!tty_ || total == 0 || quiet()) return;
   const auto now = std::chrono::steady_clock::now();
   if (done < total && std::chrono::duration<double>(now - t0_).count() < 1.0) return;
   const int pct = static_cast<int>(100.0 * static_cast<double>(done) / static_cast<double>(total));
@@ -54,6 +60,7 @@ SweepProgressLines::SweepProgressLines(std::string label) : label_(std::move(lab
 
 void SweepProgressLines::operator()(const design::SweepProgress& p) {
   using Clock = std::chrono::steady_clock;
+  if (quiet()) return;
   if (p.point == nullptr) {
     std::fprintf(stderr, "%s: %zu points, %zu finished before, %zu to do on %d rank(s), %d x %d threads per rank\n",
                  label_.c_str(), p.points, p.resumed, p.to_do, p.ranks, p.threads_outer, p.threads_inner);

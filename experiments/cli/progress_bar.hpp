@@ -12,6 +12,11 @@
 
 namespace hhv::cli {
 
+/// --quiet, which every command has (cli.cpp): no progress of any kind on stderr. Errors and
+/// notes about the result still go there.
+void set_quiet(bool quiet);
+bool quiet();
+
 class ProgressBar {
  public:
   explicit ProgressBar(std::string label);
