@@ -28,7 +28,7 @@ namespace {
 const char* const kPython = "/usr/bin/python3";  // Debian's: it sees python3-matplotlib and python3-h5py
 
 struct ReproduceCommand {
-  bool quick = false, json = false, quiet = false;
+  bool quick = false, json = false;
   std::string output = "results/reproduce";
   std::vector<std::string> only;
 };
@@ -74,7 +74,6 @@ void add_reproduce_command(CLI::App& app) {
   c->add_option("--only", cmd->only, "only these experiments (comma-separated names of hhv experiments)")
       ->delimiter(',');
   c->add_flag("--json", cmd->json, "print the run's summary as JSON");
-  c->add_flag("--quiet", cmd->quiet, "no progress on stderr");
   c->callback([cmd] {
     experiments::ReproduceOptions o;
     o.only = cmd->only;
@@ -87,14 +86,14 @@ void add_reproduce_command(CLI::App& app) {
     o.output_dir = prepare_output_dir(cmd->output);
     o.hhv_binary = std::filesystem::read_symlink("/proc/self/exe");
     o.quick = cmd->quick;
-    if (!cmd->quiet) o.progress = ExperimentProgress();
+    if (!quiet()) o.progress = ExperimentProgress();
 
     const experiments::ReproduceResult r = experiments::reproduce(o);
     const nlohmann::ordered_json results = experiments::results_json(r, o);
     write_file_atomically(o.output_dir / "results.json", results.dump(1) + "\n");
 
     const std::filesystem::path page = o.output_dir / "index.html";
-    if (!cmd->quiet) std::fprintf(stderr, "hhv reproduce: drawing %s\n", page.c_str());
+    if (!quiet()) std::fprintf(stderr, "hhv reproduce: drawing %s\n", page.c_str());
     const std::filesystem::path log = o.output_dir / "data" / "report.log";
     const experiments::ChildResult rendered = experiments::run_child(
         kPython, {"-B", script.string(), o.output_dir.string()}, o.output_dir / "data" / "report.out", log);
