@@ -62,7 +62,7 @@ const char* agreement_name(Agreement a) {
   switch (a) {
     case Agreement::kAgrees: return "agrees";
     case Agreement::kDiffers: return "differs";
-    case Agreement::kNotReproducible: return "not reproducible";
+    case Agreement::kNotReproducible: return "not_reproducible";
     case Agreement::kMissing: break;
   }
   return "missing";
@@ -187,7 +187,7 @@ nlohmann::ordered_json results_json(const ReproduceResult& result, const Reprodu
   j["experiments_failed"] = result.failed();
   j["agreement_counts"] = {{"agrees", result.count(Agreement::kAgrees)},
                            {"differs", result.count(Agreement::kDiffers)},
-                           {"not reproducible", result.count(Agreement::kNotReproducible)},
+                           {"not_reproducible", result.count(Agreement::kNotReproducible)},
                            {"missing", result.count(Agreement::kMissing)}};
   j["experiments"] = nlohmann::ordered_json::array();
   for (const auto& o : result.outcomes) {

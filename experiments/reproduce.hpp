@@ -19,7 +19,7 @@
 namespace hhv::experiments {
 
 enum class Agreement { kAgrees, kDiffers, kNotReproducible, kMissing };
-/// "agrees", "differs", "not reproducible", "missing" (the run failed or reported no such key).
+/// "agrees", "differs", "not_reproducible", "missing" (the run failed or reported no such key).
 const char* agreement_name(Agreement a);
 
 struct FigureComparison {

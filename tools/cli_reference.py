@@ -43,6 +43,7 @@ COMMANDS = [
     ("shift-capability", "shift-capability --cycle ece15 --grid-pressure 21 --grid-displacement 11 --threads 1"),
     ("ihv-study", "ihv-study --cycle ece15 --grid-soc 11 --grid-pressure 9 --oil-volume-points 9 --threads 1"),
     ("experiments", "experiments"),
+    ("reproduce", "reproduce --quick --only quarter_car_fig7_12 -o {out}/reproduce"),
 ]
 
 # The terms of the two energy audits (controllers/energy_audit.hpp, controllers/ev_run.hpp), kWh

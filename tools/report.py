@@ -112,7 +112,7 @@ th{background:#eee;text-align:left} td.num{text-align:right;font-variant-numeric
 .failed{background:#f6c6c6;border-left:4px solid #b00;padding:6px 10px} .note{color:#555;font-size:13px}
 """
 
-CLASS = {"agrees": "agrees", "differs": "differs", "not reproducible": "notrep", "missing": "missing"}
+CLASS = {"agrees": "agrees", "differs": "differs", "not_reproducible": "notrep", "missing": "missing"}
 
 
 def fmt(value, unit):
@@ -140,7 +140,7 @@ def figures_table(experiment):
     rows = ["<tr><th>figure</th><th>source</th><th>thesis</th><th>hhv</th><th>unit</th><th>tolerance</th>"
             "<th>agreement</th></tr>"]
     for fig in experiment["figures"]:
-        agreement = fig["agreement"]
+        agreement = fig["agreement"].replace("_", " ")
         if fig["not_reproducible"]:
             agreement += ": " + fig["not_reproducible"]
         unit = "%" if fig["unit"] == "1" else fig["unit"]
@@ -198,7 +198,7 @@ def counts_html(counts, failed):
     return ('<p class="counts">'
             f'<span class="agrees">{counts["agrees"]} agree</span>'
             f'<span class="differs">{counts["differs"]} differ</span>'
-            f'<span class="notrep">{counts["not reproducible"]} not reproducible</span>'
+            f'<span class="notrep">{counts["not_reproducible"]} not reproducible</span>'
             f'<span class="missing">{counts["missing"]} missing</span>'
             f'<span class="{"failed" if failed else "agrees"}">{failed} experiment{"" if failed == 1 else "s"} '
             'failed</span></p>')

@@ -138,7 +138,7 @@ def main():
         counts = summary["agreement_counts"]
         print(f"hhv reproduce --quick: {summary['experiments']} experiments in {summary['seconds']:.1f} s, report "
               f"{summary['report_seconds']:.1f} s; {len(figures)} figures; thesis figures: {counts['agrees']} agree, "
-              f"{counts['differs']} differ, {counts['not reproducible']} not reproducible, {counts['missing']} missing")
+              f"{counts['differs']} differ, {counts['not_reproducible']} not reproducible, {counts['missing']} missing")
         for p in problems:
             print("FAIL:", p)
         return 1 if problems else 0

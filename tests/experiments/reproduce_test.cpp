@@ -56,7 +56,7 @@ TEST(Reproduce, NotReproducibleKeepsHhvsValueAndAFailedRunIsMissing) {
   EXPECT_EQ(*c.hhv, 1620);
   EXPECT_EQ(compare_figure(within("fuel_g", 1620, "g", 1, "l", "s"), nullptr).agreement, Agreement::kMissing);
   EXPECT_EQ(compare_figure(within("no_key", 1, "g", 1, "l", "s"), &j).agreement, Agreement::kMissing);
-  EXPECT_STREQ(agreement_name(Agreement::kNotReproducible), "not reproducible");
+  EXPECT_STREQ(agreement_name(Agreement::kNotReproducible), "not_reproducible");
 }
 
 TEST(Reproduce, ChildArgumentsFindTheStudyFileAndAddJsonAndTheResultFile) {
