@@ -193,6 +193,7 @@ CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& ori
       s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
       s.add("phhv_" + name + "_real_time_factor", cycle.statistics().duration_s / r.solve_seconds, "1");
       s.add("phhv_" + name + "_step_seconds_max", r.step_seconds_max, "s");
+      if (keep_runs) p.strategy_runs.emplace_back(name, r);
     }
     if (!decompose) continue;
     ctl::EmsOptions decomposition = options;  // the decomposition's DP runs report on the caller's progress
@@ -226,6 +227,7 @@ void write_compare_report(ResultFile& f, const CompareReport& p, const DriveCycl
   write_run(f, p.original_case->plant, p.original_rule_run.run, cycle, "/original/rule");
   write_run(f, p.phhv_case->plant, p.phhv_dp_run.run, cycle, "/phhv/dp");
   write_run(f, p.phhv_case->plant, p.phhv_rule_run.run, cycle, "/phhv/rule");
+  for (const auto& [name, run] : p.strategy_runs) write_run(f, p.phhv_case->plant, run.run, cycle, "/phhv/" + name);
   write_schedule(f, *p.original_schedule, "/original/schedule");
   write_schedule(f, *p.phhv_schedule, "/phhv/schedule");
   write_braking_curves(f, p.phhv_case->plant, "/phhv/braking_rule");

@@ -65,6 +65,7 @@ struct CompareReport {
   std::unique_ptr<ctl::EmsCase> original_case, phhv_case;
   ctl::EvaluatedRun original_dp_run, original_rule_run, phhv_dp_run, phhv_rule_run;
   std::unique_ptr<ctl::ShiftSchedule> original_schedule, phhv_schedule;
+  std::vector<std::pair<std::string, ctl::EvaluatedRun>> strategy_runs;  ///< the further strategies' (keep_runs)
   std::vector<std::pair<std::string, ctl::GapDecomposition>> decompositions;  ///< per strategy, with `decompose`
 };
 /// `strategies`: the PHHV's practical strategies besides the DP ("rule" always runs; "ecms" and
@@ -74,8 +75,9 @@ struct CompareReport {
 CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& original, const DriveCycle& cycle,
                              const ctl::EmsOptions& options, const std::vector<std::string>& strategies,
                              bool keep_runs, bool decompose = false);
-/// /original/{dp,rule,schedule}, /phhv/{dp,rule,schedule,braking_rule}, the DP gear distributions
-/// and the original's configuration; the report must keep its runs.
+/// /original/{dp,rule,schedule}, /phhv/{dp,rule,schedule,braking_rule}, /phhv/<strategy> of each
+/// further strategy, the DP gear distributions and the original's configuration; the report must
+/// keep its runs.
 void write_compare_report(ResultFile& f, const CompareReport& report, const DriveCycle& cycle);
 
 }  // namespace hhv::experiments

@@ -45,6 +45,9 @@ if(NOT HHV_SANITIZE)
   add_test(NAME CliReference.Check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/cli_reference.py
            --hhv $<TARGET_FILE:hhv> --source ${PROJECT_SOURCE_DIR} --check ${PROJECT_SOURCE_DIR}/docs/cli.md)
   set_tests_properties(CliReference.Check PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  add_test(NAME PlotCompare.WritesEveryFigure COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_compare_test.py
+           --hhv $<TARGET_FILE:hhv>)
+  set_tests_properties(PlotCompare.WritesEveryFigure PROPERTIES TIMEOUT 120)
 endif()
 
 # `hhv reproduce --quick` rendered by headless Chromium (tests/experiments/reproduce_page_test.py): every

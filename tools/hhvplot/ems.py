@@ -48,3 +48,58 @@ def mass_sweep(f):
     style.legend(ax[1])
     fig.tight_layout()
     return fig
+
+
+STRATEGIES = ("rule", "ecms", "aecms", "mpc")
+PARTS = (("braking_constraint", "braking constraint"), ("end_pressure_valuation", "end-pressure valuation"),
+         ("gear_choice", "gear choice"), ("traction_allocation", "traction allocation"), ("remainder", "remainder"))
+
+
+def strategies(f):
+    """The PHHV's HPA pressure and cumulative fuel under the DP and each practical strategy of an
+    `hhv compare --strategies ...` file (docs/ems.md)."""
+    runs = [("dp", "DP")] + [(s, s) for s in STRATEGIES if f"/phhv/{s}/series" in f]
+    fig, ax = style.subplots(3, 1, figsize=(11, 8.5), sharex=True)
+    for name, label in runs:
+        s = f[f"/phhv/{name}/series"]
+        t = s["time_s"][()]
+        ls = "-" if name == "dp" else "--"
+        ax[0].plot(t, s["pressure_MPa"][()], ls, lw=1.0, label=label)
+        ax[1].plot(t, np.cumsum(s["fuel_g"][()]), ls, label=label)
+    s = f["/phhv/dp/series"]
+    ax[2].plot(s["time_s"][()], s["speed_kmh"][()], "k", lw=0.8, label="cycle (as followed)")
+    ax[0].set_ylabel("HPA pressure [MPa]")
+    ax[1].set_ylabel("cumulative fuel [g]")
+    ax[2].set_ylabel("speed [km/h]")
+    ax[2].set_xlabel("time [s]")
+    for a in ax:
+        style.legend(a)
+    return style.title(fig, "The PHHV under the DP and the practical strategies")
+
+
+def has_decomposition(f):
+    return any(f"gap_decomposition.{s}" in f["/summary"] for s in STRATEGIES)
+
+
+def decomposition(f):
+    """Each strategy's fuel gap to the DP with ideal braking, in its parts (`hhv compare --decompose`,
+    controllers/gap_decomposition.hpp): a stacked bar per strategy, a part below zero under the axis."""
+    names = [s for s in STRATEGIES if f"gap_decomposition.{s}" in f["/summary"]]
+    fig, ax = style.subplots(figsize=(7.5, 4.2))
+    x = np.arange(len(names))
+    up, down = np.zeros(len(names)), np.zeros(len(names))
+    for key, label in PARTS:
+        v = np.array([100 * f["/summary"][f"gap_decomposition.{s}"].attrs[key] for s in names])
+        base = np.where(v >= 0, up, down)
+        ax.bar(x, v, 0.6, bottom=base, label=label)
+        up += np.where(v >= 0, v, 0)
+        down += np.where(v < 0, v, 0)
+    total = [100 * f["/summary"][f"gap_decomposition.{s}"].attrs["total"] for s in names]
+    ax.plot(x, total, "k_", ms=28, mew=2, label="total gap")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xticks(x, names)
+    ax.set_ylabel("fuel above the DP with ideal braking [%]")
+    style.legend(ax, loc="upper right")
+    cycle = f["/summary"].attrs.get("cycle", "")
+    cycle = cycle.decode() if isinstance(cycle, bytes) else cycle
+    return style.title(fig, f"The practical strategies' gaps in parts, {cycle}")
