@@ -44,7 +44,6 @@ MpiContext::MpiContext() {
   active_ = true;
   PMPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   PMPI_Comm_size(MPI_COMM_WORLD, &size_);
-  if (std::getenv("HHV_MPI_DEBUG")) std::fprintf(stderr, "mpi: rank %d of %d\n", rank_, size_);
   local_size_ = std::max(1, env_int("OMPI_COMM_WORLD_LOCAL_SIZE", env_int("MPI_LOCALNRANKS", 1)));
 #else
   const int n = env_int("OMPI_COMM_WORLD_SIZE", env_int("PMI_SIZE", 1));

@@ -418,7 +418,6 @@ Trajectory integrate(HybridSystem& system, std::vector<double> y0, double t0, do
     out.stats.jacobian_rhs_evaluations += nfels + callbacks.grouped_rhs;
     callbacks.grouped_rhs = 0;
     out.stats.root_evaluations += nge;
-    if (std::getenv("HHV_TRACE_STEPS")) std::fprintf(stderr, "restart at t=%.6f steps=%ld rhs=%ld jac=%ld\n", t, out.stats.steps, out.stats.rhs_evaluations, out.stats.jacobian_evaluations);
   };
   // CVODE steps one at a time (CV_ONE_STEP) and the samples within each step come from its
   // interpolant (CVodeGetDky, CVodeGetQuadDky): the same values CV_NORMAL returns at an output time,
