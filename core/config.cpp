@@ -161,8 +161,8 @@ std::string TomlReader::where(std::string_view key) const {
 void TomlReader::number(std::string_view key, double& si_value, double to_si, const Rule& rule) {
   const auto* node = find(key);
   if (node == nullptr) return;
-  const auto value = node->value<double>();
-  HHV_THROW_UNLESS(value && (node->is_floating_point() || node->is_integer()),
+  const auto value = toml_number(*node);
+  HHV_THROW_UNLESS(value,
                    where(key, *node) + ": " + std::string(key) + " must be a number, got " + type_name(*node));
   HHV_THROW_UNLESS(rule.admits(*value),
                    where(key, *node) + ": " + std::string(key) + " = " + format_number(*value) + " " + rule.describe());
@@ -179,9 +179,9 @@ void TomlReader::numbers(std::string_view key, std::vector<double>& si_values, d
   std::vector<double> values;
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto& element = *array->get(i);
-    const auto v = element.value<double>();
+    const auto v = toml_number(element);
     const std::string name = std::string(key) + "[" + std::to_string(i) + "]";
-    HHV_THROW_UNLESS(v && (element.is_floating_point() || element.is_integer()),
+    HHV_THROW_UNLESS(v,
                      where(key, *node) + ": " + name + " must be a number, got " + type_name(element));
     HHV_THROW_UNLESS(rule.admits(*v),
                      where(key, *node) + ": " + name + " = " + format_number(*v) + " " + rule.describe());

@@ -45,6 +45,16 @@ inline Rule efficiency() { return Range::open_closed(0.0, 1.0); }
 inline Rule between(double lo, double hi) { return Range::closed(lo, hi); }
 inline Rule any_finite() { return {}; }
 
+/// A TOML number as a double: a float, or an integer (rounded to the nearest double where it has
+/// more digits than a double holds; toml++'s value<double>() refuses those); nullopt for any other
+/// node. Every reader of a number goes through it (fuzzing found `= 47036225477280639` aborting one
+/// that called value<double>().value()).
+inline std::optional<double> toml_number(const toml::node& node) {
+  if (const auto* f = node.as_floating_point()) return f->get();
+  if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
+}
+
 /// Reads a TOML document into parameter structs.
 class TomlReader {
  public:

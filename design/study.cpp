@@ -44,14 +44,19 @@ std::vector<std::pair<toml::table, std::string>> take_tables(toml::table& root, 
   return out;
 }
 
-// Checks that the base vehicle with `key` set to `value` (in the key's unit) is a valid vehicle.
-void check_vehicle_key(const VehicleConfig& base, const std::string& key, double value, const std::string& where) {
+// Checks that the base vehicle with `key` set to each of `values` (in the key's unit) is a valid
+// vehicle, on one copy of it: an axis may have 10^5 points.
+void check_vehicle_key(const VehicleConfig& base, const std::string& key, const std::vector<double>& values,
+                       const std::string& where) {
   VehicleConfig v = base;
-  try {
-    set_numeric(v, key, value);
-    check_vehicle(v);
-  } catch (const InputError& e) {
-    throw InputError(where + ": " + key + " = " + format_number(value) + " does not make a valid vehicle: " + e.what());
+  for (const double value : values) {
+    try {
+      set_numeric(v, key, value);
+      check_vehicle(v);
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + key + " = " + format_number(value) + " does not make a valid vehicle: " +
+                       e.what());
+    }
   }
 }
 
@@ -322,7 +327,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     } catch (const InputError& e) {
       throw InputError(cr.where("cycle") + ": case.cycle = '" + c.cycle + "': " + e.what());
     }
-    check_vehicle_key(base, "vehicle.mass_kg", c.mass_kg, cr.where("mass_kg"));
+    check_vehicle_key(base, "vehicle.mass_kg", {c.mass_kg}, cr.where("mass_kg"));
     char label[256];
     std::snprintf(label, sizeof label, "%s_%gkg", std::filesystem::path(c.cycle).stem().string().c_str(), c.mass_kg);
     c.label = label;
@@ -361,7 +366,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
     HHV_THROW_UNLESS(points_product <= static_cast<double>(kMaxSweepPoints),
                      where + ": the axes up to " + a.key + " make " + format_number(points_product, 4) +
                          " sweep points, more than the " + std::to_string(kMaxSweepPoints) + " a study may have");
-    for (double v : a.values) check_vehicle_key(base, a.key, v, ar.where("key"));
+    check_vehicle_key(base, a.key, a.values, ar.where("key"));
     s.axes.push_back(std::move(a));
   }
 
@@ -379,7 +384,7 @@ Study parse_study(const std::string& text, const std::string& source, const std:
                          " must be in [" + format_number(v.lower) + ", " + format_number(v.upper) + "]");
     for (const auto& o : s.variables)
       HHV_THROW_UNLESS(o.key != v.key, vr.where("key") + ": variable " + v.key + " is listed twice");
-    for (double x : {v.lower, v.upper, v.start}) check_vehicle_key(base, v.key, x, vr.where("key"));
+    check_vehicle_key(base, v.key, {v.lower, v.upper, v.start}, vr.where("key"));
     s.variables.push_back(std::move(v));
   }
 

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer harnesses built in BUILD (make fuzz): each for SECONDS, JOBS at a time, each
 # on a working copy of its committed corpus fuzz/corpus/NAME (new inputs stay in BUILD/corpus/NAME;
-# copy the interesting ones into fuzz/corpus/NAME to keep them). A crash, leak or hang (10 s per
+# copy the interesting ones into fuzz/corpus/NAME to keep them). A crash, leak or hang (60 s per
 # input) leaves its input in BUILD/artifacts/NAME/ and makes the script exit 1. One summary line per
-# harness: executions, executions per second, coverage (edges), features, corpus size.
+# harness: executions, executions per second, coverage (edges), features, corpus size. 60 s, not
+# libFuzzer's usual 10: a valid study of 10^5 axis points checks 10^5 vehicles, seconds under ASan
+# on a loaded machine (fuzzing found one taking 14 s), which is work, not a hang.
 #   usage: scripts/fuzz.sh BUILD SECONDS JOBS NAME...
 set -uo pipefail
 build=$1 seconds=$2 jobs=$3
@@ -14,7 +16,7 @@ run_one() {
   local name=$1 work=$build/corpus/$1 artifacts=$build/artifacts/$1/
   mkdir -p "$work" "$artifacts"
   cp -n "$root/fuzz/corpus/$name"/* "$work"/ 2>/dev/null
-  "$build/${name}_fuzzer" "$work" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=70000 \
+  "$build/${name}_fuzzer" "$work" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=70000 \
     -print_final_stats=1 -artifact_prefix="$artifacts" >"$build/$name.log" 2>&1
   local rc=$?
   local stats

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/config.hpp"
 #include "core/data_path.hpp"
 #include "core/error.hpp"
 
@@ -64,7 +65,7 @@ struct Reader {
     const toml::node* n = t.get(key);
     if (n == nullptr) return std::nullopt;
     if (!n->is_number()) fail(prefix + key, "must be a number", n);
-    double v = n->value<double>().value();
+    double v = *config::toml_number(*n);
     if (!std::isfinite(v)) fail(prefix + key, "must be finite", n);
     return v;
   }
@@ -246,7 +247,7 @@ Network parse_network(const std::string& text, const std::string& source) {
     const toml::array* ratios = gt->get_as<toml::array>("ratios");
     if (ratios == nullptr || ratios->empty()) r.fail("gearbox.ratios", "missing (an array of numbers > 0)", g);
     for (std::size_t i = 0; i < ratios->size(); ++i) {
-      auto v = (*ratios)[i].value<double>();
+      auto v = config::toml_number((*ratios)[i]);
       if (!v || !positive_finite(*v))
         r.fail("gearbox.ratios[" + std::to_string(i) + "]", "must be a number > 0", &(*ratios)[i]);
       net.gear_ratios.push_back(*v);

@@ -63,7 +63,7 @@ QuarterCarParams parse_quarter_car(const std::string& text, const std::string& s
     }
     HHV_THROW_UNLESS(n->is_number(),
                      source + ":" + std::to_string(n->source().begin.line) + ": " + key + ": must be a number");
-    return n->value<double>().value();
+    return *config::toml_number(*n);
   };
   auto text_of = [&](const char* key) {
     const toml::node* n = root.get(key);

@@ -134,6 +134,18 @@ TEST(NetworkToml, RoundTripsThroughToToml) {
   for (int i = 0; i < a.frequencies_Hz.size(); ++i) EXPECT_DOUBLE_EQ(a.frequencies_Hz(i), b.frequencies_Hz(i));
 }
 
+// Fuzzing found it (fuzz/corpus/driveline_toml/huge_integer_stiffness.toml): an integer with more
+// digits than a double holds aborted the reader (bad_optional_access) instead of being read.
+TEST(NetworkToml, AnIntegerBeyondADoublesDigitsIsReadRounded) {
+  const std::string text = "name = \"x\"\n[[inertia]]\nname = \"a\"\ninertia_kg_m2 = 1\n[[inertia]]\nname = \"b\"\n"
+                           "inertia_kg_m2 = 2\n[[shaft]]\nname = \"s\"\nfrom = \"a\"\nto = \"b\"\n"
+                           "stiffness_Nm_per_rad = 47036225477280639\n[gearbox]\nratios = [9007199254740993]\n";
+  const Network n = parse_network(text, "big.toml");
+  ASSERT_EQ(n.shafts.size(), 1u);
+  EXPECT_EQ(n.shafts[0].stiffness, 47036225477280639.0);
+  EXPECT_EQ(n.gear_ratios.at(0), 9007199254740992.0);  // 2^53 + 1 rounds to 2^53
+}
+
 TEST(NetworkToml, BadValuesNameFileAndKey) {
   const std::string base = "name = \"x\"\n[[inertia]]\nname = \"a\"\ninertia_kg_m2 = 1.0\n[[inertia]]\nname = \"b\"\n";
   auto message = [](const std::string& text) {

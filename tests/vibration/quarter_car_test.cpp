@@ -107,6 +107,11 @@ TEST(QuarterCar, BadFilesNameTheKey) {
     EXPECT_NE(std::string(e.what()).find("q.toml: sprung_mass_kg = -1 must be > 0"), std::string::npos) << e.what();
   }
   EXPECT_THROW(parse_quarter_car("sprung_mass = 1\n", "q.toml"), InputError);
+  // an integer with more digits than a double holds is read, rounded (it aborted the reader)
+  EXPECT_NO_THROW(parse_quarter_car("sprung_mass_kg = 9007199254740993\nunsprung_mass_kg = 40\n"
+                                    "suspension_stiffness_N_per_m = 1\nsuspension_damping_Ns_per_m = 1\n"
+                                    "tyre_stiffness_N_per_m = 1\n",
+                                    "q.toml"));
   EXPECT_THROW(load_quarter_car("nosuch"), InputError);
 }
 
