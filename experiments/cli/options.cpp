@@ -81,7 +81,15 @@ CLI::Option* braking_option(CLI::App& command, BrakingConstraint& target) {
       .add_option("--braking", target,
                   "what the HPM may brake: ideal (its own limits), ibeta (the rule's I/beta share, eq 3.12-3.15) or "
                   "bd (up to the rear-lock line at phi = 0.2, Fig. 3.3); the rule-based EMS keeps its own split")
-      ->transform(CLI::CheckedTransformer(names))
+      ->transform(CLI::Validator(
+          [names](std::string& value) -> std::string {
+            const auto it = names.find(value);
+            if (it == names.end()) return "= " + value + " must be one of ideal, ibeta, bd";
+            value = std::to_string(static_cast<int>(it->second));
+            return "";
+          },
+          ""))
+      ->option_text("ideal|ibeta|bd (default ideal)")
       ->default_str("ideal");
 }
 
