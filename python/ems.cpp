@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "core/format.hpp"
+#include "core/regen_braking.hpp"
 #include "core/result_file.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/ems_reports.hpp"
@@ -50,8 +51,16 @@ struct CompareResult {
   }
 };
 
+// braking = 'ideal' | 'ibeta' | 'bd', as --braking.
+void take_braking(Options& o, BrakingConstraint& braking) {
+  std::string name = to_string(braking);
+  o.take("braking", name);
+  braking = braking_constraint_from(name);
+}
+
 // The options hhv.simulate and hhv.compare share with `hhv simulate` and `hhv compare`.
 void take_ems_options(Options& o, cli::EmsCliOptions& e) {
+  take_braking(o, e.ems.plant.braking);
   o.take("schedule", e.ems.rule.schedule);
   o.take("hysteresis_kmh", e.ems.rule.hysteresis_kmh);
   o.take("pressure_reserve_MPa", e.reserve_MPa);
@@ -63,6 +72,11 @@ void take_ems_options(Options& o, cli::EmsCliOptions& e) {
   o.take("ecms_factor_g_per_kWh", e.ecms_factor_g_per_kWh);
   o.take("aecms_gain", e.ems.ecms.adaptation_gain);
   o.take("ecms_shift_penalty_g", e.ecms_shift_penalty_g);
+  o.take("mpc_horizon_s", e.ems.mpc.horizon_s);
+  o.take("mpc_grid_pressure", e.ems.mpc.horizon_pressure_points);
+  o.take("mpc_grid_displacement", e.ems.mpc.horizon_displacement_points);
+  o.take("mpc_terminal_factor_g_per_kWh", e.mpc_terminal_factor_g_per_kWh);
+  o.take("mpc_terminal_gain", e.ems.mpc.terminal_gain);
 }
 
 // The cycle on the run's step (--step, default 1 s) and the progress option, taken last.
@@ -101,7 +115,8 @@ std::string n(double v) { return format_number(v); }
 std::string dp_doc() {
   const cli::DpCliOptions d;
   return "The global-optimal fuel by dynamic programming (`hhv dp`, thesis §3.2).\n\n"
-         "Options (the command's flags in snake case, its defaults): p0_MPa, p_min_MPa, p_max_MPa, grid_pressure (" +
+         "Options (the command's flags in snake case, its defaults): braking ('ideal' | 'ibeta' | 'bd'), p0_MPa, "
+         "p_min_MPa, p_max_MPa, grid_pressure (" +
          std::to_string(d.ems.problem.pressure_points) + "), grid_displacement (" +
          std::to_string(d.ems.problem.displacement_points) + "), threads (0: all cores), final_tolerance_MPa (" +
          n(d.final_tolerance_MPa) + "), cap_demand (False), engine_stop ('start-stop' | 'idle'), shift_penalty_g (" +
@@ -112,12 +127,17 @@ std::string dp_doc() {
 
 std::string ems_options_doc() {
   const cli::EmsCliOptions e;
-  return "Options (the command's flags in snake case, its defaults): schedule ('" + e.ems.rule.schedule +
+  return "Options (the command's flags in snake case, its defaults): braking ('ideal' | 'ibeta' | 'bd'), schedule ('" +
+         e.ems.rule.schedule +
          "' | 'economic' | 'dynamic' | a CSV file), hysteresis_kmh (" + n(e.ems.rule.hysteresis_kmh) +
          "), pressure_reserve_MPa (" + n(e.reserve_MPa) +
          "), p0_MPa, cap_demand, grid_pressure, grid_displacement, threads (the DP of schedule 'dp'), "
          "ecms_factor_g_per_kWh (0: 0.85 x the best BSFC), aecms_gain (" +
-         n(e.ems.ecms.adaptation_gain) + "), ecms_shift_penalty_g (0), step (" + n(cli::CycleOptions{}.step_s) +
+         n(e.ems.ecms.adaptation_gain) + "), ecms_shift_penalty_g (0), mpc_horizon_s (" + n(e.ems.mpc.horizon_s) +
+         "), mpc_grid_pressure (" + std::to_string(e.ems.mpc.horizon_pressure_points) + "), mpc_grid_displacement (" +
+         std::to_string(e.ems.mpc.horizon_displacement_points) +
+         "), mpc_terminal_factor_g_per_kWh (0: the ECMS's s0), mpc_terminal_gain (" + n(e.ems.mpc.terminal_gain) +
+         "), step (" + n(cli::CycleOptions{}.step_s) +
          " s), progress (True).";
 }
 
@@ -180,6 +200,7 @@ void bind_ems(py::module_& m) {
         o.take("grid_displacement", d.ems.problem.displacement_points);
         o.take("threads", d.ems.threads);
         o.take("final_tolerance_MPa", d.final_tolerance_MPa);
+        take_braking(o, d.ems.plant.braking);
         o.take("cap_demand", d.ems.plant.cap_demand);
         o.take("engine_stop", d.engine_stop);
         o.take("shift_penalty_g", d.shift_penalty_g);
@@ -229,6 +250,8 @@ void bind_ems(py::module_& m) {
         take_ems_options(o, e);
         CompareResult r{o.call({name_of(cycle), "vehicle=" + name_of(vehicle), "original=" + name_of(original)}),
                         take_step(o, cycle), nullptr};
+        bool decompose = false;
+        o.take("decompose", decompose);
         const ctl::EmsOptions ems = with_progress(o, e.resolved());
         o.finish();
         const VehicleConfig hybrid = as_vehicle(vehicle);
@@ -239,7 +262,7 @@ void bind_ems(py::module_& m) {
         {
           py::gil_scoped_release release;
           r.report = std::make_shared<experiments::CompareReport>(
-              experiments::compare_report(hybrid, orig, r.cycle, ems, strategies, true));
+              experiments::compare_report(hybrid, orig, r.cycle, ems, strategies, true, decompose));
         }
         return r;
       },
@@ -247,7 +270,8 @@ void bind_ems(py::module_& m) {
       py::arg("strategies") = std::vector<std::string>{"rule"},
       (std::string("The original truck and the PHHV, each by DP and by the rule-based EMS on the same plant "
                    "(`hhv compare` at one mass, Table 3.1). original: a Vehicle, or a preset loaded at the "
-                   "vehicle's mass; strategies: the PHHV's practical strategies (rule, ecms, aecms).\n\n") +
+                   "vehicle's mass; strategies: the PHHV's practical strategies (rule, ecms, aecms, mpc); "
+                   "decompose (False): each strategy's gap to the DP in parts (--decompose).\n\n") +
        ems_options_doc())
           .c_str());
 }

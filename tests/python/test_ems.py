@@ -54,6 +54,34 @@ def test_simulate_summary_is_the_cli_json(truck):
     assert r.summary["strategy"] == "ecms"
 
 
+def test_mpc_and_braking_options_are_the_cli_flags(truck):
+    mpc = dict(mpc_horizon_s=10, mpc_grid_pressure=31, mpc_grid_displacement=21, mpc_terminal_gain=0.5)
+    r = hhv.simulate(truck, "ece15", strategy="mpc", braking="bd", **mpc, **OPTIONS)
+    cli = cli_json("simulate", "--strategy", "mpc", "--braking", "bd", "--vehicle", "phhv", "--mass", "7000", "--cycle",
+                   "ece15", "--mpc-horizon-s", "10", "--mpc-grid-pressure", "31", "--mpc-grid-displacement", "21",
+                   "--mpc-terminal-gain", "0.5", *GRID)
+    assert without_timings(r.summary) == without_timings(cli)
+    bd = hhv.dp(truck, "ece15", braking="bd", **OPTIONS)
+    ideal = hhv.dp(truck, "ece15", **OPTIONS)
+    assert bd.summary["fuel_g"] > ideal.summary["fuel_g"]  # the rear-lock line limits the regeneration
+    with pytest.raises(hhv.InputError, match="braking = abs must be one of ideal, ibeta, bd"):
+        hhv.dp(truck, "ece15", braking="abs", **OPTIONS)
+
+
+def test_compare_decomposes_as_the_cli_does():
+    r = hhv.compare("ece15", vehicle=hhv.Vehicle.load("phhv", mass=7000), strategies=["rule", "ecms"],
+                    decompose=True, **OPTIONS)
+    cli = cli_json("compare", "--cycle", "ece15", "--mass", "7000", "--strategies", "rule,ecms", "--decompose", *GRID)
+
+    def null_for_nan(v):  # a part the coarse grid cannot give is NaN in Python, null in the JSON
+        if isinstance(v, dict):
+            return {k: null_for_nan(x) for k, x in v.items()}
+        return None if isinstance(v, float) and np.isnan(v) else v
+
+    assert null_for_nan(without_timings(r.summary)) == without_timings(cli)
+    assert set(r.summary["gap_decomposition.ecms"]) >= {"braking_constraint", "gear_choice", "total"}
+
+
 def test_compare_summary_is_the_cli_json(tmp_path):
     r = hhv.compare("ece15", vehicle=hhv.Vehicle.load("phhv", mass=7000), **OPTIONS)
     cli = cli_json("compare", "--cycle", "ece15", "--mass", "7000", *GRID)
