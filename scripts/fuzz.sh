@@ -11,12 +11,17 @@ set -uo pipefail
 build=$1 seconds=$2 jobs=$3
 shift 3
 root=$(cd "$(dirname "$0")/.." && pwd)
+# The reference data's driving cycles seed the cycle harness where ../shared/data is present (read
+# from there, never copied into the corpus; libFuzzer writes new inputs to the first directory only).
+shared=${HHV_SHARED_DATA:-$root/../shared/data}
 
 run_one() {
   local name=$1 work=$build/corpus/$1 artifacts=$build/artifacts/$1/
   mkdir -p "$work" "$artifacts"
   cp -n "$root/fuzz/corpus/$name"/* "$work"/ 2>/dev/null
-  "$build/${name}_fuzzer" "$work" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=70000 \
+  local seeds=()
+  [ "$name" = cycle_csv ] && [ -d "$shared/drive_cycles" ] && seeds=("$shared/drive_cycles")
+  "$build/${name}_fuzzer" "$work" "${seeds[@]}" -max_total_time="$seconds" -timeout=60 -rss_limit_mb=2048 -max_len=70000 \
     -print_final_stats=1 -artifact_prefix="$artifacts" >"$build/$name.log" 2>&1
   local rc=$?
   local stats
@@ -27,5 +32,5 @@ run_one() {
   return $rc
 }
 export -f run_one
-export build seconds root
+export build seconds root shared
 printf '%s\n' "$@" | xargs -P "$jobs" -I{} bash -c 'run_one {}'

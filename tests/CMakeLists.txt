@@ -63,6 +63,7 @@ endif()
 # The fuzz harnesses of fuzz/ replay their committed corpus (the shipped files, the hostile cases
 # of issue 19 and every input a fuzzing run found), here and in the sanitizer build; `make fuzz`
 # fuzzes them with libFuzzer (fuzz/CMakeLists.txt).
+get_filename_component(HHV_SHARED_DRIVE_CYCLES ${PROJECT_SOURCE_DIR}/../shared/data/drive_cycles ABSOLUTE)
 foreach(harness cycle_csv:hhv_core map_csv:hhv_core vehicle_toml:hhv_core set_override:hhv_core
                 study_toml:hhv_design checkpoint:hhv_design driveline_toml:hhv_vibration
                 quarter_car_toml:hhv_vibration)
@@ -73,8 +74,11 @@ foreach(harness cycle_csv:hhv_core map_csv:hhv_core vehicle_toml:hhv_core set_ov
                                          ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cpp)
   target_link_libraries(hhv_fuzz_replay_${name} PRIVATE ${library})
   target_compile_definitions(hhv_fuzz_replay_${name} PRIVATE HHV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_test(NAME Fuzz.${name}.CorpusReplaysWithoutACrash
-           COMMAND hhv_fuzz_replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/corpus/${name})
+  set(seeds ${PROJECT_SOURCE_DIR}/fuzz/corpus/${name})
+  if(name STREQUAL "cycle_csv" AND EXISTS ${HHV_SHARED_DRIVE_CYCLES})  # the reference cycles, read in place
+    list(APPEND seeds ${HHV_SHARED_DRIVE_CYCLES})
+  endif()
+  add_test(NAME Fuzz.${name}.CorpusReplaysWithoutACrash COMMAND hhv_fuzz_replay_${name} ${seeds})
 endforeach()
 
 # The module layering of docs/architecture.md: no include against its direction.
