@@ -9,15 +9,16 @@ RUNS = (("original", "dp", "original, DP"), ("original", "rule", "original, rule
         ("phhv", "dp", "PHHV, DP"), ("phhv", "rule", "PHHV, rule-based"))
 
 
-def compare(f):
-    """Cumulative fuel of the four runs, the PHHV's HPA pressure and the speed (Fig. 3.1, 3.10)."""
+def _fuel_pressure_speed(f, runs):
+    """Cumulative fuel of `runs` ((group, label, dashed)), the HPA pressure of those of the PHHV and
+    the speed the runs followed, over time: one figure, three panels."""
     fig, ax = style.subplots(3, 1, figsize=(11, 8.5), sharex=True)
-    for vehicle, strategy, label in RUNS:
-        s = f[f"/{vehicle}/{strategy}/series"]
-        t = s["time_s"][()]
-        ax[0].plot(t, np.cumsum(s["fuel_g"][()]), label=label, ls="-" if strategy == "dp" else "--")
-        if vehicle == "phhv":
-            ax[1].plot(t, s["pressure_MPa"][()], label=label, ls="-" if strategy == "dp" else "--")
+    for group, label, dashed in runs:
+        s = f[f"{group}/series"]
+        t, ls = s["time_s"][()], "--" if dashed else "-"
+        ax[0].plot(t, np.cumsum(s["fuel_g"][()]), ls=ls, label=label)
+        if group.startswith("/phhv/"):
+            ax[1].plot(t, s["pressure_MPa"][()], ls=ls, lw=1.0, label=label)
     s = f["/phhv/dp/series"]
     ax[2].plot(s["time_s"][()], s["speed_kmh"][()], "k", lw=0.8, label="cycle (as followed)")
     ax[0].set_ylabel("cumulative fuel [g]")
@@ -26,6 +27,12 @@ def compare(f):
     ax[2].set_xlabel("time [s]")
     for a in ax:
         style.legend(a)
+    return fig
+
+
+def compare(f):
+    """Cumulative fuel of the four runs, the PHHV's HPA pressure and the speed (Fig. 3.1, 3.10)."""
+    fig = _fuel_pressure_speed(f, [(f"/{v}/{s}", label, s != "dp") for v, s, label in RUNS])
     fig.tight_layout()
     return fig
 
@@ -56,25 +63,10 @@ PARTS = (("braking_constraint", "braking constraint"), ("end_pressure_valuation"
 
 
 def strategies(f):
-    """The PHHV's HPA pressure and cumulative fuel under the DP and each practical strategy of an
+    """The PHHV's cumulative fuel and HPA pressure under the DP and each practical strategy of an
     `hhv compare --strategies ...` file (docs/ems.md)."""
-    runs = [("dp", "DP")] + [(s, s) for s in STRATEGIES if f"/phhv/{s}/series" in f]
-    fig, ax = style.subplots(3, 1, figsize=(11, 8.5), sharex=True)
-    for name, label in runs:
-        s = f[f"/phhv/{name}/series"]
-        t = s["time_s"][()]
-        ls = "-" if name == "dp" else "--"
-        ax[0].plot(t, s["pressure_MPa"][()], ls, lw=1.0, label=label)
-        ax[1].plot(t, np.cumsum(s["fuel_g"][()]), ls, label=label)
-    s = f["/phhv/dp/series"]
-    ax[2].plot(s["time_s"][()], s["speed_kmh"][()], "k", lw=0.8, label="cycle (as followed)")
-    ax[0].set_ylabel("HPA pressure [MPa]")
-    ax[1].set_ylabel("cumulative fuel [g]")
-    ax[2].set_ylabel("speed [km/h]")
-    ax[2].set_xlabel("time [s]")
-    for a in ax:
-        style.legend(a)
-    return style.title(fig, "The PHHV under the DP and the practical strategies")
+    runs = [("/phhv/dp", "DP", False)] + [(f"/phhv/{s}", s, True) for s in STRATEGIES if f"/phhv/{s}/series" in f]
+    return style.title(_fuel_pressure_speed(f, runs), "The PHHV under the DP and the practical strategies")
 
 
 def has_decomposition(f):
