@@ -16,6 +16,18 @@ def phase_edges(series):
     return t[1:][np.diff(phase) != 0]
 
 
+def _phase_panels(ax, edges, lo, hi):
+    """Every panel of a 3 x 2 transient figure: the phase boundaries dotted, the time window, the
+    legend; time labels on the bottom row."""
+    for a in ax:
+        for e in edges:
+            a.axvline(e, color="grey", lw=0.6, ls=":")
+        a.set_xlim(lo, hi)
+        style.legend(a)
+    for a in ax[4:]:
+        a.set_xlabel("time [s]")
+
+
 def mode_switch(f):
     """One `hhv mode-switch` run (Fig. 5.7): speeds, torques, acceleration, HPA pressure, speed."""
     s = f["series"]
@@ -42,13 +54,7 @@ def mode_switch(f):
     edges = phase_edges(s)
     lo = max(0.0, edges[0] - 0.5) if len(edges) else t[0]
     hi = min(t[-1], edges[-1] + 0.7) if len(edges) else t[-1]
-    for a in ax:
-        for e in edges:
-            a.axvline(e, color="grey", lw=0.6, ls=":")
-        a.set_xlim(lo, hi)
-        style.legend(a)
-    for a in ax[4:]:
-        a.set_xlabel("time [s]")
+    _phase_panels(ax, edges, lo, hi)
     fig.suptitle("PHHV mode switch (thesis Fig. 5.7 analogue); dotted: phase boundaries")
     fig.tight_layout()
     return fig
@@ -136,14 +142,7 @@ def gear_shift(f):
         ax[5].plot(series["time_s"][:], series["vehicle_acceleration_m_per_s2"][:], label=name)
     ax[4].set_ylabel("vehicle speed [km/h]")
     ax[5].set_ylabel("vehicle acceleration [m/s²]")
-    edges = t[1:][np.diff(phase) != 0]
-    for a in ax:
-        for e in edges:
-            a.axvline(e, color="grey", lw=0.6, ls=":")
-        a.set_xlim(lo, hi)
-        style.legend(a)
-    for a in ax[4:]:
-        a.set_xlabel("time [s]")
+    _phase_panels(ax, phase_edges(s), lo, hi)
     fig.suptitle(f"Power-on shift {int(gear[0])}→{int(gear[-1])} (thesis Fig. 6.6/6.7 analogue); dotted: phases")
     fig.tight_layout()
     return fig
