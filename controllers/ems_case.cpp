@@ -90,7 +90,7 @@ std::vector<GearSample> gear_samples(const VehiclePlant& plant, const Run& run) 
   for (std::size_t k = 0; k < run.points.size(); ++k) {
     const OperatingPoint& o = run.points[k];
     if (!o.engine_coupled || o.engine_torque <= 0.0 || o.mode == DriveMode::Standstill) continue;
-    plant.step(k, d);
+    plant.step(k, d, false);
     GearSample q{o.speed, plant.pedal(d, o.gear), d.dt, o.gear, {}};
     const std::optional<Mode> previous = k > 0 ? std::optional(VehiclePlant::mode_of(run.points[k - 1])) : Mode{};
     for (int g = 1; g <= static_cast<int>(plant.gears()); ++g) {

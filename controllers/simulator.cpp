@@ -45,7 +45,7 @@ Run simulate(const VehiclePlant& plant, Strategy& strategy, const SimOptions& op
   StepPhysics d;
   Mode mode;  // the engine declutched, the HPM clutch open
   for (std::size_t k = 0; k < n; ++k) {
-    plant.step(k, d);
+    plant.step(k, d, false);  // the strategies and the plant step through scalar operating points
     const Control c = strategy.decide(plant, d, p);
     const int gears = static_cast<int>(plant.gears());
     if (!(c.displacement >= -1.0 && c.displacement <= 1.0) || c.gear < 1 || c.gear > gears ||
@@ -85,7 +85,7 @@ Run run_from_dp(const VehiclePlant& plant, const dp::DpTrajectory& tr, std::span
   StepPhysics d;
   int gear = 1;  // reported while declutched: the last coupled gear (the AMT preselects it)
   for (std::size_t k = 0; k < tr.steps; ++k) {
-    plant.step(k, d);
+    plant.step(k, d, false);
     const double p = hyd ? tr.x(k) : 0.0;
     const Mode before = plant.mode_at(tr.mode[k]), during = plant.mode_at(tr.mode[k + 1]);
     if (during.gear > 0) gear = during.gear;

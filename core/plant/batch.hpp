@@ -101,6 +101,7 @@ inline void VehiclePlant::coupled_fuel(const StepPhysics& c, std::size_t g, bool
   // T_e < 0 as EngineModel::fuel_rate: idle fuel while idling (launch on the slipping clutch, or at
   // idle speed), else the Willans line from the row's 0 N·m fuel down to the fuel cut at T_drag
   const bool idling = c.clutch_slips[g] || c.engine_speed[g] <= engine_.idle_speed();
+  HHV_ASSERT(c.has_fuel_rows);
   const double inv = c.fuel_row_inverse_step;
   const double* row = c.fuel_row[g];
   const std::size_t nt = fuel_torques_.size();

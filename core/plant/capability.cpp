@@ -14,7 +14,7 @@ void VehiclePlant::cap_accelerations() {
   const DrivelineParams& dl = config_.driveline;
   const VehicleParams& vp = config_.vehicle;
   for (std::size_t k = 0; k < steps_.size(); ++k) {
-    compute_step(k, c);
+    compute_step(k, c, false);
     if (c.standstill) continue;
     double a_best = -kInf;
     bool ok = false;
@@ -44,7 +44,7 @@ std::string VehiclePlant::describe_step(std::size_t k) const {
 std::optional<std::string> VehiclePlant::capability_check() const {
   StepPhysics c;
   for (std::size_t k = 0; k < steps_.size(); ++k) {
-    step(k, c);
+    step(k, c, false);
     if (c.standstill) continue;
     // best HPM wheel torque: full displacement at the highest pressure
     const double hpm_best = c.hpm_can_engage ? hpm_full_wheel_torque(pressure_max_, c.speed) : 0.0;

@@ -175,15 +175,15 @@ std::shared_ptr<const VehiclePlant::StepTable> VehiclePlant::step_table() const 
   t->accel = accel_;
   t->capped = capped_;
   t->physics.resize(steps_.size());
-  for (std::size_t k = 0; k < steps_.size(); ++k) compute_step(k, t->physics[k]);
+  for (std::size_t k = 0; k < steps_.size(); ++k) compute_step(k, t->physics[k], true);
   return t;
 }
 
-void VehiclePlant::step(std::size_t k, StepPhysics& out) const {
+void VehiclePlant::step(std::size_t k, StepPhysics& out, bool with_fuel_rows) const {
   if (table_)
     out = table_->physics[k];
   else
-    compute_step(k, out);
+    compute_step(k, out, with_fuel_rows);
 }
 
 StepPhysics VehiclePlant::step(std::size_t k) const {
@@ -192,7 +192,7 @@ StepPhysics VehiclePlant::step(std::size_t k) const {
   return s;
 }
 
-void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
+void VehiclePlant::compute_step(std::size_t k, StepPhysics& c, bool with_fuel_rows) const {
   const CycleStep& st = steps_[k];
   const VehicleParams& vp = config_.vehicle;
   const DrivelineParams& dl = config_.driveline;
@@ -240,9 +240,11 @@ void VehiclePlant::compute_step(std::size_t k, StepPhysics& c) const {
     c.engine_speed[g] = std::max(we, idle);
     c.engine_torque_max[g] = engine_.max_torque(c.engine_speed[g]);
     c.engine_drag[g] = c.clutch_slips[g] ? 0.0 : engine_.drag_torque(c.engine_speed[g]);
-    for (std::size_t j = 0; j < fuel_torques_.size(); ++j)
-      c.fuel_row[g][j] = fuel(c.engine_speed[g], fuel_torques_[j]) * c.dt;
+    if (with_fuel_rows)
+      for (std::size_t j = 0; j < fuel_torques_.size(); ++j)
+        c.fuel_row[g][j] = fuel(c.engine_speed[g], fuel_torques_[j]) * c.dt;
   }
+  c.has_fuel_rows = with_fuel_rows;
   // HPM torque: T = A + B x on each side of x = 0 from x = ±1, ±½, at Δp = 0 and at the nominal
   // pressure; A and B are affine in Δp > 0.
   if (c.hpm_can_engage) {

@@ -136,6 +136,7 @@ struct StepPhysics {
   bool clutch_slips[kMaxGears] = {};                        ///< below idle speed: launch on the slipping clutch
   double fuel_row_inverse_step = 0;                         ///< 1 / torque step of fuel_row
   double fuel_row[kMaxGears][kMaxFuelPoints] = {};          ///< kg per step at torque j·step, per gear
+  bool has_fuel_rows = false;                               ///< fuel_row filled (VehiclePlant::step)
   double hpm_to_wheel_drive = 0, hpm_to_wheel_overrun = 0;  ///< wheel torque per HPM torque
   double hpm_isolated_wheel_torque = 0;                     ///< N·m at the wheels: the clutched HPM at x = 0
   /// N·m at the wheels (≤ 0), the most the pumping HPM may brake in this step under
@@ -201,8 +202,10 @@ class VehiclePlant {
   const LowPressureAccumulator& lpa() const { return lpa_; }
   const BrakingGeometry& braking() const { return braking_; }
 
-  /// The state- and control-independent physics of step k.
-  void step(std::size_t k, StepPhysics& out) const;
+  /// The state- and control-independent physics of step k. Its fuel rows (StepPhysics::fuel_row)
+  /// serve the batched kernels (batch.hpp) only: a caller of the scalar operating points alone
+  /// passes with_fuel_rows = false and saves their kMaxFuelPoints map lookups per gear.
+  void step(std::size_t k, StepPhysics& out, bool with_fuel_rows = true) const;
   StepPhysics step(std::size_t k) const;
 
   // ---- scalar form ----
@@ -304,7 +307,7 @@ class VehiclePlant {
   bool hpm_part(const StepPhysics& step, double pressure, double x, bool hpm_clutch, OperatingPoint& o) const;
   void engine_part(const StepPhysics& step, int gear, EngineChoice choice, std::optional<Mode> previous,
                    OperatingPoint& o) const;
-  void compute_step(std::size_t k, StepPhysics& out) const;
+  void compute_step(std::size_t k, StepPhysics& out, bool with_fuel_rows) const;
   // The HPM over a step at x ≠ 0 with its clutch closed, from HPA pressure p: the flow at the
   // start-of-step Δp, the next pressure, the step's mean Δp (operating point's pressure_difference)
   // and the HPM at it (its torque). The one scalar rule; hpm_row is its batched form.
