@@ -4,16 +4,21 @@
 // with --mass-sweep the same per mass (Fig. 3.19). Fuel of PHHV runs is corrected to the initial
 // pressure by eq (3.17). Fractions, not percent, in JSON and HDF5. energy_audit.<run> is each run's
 // energy audit (controllers/energy_audit.hpp).
+#include <omp.h>
+
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "controllers/gap_decomposition.hpp"
 #include "core/error.hpp"
 #include "core/table.hpp"
 #include "core/units.hpp"
+#include "design/sweep.hpp"
 #include "experiments/cli/cli.hpp"
 #include "experiments/cli/options.hpp"
 #include "experiments/cli/progress_bar.hpp"
@@ -45,6 +50,39 @@ Point compare_at(const CompareCommand& cmd, const DriveCycle& cycle, std::option
   ov.mass_kg = hybrid.vehicle.mass;
   ov.data_dir = cmd.vehicle.data_dir;
   return experiments::compare_report(hybrid, ov.load(), cycle, cmd.ems, cmd.strategies, keep_runs, cmd.decompose);
+}
+
+// The sweep's masses as the design sweeps run their points: as many at once as there are
+// threads (design::split_threads), each DP on the threads left; the results in mass order and
+// the DP's bits the same for any thread count, so the sweep's are too. Each point reports when
+// done; the DP's progress bar is per solve and stays off.
+std::vector<Point> compare_masses(const CompareCommand& cmd, const DriveCycle& cycle, const std::vector<double>& masses) {
+  int outer = 1, inner = 1;
+  design::split_threads(cmd.ems.threads > 0 ? cmd.ems.threads : omp_get_max_threads(), masses.size(), outer, inner);
+  CompareCommand per_point = cmd;
+  per_point.ems.threads = inner;
+  per_point.ems.dp_progress = nullptr;
+  std::vector<std::optional<Point>> points(masses.size());
+  std::vector<std::exception_ptr> errors(masses.size());
+  std::size_t done = 0;
+#pragma omp parallel for schedule(dynamic) num_threads(outer)
+  for (std::size_t i = 0; i < masses.size(); ++i) {
+    try {
+      points[i] = compare_at(per_point, cycle, masses[i], false);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+#pragma omp critical(compare_progress)
+    if (!quiet())
+      std::fprintf(stderr, "hhv compare: %s at %.0f kg done (%zu/%zu)\n", cycle.name().c_str(), masses[i], ++done,
+                   masses.size());
+  }
+  std::vector<Point> out;
+  for (std::size_t i = 0; i < masses.size(); ++i) {
+    if (errors[i]) std::rethrow_exception(errors[i]);  // the lightest mass's error first
+    out.push_back(std::move(*points[i]));
+  }
+  return out;
 }
 
 void print_table(const Point& p) {
@@ -124,13 +162,7 @@ void add_compare_command(CLI::App& app) {
       return;
     }
     const std::vector<double> masses = parse_sweep(cmd->mass_sweep);
-    std::vector<Point> pts;
-    for (std::size_t i = 0; i < masses.size(); ++i) {
-      if (!quiet())
-        std::fprintf(stderr, "hhv compare: %s at %.0f kg (%zu/%zu)\n", cycle.name().c_str(), masses[i], i + 1,
-                     masses.size());
-      pts.push_back(compare_at(*cmd, cycle, masses[i], false));
-    }
+    const std::vector<Point> pts = compare_masses(*cmd, cycle, masses);
     const char* keys[] = {"mass_kg",      "original_dp_g",  "original_rule_g", "phhv_dp_g",    "phhv_rule_g",
                           "reduction_dp", "reduction_rule", "gap_phhv",        "gap_original", "recovery_rate"};
     const auto values = [](const Point& p) {

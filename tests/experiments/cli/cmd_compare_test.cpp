@@ -177,6 +177,11 @@ TEST(CmdCompare, MpcFiguresAreThoseOfItsSimulateRunWithItsSpeed) {
   EXPECT_EQ(j["phhv_mpc_g"].get<double>(), sim["fuel_corrected_g"].get<double>());
   EXPECT_NEAR(j["gap_mpc"].get<double>(), j["phhv_mpc_g"].get<double>() / j["phhv_dp_g"].get<double>() - 1.0, 1e-15);
   EXPECT_LE(std::abs(j["energy_audit.phhv_mpc"]["residual_relative"].get<double>()), 1e-3);
+  // without eq (3.17): the raw fuel against the DP solved to the MPC's own end pressure (on these
+  // coarse grids, 41 x 15 for the MPC and 61 x 41 for the DP, 3.1 % apart)
+  const double same_end = j["phhv_mpc_dp_same_end_g"];
+  EXPECT_NEAR(j["gap_mpc_same_end"].get<double>(), sim["fuel_g"].get<double>() / same_end - 1.0, 1e-12);
+  EXPECT_LT(std::abs(j["gap_mpc_same_end"].get<double>()), 0.05);
   EXPECT_GT(sim["real_time_factor"].get<double>(), 0.0);  // its value is bench/mpc_bench.cpp's
   EXPECT_GT(sim["step_seconds_max"].get<double>(), 0.0);
   EXPECT_GE(sim["step_seconds_max"].get<double>(), sim["step_seconds_mean"].get<double>());
@@ -192,7 +197,29 @@ TEST(CmdCompare, MassSweepGivesOnePointPerMass) {
   EXPECT_DOUBLE_EQ(j["points"][1]["mass_kg"].get<double>(), 10700.0);
   EXPECT_GT(j["points"][1]["original_dp_g"].get<double>(), j["points"][0]["original_dp_g"].get<double>());
   EXPECT_TRUE(j["lower_bound_holds"].get<bool>());
-  EXPECT_THAT(r.err, HasSubstr("10700 kg (2/2)"));  // progress on stderr
+  EXPECT_THAT(r.err, HasSubstr("3300 kg done"));  // progress on stderr, in the order points finish
+  EXPECT_THAT(r.err, HasSubstr("10700 kg done"));
+  EXPECT_THAT(r.err, HasSubstr("done (2/2)"));
+}
+
+TEST(CmdCompare, MassSweepPointsRunInParallelWithTheSameBitsAsOneByOne) {
+  const std::string sweep = std::string("compare --cycle ece15 --mass-sweep 3300:10700:3 --json") + kCoarse;
+  const auto serial = run_hhv(sweep + " --threads 1"), parallel = run_hhv(sweep + " --threads 2");
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  ASSERT_EQ(parallel.exit_code, 0) << parallel.err;
+  const auto figures = [](const std::string& out) {  // all but the wall times
+    nlohmann::json j = nlohmann::json::parse(out);
+    for (auto& p : j["points"])
+      for (auto it = p.begin(); it != p.end();)
+        it = it.key().find("seconds") != std::string::npos || it.key().find("real_time") != std::string::npos
+                 ? p.erase(it)
+                 : std::next(it);
+    return j;
+  };
+  const nlohmann::json one = figures(serial.out), two = figures(parallel.out);
+  ASSERT_EQ(two["points"].size(), 3u);
+  EXPECT_EQ(one, two);
+  EXPECT_GT(two["points"][2]["phhv_dp_g"].get<double>(), two["points"][0]["phhv_dp_g"].get<double>());
 }
 
 TEST(CmdCompare, BadInputAndInfeasibleCycles) {

@@ -47,7 +47,7 @@ TEST(Quiet, QuietSilencesTheProgressLinesOfAMassSweep) {
       "compare --cycle ece15 --mass-sweep 7000:7000:1 --grid-pressure 21 --grid-displacement 11 --threads 1";
   const auto loud = test::run_hhv(args);
   ASSERT_EQ(loud.exit_code, 0) << loud.err;
-  EXPECT_NE(loud.err.find("hhv compare: ece15 at 7000 kg (1/1)"), std::string::npos) << loud.err;
+  EXPECT_NE(loud.err.find("hhv compare: ece15 at 7000 kg done (1/1)"), std::string::npos) << loud.err;
   const auto quiet = test::run_hhv(args + " --quiet");
   ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");
