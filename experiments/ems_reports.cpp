@@ -190,10 +190,12 @@ CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& ori
       s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
       s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");
       s.add("gap_" + name, r.metrics.fuel_corrected * 1e3 / p.phhv_dp - 1.0, "1");
-      // like with like without eq (3.17): the DP solved to the strategy's own end pressure
-      const ctl::EvaluatedRun end = require_completed(ctl::solve_dp(*ch, options, r.metrics.p_final));
-      s.add("phhv_" + name + "_dp_same_end_g", end.metrics.fuel * 1e3, "g");
-      s.add("gap_" + name + "_same_end", r.metrics.fuel / end.metrics.fuel - 1.0, "1");
+      // like with like without eq (3.17): the DP solved to the strategy's own end pressure; NaN,
+      // with the reason, where that window is out of the DP grid's reach
+      const ctl::EvaluatedRun end = ctl::solve_dp(*ch, options, r.metrics.p_final);
+      s.add("phhv_" + name + "_dp_same_end_g", end.ok() ? end.metrics.fuel * 1e3 : NAN, "g");
+      s.add("gap_" + name + "_same_end", end.ok() ? r.metrics.fuel / end.metrics.fuel - 1.0 : NAN, "1");
+      if (!end.ok()) s.add("same_end_note." + name, end.run.message);
       s.add("energy_audit.phhv_" + name, ctl::energy_audit_values(r.metrics.audit), "");
       s.add("phhv_" + name + "_real_time_factor", cycle.statistics().duration_s / r.solve_seconds, "1");
       s.add("phhv_" + name + "_step_seconds_max", r.step_seconds_max, "s");

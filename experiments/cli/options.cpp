@@ -134,6 +134,11 @@ void EmsCliOptions::add_to(CLI::App& command) {
       ->capture_default_str();
   command.add_option("--ecms-shift-penalty-g", ecms_shift_penalty_g, "ECMS cost of a gear change [g]")
       ->capture_default_str();
+  command
+      .add_option("--aecms-target-MPa", aecms_target_MPa,
+                  "A-ECMS reference pressure P_ref of its HPA energy target [MPa] (0: the initial pressure)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   command.add_option("--mpc-horizon-s", ems.mpc.horizon_s, "MPC preview of the cycle [s]")->capture_default_str();
   grid_points(command.add_option("--mpc-grid-pressure", ems.mpc.horizon_pressure_points, "MPC sub-DP pressure grid"))
       ->capture_default_str();
@@ -157,6 +162,7 @@ ctl::EmsOptions EmsCliOptions::resolved() const {
   o.rule.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
   o.ecms.equivalence_factor = ecms_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
   o.ecms.shift_penalty = ecms_shift_penalty_g * 1e-3;
+  o.ecms.target_pressure = units::MPa_to_Pa(aecms_target_MPa);
   o.mpc.terminal_factor = mpc_terminal_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
   auto bar = std::make_shared<ProgressBar>("hhv dp");
   o.dp_progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };

@@ -73,11 +73,12 @@ struct EmsCliOptions {
   double reserve_MPa = units::Pa_to_MPa(ctl::RuleOptions{}.pressure_reserve);
   double ecms_factor_g_per_kWh = 0.0;  // --ecms-factor-g-per-kWh (0: the strategy's default)
   double ecms_shift_penalty_g = 0.0;   // --ecms-shift-penalty-g
+  double aecms_target_MPa = 0.0;       // --aecms-target-MPa (0: the initial pressure)
   double mpc_terminal_factor_g_per_kWh = 0.0;  // --mpc-terminal-factor-g-per-kWh (0: the ECMS's s0)
 
   /// Adds --braking, --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --p0-MPa, --cap-demand,
   /// --grid-pressure, --grid-displacement, --threads, the ECMS options --ecms-factor-g-per-kWh,
-  /// --aecms-gain, --ecms-shift-penalty-g and the MPC's --mpc-horizon-s, --mpc-grid-pressure,
+  /// --aecms-gain, --ecms-shift-penalty-g, --aecms-target-MPa and the MPC's --mpc-horizon-s, --mpc-grid-pressure,
   /// --mpc-grid-displacement, --mpc-terminal-factor-g-per-kWh, --mpc-terminal-gain.
   void add_to(CLI::App& command);
   /// The options in SI units, with a DP progress bar on stderr.
