@@ -93,13 +93,13 @@ struct EstimatorOptions {
   double hpm_bias_sigma = 10.0;  ///< N·m, b_h's initial 1σ about 0: the bias's RMS over the engagement, 9.0
   /// rad/s/√s on every speed: the torques on the DOFs that the model lacks. The network, its road load
   /// and its friction elements are the simulator's, so what is left is each speed's one-step error
-  /// against the simulation from the true state (b_h's included, from the second sample on), as white
-  /// noise (RMS/√Δt): engine 0.000035, clutch disc 0.0013, AMT input 0.0025, output 0.00078, final
-  /// drive 0.00039, HPM rotor 0.00019 (0.036 before b_h: its torque's error), vehicle 10⁻⁷; the
-  /// largest for all, rounded up to 0.003 (0.006 before: the first sample's clutch-disc error). Each DOF
-  /// its own value (first sample included) made the filter overconfident (the NEES 29 of 16: the
-  /// one-step rule understates slow errors).
-  double speed_noise = 0.003;
+  /// against the simulation from the true state (b_h's included, from the second sample on; the truth
+  /// integrated as estimation_truth_integrator() asks), as white noise (RMS/√Δt): engine 0.000035,
+  /// clutch disc 0.00067 (its torque's, T_c's, one-step error through its small inertia), AMT input
+  /// 0.000063, output 0.000017, final drive 0.0000094, HPM rotor 0.00019, vehicle 5·10⁻⁹; the largest
+  /// for all, rounded up to 0.001. (Against the truth at the shift's rtol 1e-6 the same rule gave the
+  /// input 0.0025 and 0.003 for all: CVODE's error, not the model's.)
+  double speed_noise = 0.001;
   /// φ's random walk, 1/√s: the simulated clutch's μ is constant, a real one drifts with the
   /// facings' temperature. One engagement's 1.95 kJ heat the 2 mm of cast iron they reach in 0.33 s
   /// (√(α t), α = 1.2·10⁻⁵ m²/s) under 0.14 m² of facing (radii 0.10–0.18 m, two faces; 2 kg) by

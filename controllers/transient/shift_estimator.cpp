@@ -164,7 +164,7 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   // share of steps within the 95 % bounds, and the mean over the steps.
   out.nees_bounds = control::mean_chi_square_bounds_95(m.nees_states, options.runs);
   out.nis_bounds = control::mean_chi_square_bounds_95(EngagementModel::kMeasurements, options.runs);
-  int nees_in = 0, nis_in = 0;
+  int nees_in = 0, nees_above = 0, nis_in = 0;
   for (int k = 0; k < out.samples; ++k) {
     double e = 0.0, i = 0.0;
     for (const auto& f : figures) e += f.nees[k], i += f.nis[k];
@@ -173,9 +173,11 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
     out.nees_mean += e / out.samples;
     out.nis_mean += i / out.samples;
     nees_in += e >= out.nees_bounds.low && e <= out.nees_bounds.high;
+    nees_above += e > out.nees_bounds.high;
     nis_in += i >= out.nis_bounds.low && i <= out.nis_bounds.high;
   }
   out.nees_in_bounds = static_cast<double>(nees_in) / out.samples;
+  out.nees_above_bounds = static_cast<double>(nees_above) / out.samples;
   out.nis_in_bounds = static_cast<double>(nis_in) / out.samples;
   out.time.assign(truth.time.begin() + 1, truth.time.end());
   const auto& f0 = figures.front();
@@ -192,8 +194,27 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
 
 }  // namespace
 
+namespace {
+constexpr double kTruthRelativeTolerance = 1e-8, kTruthAbsoluteTolerance = 1e-10;  // header
+}  // namespace
+
+IntegratorOptions estimation_truth_integrator(IntegratorOptions integrator) {
+  integrator.relative_tolerance = std::min(integrator.relative_tolerance, kTruthRelativeTolerance);
+  integrator.absolute_tolerance = std::min(integrator.absolute_tolerance, kTruthAbsoluteTolerance);
+  for (double& a : integrator.absolute_tolerances) a = std::min(a, kTruthAbsoluteTolerance);
+  return integrator;
+}
+
 EstimationResult estimate_engagement(const VehicleConfig& vehicle, const GearShiftRun& truth,
                                      const EstimatorOptions& options) {
+  const IntegratorOptions& used = truth.options.integrator;
+  const bool accurate = used.relative_tolerance <= kTruthRelativeTolerance && used.absolute_tolerance <= kTruthAbsoluteTolerance &&
+                        std::all_of(used.absolute_tolerances.begin(), used.absolute_tolerances.end(),
+                                    [](double a) { return a <= kTruthAbsoluteTolerance; });
+  HHV_THROW_UNLESS(accurate, format_printf("estimator: the truth was integrated with rtol %g, atol %g; the filter's figures "
+                                           "need rtol <= %g, atol <= %g (estimation_truth_integrator)",
+                                           used.relative_tolerance, used.absolute_tolerance, kTruthRelativeTolerance,
+                                           kTruthAbsoluteTolerance));
   return run_filters(vehicle, truth, options, false);
 }
 

@@ -26,6 +26,7 @@ struct EstimationResult {
   double nis_mean = 0.0;                ///< the same of the NIS (m = 6 if consistent)
   control::ChiSquareBounds nees_bounds{}, nis_bounds{};  ///< 95 % bounds of one step's mean over the runs
   double nees_in_bounds = 0.0;          ///< share of the steps whose mean NEES lies within its bounds
+  double nees_above_bounds = 0.0;       ///< share above the upper bound: the filter overconfident there
   double nis_in_bounds = 0.0;
   /// The clutch's friction factor φ at the engagement's end: the truth (1/κ on the simulated shift;
   /// the first run's draw on the model), the runs' mean estimate and their RMS error.
@@ -38,9 +39,20 @@ struct EstimationResult {
   std::vector<double> friction_factor_estimate, friction_factor_sigma;
 };
 
+/// The integrator a truth for estimate_engagement is simulated with: the filter is scored against the
+/// truth at every 1 ms sample, so the truth's own numerical error must lie below the model's one-step
+/// errors, or the filter is scored against CVODE's error. At the shift's default rtol 1e-6 (atol 1e-8)
+/// the error of the driveline's speeds is ~1e-4 rad/s a sample, 2.5 mrad/s/√s on the AMT input as
+/// white noise: twice the largest model error (the clutch disc's, 0.67 mrad/s/√s) and, in the twist
+/// directions, the whole of the overconfident spell the filter showed 60–130 ms into the engagement
+/// (docs/transient-control.md). At rtol 1e-8 and atol 1e-10 it is 63 µrad/s/√s on the input, and
+/// 1e-9 or 1e-10 move the clutch disc's and the HPM rotor's one-step errors by < 1 %: converged.
+IntegratorOptions estimation_truth_integrator(IntegratorOptions integrator);
+
 /// Runs the EKF over the clutch engagement of a completed PHHV shift (the truth), `options.runs`
 /// times with independent measurement noise and initial errors (in parallel; the result does not
-/// depend on the thread count). @throws InputError if the run has no engagement or no HPM.
+/// depend on the thread count). @throws InputError if the run has no engagement or no HPM, or was
+/// integrated less accurately than estimation_truth_integrator().
 EstimationResult estimate_engagement(const VehicleConfig& vehicle, const GearShiftRun& truth,
                                      const EstimatorOptions& options);
 

@@ -95,8 +95,13 @@ void run_gearshift(const GearShiftCommand& c) {
     transient::EstimatorOptions eo;
     eo.runs = c.runs;
     eo.seed = c.seed;
-    ekf = transient::estimate_engagement(vehicles[0].second, runs[0], eo);
-    consistency = transient::model_consistency(vehicles[0].second, runs[0], eo);
+    // The filter is scored against a truth integrated more accurately than the shift's metrics need.
+    transient::GearShiftOptions t = runs[0].options;
+    t.integrator = transient::estimation_truth_integrator(t.integrator);
+    const transient::GearShiftRun truth = transient::simulate_gear_shift(vehicles[0].second, t);
+    if (!truth.completed) throw InfeasibleError("the estimator's truth: " + truth.message);
+    ekf = transient::estimate_engagement(vehicles[0].second, truth, eo);
+    consistency = transient::model_consistency(vehicles[0].second, truth, eo);
     transient::GearShiftOptions o = runs[0].options;
     o.estimated_feedback = true;
     o.estimator = eo;
@@ -115,6 +120,7 @@ void run_gearshift(const GearShiftCommand& c) {
       j["nees_mean"] = ekf->nees_mean;
       j["nis_mean"] = ekf->nis_mean;
       j["nees_in_bounds_share"] = ekf->nees_in_bounds;
+      j["nees_above_bounds_share"] = ekf->nees_above_bounds;
       j["nis_in_bounds_share"] = ekf->nis_in_bounds;
       j["nees_bounds"] = {ekf->nees_bounds.low, ekf->nees_bounds.high};
       j["nis_bounds"] = {ekf->nis_bounds.low, ekf->nis_bounds.high};

@@ -1,11 +1,12 @@
 // The engagement EKF of thesis §6.3: consistent on its own model; on the simulated shift its NIS
-// consistent, its NEES's mean within its bounds (not yet step by step), the clutch's friction factor
+// consistent, its NEES never above its bounds but conservative (not yet consistent step by step), the clutch's friction factor
 // and the HPM's torque bias learnt, better than the model alone; deterministic for any thread count.
 #include "controllers/transient/shift_estimator.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include "core/error.hpp"
 #include "core/vehicle_config.hpp"
 
 namespace hhv::transient {
@@ -16,9 +17,13 @@ const VehicleConfig& phhv() {
   return v;
 }
 
+// The default upshift, integrated as accurately as the filter's figures need.
 const GearShiftRun& upshift() {
-  static const GearShiftOptions defaults;
-  static const GearShiftRun run = simulate_gear_shift(phhv(), defaults);
+  static const GearShiftRun run = [] {
+    GearShiftOptions o;
+    o.integrator = estimation_truth_integrator(o.integrator);
+    return simulate_gear_shift(phhv(), o);
+  }();
   return run;
 }
 
@@ -40,22 +45,30 @@ TEST(ShiftEstimator, NeesAndNisStayWithinTheirChiSquareBoundsOnTheFiltersOwnMode
   EXPECT_NEAR(r.nis_mean, 6.0, 0.6);
 }
 
-TEST(ShiftEstimator, OnTheSimulatedShiftTheNisIsConsistentAndTheNeesMeanWithinItsBounds) {
-  // The truth is the hybrid simulation, not the filter's model. With the clutch's friction factor and
-  // the HPM's torque bias as states, the NIS is consistent, 5.98 of 6 (97.0 % of the steps), and the
-  // NEES's mean over the window lies within its bounds, 16.9 in [14.5, 17.6] over the 16 states with a
-  // true value; but only 17.3 % of the steps do: the mean is that of an overconfident spell (up to 64,
-  // 60–130 ms into the engagement, in the driveline's twist directions) and a conservative stretch
-  // (6–9 over the last 200 ms) (docs/transient-control.md).
+TEST(ShiftEstimator, OnTheSimulatedShiftTheNisIsConsistentAndTheFilterNeverOverconfident) {
+  // The truth is the hybrid simulation, integrated to rtol 1e-8 (estimation_truth_integrator). The NIS
+  // is consistent, 5.98 of 6 (97.0 % of the steps). The NEES, over the 16 states with a true value,
+  // lies above its bounds in 1.8 % of the steps (the first 40 ms, up to 17.6 against 17.61); against
+  // the truth at the shift's rtol 1e-6, 21 % were (60–130 ms, up to 64: CVODE's error in the driveline's
+  // twists, not the model's). It is conservative from 50 ms on (mean 8.5, 15 % of the steps within the
+  // bounds): the driveline's 12 mechanical states' NEES falls from 12 to 3–5, with the HPM bias's walk
+  // setting their covariance (docs/transient-control.md).
   const EstimationResult& r = on_the_shift();
   ASSERT_EQ(r.runs, 50);
   EXPECT_GE(r.nis_mean, r.nis_bounds.low);
   EXPECT_LE(r.nis_mean, r.nis_bounds.high);
   EXPECT_GE(r.nis_in_bounds, 0.93);
-  EXPECT_GE(r.nees_mean, r.nees_bounds.low);
+  EXPECT_LE(r.nees_above_bounds, 0.03);
   EXPECT_LE(r.nees_mean, r.nees_bounds.high);
-  EXPECT_GE(r.nees_in_bounds, 0.15);
+  EXPECT_GE(r.nees_in_bounds, 0.12);
   EXPECT_LT(r.rms_hpm_bias, 4.0);  // N·m: 2.47, against the bias's own 9.0 RMS
+}
+
+TEST(ShiftEstimator, RefusesATruthIntegratedLessAccuratelyThanItsFiguresNeed) {
+  // At the shift's default rtol 1e-6 CVODE's error on the driveline's speeds exceeds the model's.
+  GearShiftRun coarse = upshift();
+  coarse.options.integrator = IntegratorOptions{};
+  EXPECT_THROW(estimate_engagement(phhv(), coarse, EstimatorOptions{}), InputError);
 }
 
 TEST(ShiftEstimator, LearnsTheClutchsFrictionFactorThatItsModelHasWrong) {
