@@ -43,7 +43,7 @@ struct EstimationResult {
 /// truth at every 1 ms sample, so the truth's own numerical error must lie below the model's one-step
 /// errors, or the filter is scored against CVODE's error. At the shift's default rtol 1e-6 (atol 1e-8)
 /// the error of the driveline's speeds is ~1e-4 rad/s a sample, 2.5 mrad/s/√s on the AMT input as
-/// white noise: twice the largest model error (the clutch disc's, 0.67 mrad/s/√s) and, in the twist
+/// white noise: 3.7 times the largest model error (the clutch disc's, 0.67 mrad/s/√s) and, in the twist
 /// directions, the whole of the overconfident spell the filter showed 60–130 ms into the engagement
 /// (docs/transient-control.md). At rtol 1e-8 and atol 1e-10 it is 63 µrad/s/√s on the input, and
 /// 1e-9 or 1e-10 move the clutch disc's and the HPM rotor's one-step errors by < 1 %: converged.
