@@ -95,9 +95,8 @@ struct EstimatorOptions {
   /// and its friction elements are the simulator's, so what is left is each speed's one-step error
   /// against the simulation from the true state (b_h's included, from the second sample on; the truth
   /// integrated as estimation_truth_integrator() asks), as white noise (RMS/√Δt): engine 0.000035,
-  /// clutch disc 0.00067 (its torque's, T_c's, one-step error through its small inertia), AMT input
-  /// 0.000063, output 0.000017, final drive 0.0000094, HPM rotor 0.00019, vehicle 5·10⁻⁹; the largest
-  /// for all, rounded up to 0.001. (Against the truth at the shift's rtol 1e-6 the same rule gave the
+  /// clutch disc 0.00067, AMT input 0.000063, output 0.000017, final drive 0.0000094, HPM rotor
+  /// 0.00019, vehicle 5·10⁻⁹; the largest for all, rounded up to 0.001. (Against the truth at the shift's rtol 1e-6 the same rule gave the
   /// input 0.0025 and 0.003 for all: CVODE's error, not the model's.)
   double speed_noise = 0.001;
   /// φ's random walk, 1/√s: the simulated clutch's μ is constant, a real one drifts with the

@@ -51,8 +51,9 @@ TEST(ShiftEstimator, OnTheSimulatedShiftTheNisIsConsistentAndTheFilterNeverOverc
   // lies above its bounds in 1.8 % of the steps (the first 40 ms, up to 17.6 against 17.61); against
   // the truth at the shift's rtol 1e-6, 21 % were (60–130 ms, up to 64: CVODE's error in the driveline's
   // twists, not the model's). It is conservative from 50 ms on (mean 8.5, 15 % of the steps within the
-  // bounds): the driveline's 12 mechanical states' NEES falls from 12 to 3–5, with the HPM bias's walk
-  // setting their covariance (docs/transient-control.md).
+  // bounds): the driveline's 12 mechanical states' NEES falls from 12 to 3–5, the white process noises
+  // keeping up the covariance of its fast damped modes, where the deterministic truth's errors are far
+  // smaller (docs/transient-control.md).
   const EstimationResult& r = on_the_shift();
   ASSERT_EQ(r.runs, 50);
   EXPECT_GE(r.nis_mean, r.nis_bounds.low);
