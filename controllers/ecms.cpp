@@ -24,6 +24,8 @@ void EcmsOptions::validate() const {
                    "regen_efficiency = " + format_number(regen_efficiency) + " must be in [0, 1]");
   HHV_THROW_UNLESS(target_pressure >= 0.0 && std::isfinite(target_pressure),
                    "target_pressure = " + format_number(target_pressure) + " must be >= 0");
+  HHV_THROW_UNLESS(target_energy_share >= 0.0 && target_energy_share <= 1.0,
+                   "target_energy_share = " + format_number(target_energy_share) + " must be in [0, 1]");
   HHV_THROW_UNLESS(shift_penalty >= 0.0 && std::isfinite(shift_penalty),
                    "shift_penalty = " + format_number(shift_penalty) + " must be >= 0");
 }
@@ -43,8 +45,9 @@ void EcmsStrategy::reset(const VehiclePlant& plant) {
   if (plant.has_hydraulics()) {
     e_min_ = plant.hpa().energy(plant.pressure_min());
     e_max_ = plant.hpa().energy(plant.pressure_max());
-    const double p_ref = opt_.target_pressure > 0.0 ? opt_.target_pressure : plant.vehicle().hpa.pressure_initial;
-    e_ref_ = plant.hpa().energy(std::clamp(p_ref, plant.pressure_min(), plant.pressure_max()));
+    e_ref_ = opt_.target_pressure > 0.0
+                 ? plant.hpa().energy(std::clamp(opt_.target_pressure, plant.pressure_min(), plant.pressure_max()))
+                 : e_min_ + opt_.target_energy_share * (e_max_ - e_min_);
   }
   candidates_.clear();
   for (std::size_t i = 0; i < kGridDisplacements; ++i)

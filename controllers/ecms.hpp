@@ -15,11 +15,16 @@
 //              efficiency); `equivalence_factor` sets it.
 //   s (aecms)  s = s0 · clamp(1 + k (E_t(v) − E(P)) / (E(P_max) − E(P_min)), 0, s_max/s0): feedback
 //              towards a target energy that leaves room for the braking to come,
-//              E_t(v) = E(P_ref) − η_regen · ½ M v² (P_ref the HPA's start pressure, where the DP
-//              also ends it; η_regen = 0.6, our choice: wheel → HPA), kept within
-//              [E(P_min), E(P_max)]; above the target stored energy is cheap and is used, below it
-//              is dear and is kept or charged. A fixed s set too high fills the HPA and leaves
-//              nothing for braking; the feedback pulls it back (tests/controllers/ecms_test.cpp).
+//              E_t(v) = E(P_ref) − η_regen · ½ M v² (η_regen = 0.6, our choice: wheel → HPA), kept
+//              within [E(P_min), E(P_max)]; above the target stored energy is cheap and is used,
+//              below it is dear and is kept or charged. E(P_ref), what the HPA holds at standstill,
+//              is by default 0.276 of its usable energy E(P_max) − E(P_min): 22 MPa on the
+//              17–40 MPa, 70 L HPA, chosen over P_ref = 18, 20, 22, 25 and 30 MPa (the start
+//              pressure) on the training cycles New York bus, Orange County bus, UDDS HDV and CBD
+//              truck at 7000 kg under `bd` braking (mean gap to the DP 1.58 % at 22 MPa, 5.66 % at
+//              30; docs/ems.md). Enough for half a launch to 40 km/h, room for any braking from it.
+//              A fixed s set too high fills the HPA and leaves nothing for braking; the feedback
+//              pulls it back (tests/controllers/ecms_test.cpp).
 #pragma once
 
 #include <string>
@@ -34,7 +39,8 @@ struct EcmsOptions {
   bool adaptive = false;            ///< A-ECMS
   double adaptation_gain = 2.0;     ///< k of the A-ECMS feedback (−)
   double regen_efficiency = 0.6;    ///< η_regen of the A-ECMS target (−)
-  double target_pressure = 0.0;     ///< Pa, P_ref of the A-ECMS target; 0: hpa.pressure_initial
+  double target_pressure = 0.0;     ///< Pa, P_ref of the A-ECMS target; 0: from target_energy_share
+  double target_energy_share = 0.276;  ///< E(P_ref) as a share of the usable energy, when target_pressure is 0
   double shift_penalty = 0.0;       ///< kg per gear change with the engine coupled, besides the plant's transition
   /// @throws InputError naming the option and the rule.
   void validate() const;

@@ -72,6 +72,7 @@ void take_ems_options(Options& o, cli::EmsCliOptions& e) {
   o.take("ecms_factor_g_per_kWh", e.ecms_factor_g_per_kWh);
   o.take("aecms_gain", e.ems.ecms.adaptation_gain);
   o.take("ecms_shift_penalty_g", e.ecms_shift_penalty_g);
+  o.take("aecms_target_MPa", e.aecms_target_MPa);
   o.take("mpc_horizon_s", e.ems.mpc.horizon_s);
   o.take("mpc_grid_pressure", e.ems.mpc.horizon_pressure_points);
   o.take("mpc_grid_displacement", e.ems.mpc.horizon_displacement_points);
@@ -133,7 +134,7 @@ std::string ems_options_doc() {
          "), pressure_reserve_MPa (" + n(e.reserve_MPa) +
          "), p0_MPa, cap_demand, grid_pressure, grid_displacement, threads (the DP of schedule 'dp'), "
          "ecms_factor_g_per_kWh (0: 0.85 x the best BSFC), aecms_gain (" +
-         n(e.ems.ecms.adaptation_gain) + "), ecms_shift_penalty_g (0), mpc_horizon_s (" + n(e.ems.mpc.horizon_s) +
+         n(e.ems.ecms.adaptation_gain) + "), ecms_shift_penalty_g (0), aecms_target_MPa (0: 0.276 of the HPA's usable energy), mpc_horizon_s (" + n(e.ems.mpc.horizon_s) +
          "), mpc_grid_pressure (" + std::to_string(e.ems.mpc.horizon_pressure_points) + "), mpc_grid_displacement (" +
          std::to_string(e.ems.mpc.horizon_displacement_points) +
          "), mpc_terminal_factor_g_per_kWh (0: the ECMS's s0), mpc_terminal_gain (" + n(e.ems.mpc.terminal_gain) +

@@ -136,7 +136,8 @@ void EmsCliOptions::add_to(CLI::App& command) {
       ->capture_default_str();
   command
       .add_option("--aecms-target-MPa", aecms_target_MPa,
-                  "A-ECMS reference pressure P_ref of its HPA energy target [MPa] (0: the initial pressure)")
+                  "A-ECMS reference pressure P_ref of its HPA energy target [MPa] (0: where the HPA holds 0.276 of its usable "
+                  "energy, 22 MPa on the default HPA)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   command.add_option("--mpc-horizon-s", ems.mpc.horizon_s, "MPC preview of the cycle [s]")->capture_default_str();

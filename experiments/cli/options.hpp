@@ -73,7 +73,7 @@ struct EmsCliOptions {
   double reserve_MPa = units::Pa_to_MPa(ctl::RuleOptions{}.pressure_reserve);
   double ecms_factor_g_per_kWh = 0.0;  // --ecms-factor-g-per-kWh (0: the strategy's default)
   double ecms_shift_penalty_g = 0.0;   // --ecms-shift-penalty-g
-  double aecms_target_MPa = 0.0;       // --aecms-target-MPa (0: the initial pressure)
+  double aecms_target_MPa = 0.0;       // --aecms-target-MPa (0: EcmsOptions::target_energy_share)
   double mpc_terminal_factor_g_per_kWh = 0.0;  // --mpc-terminal-factor-g-per-kWh (0: the ECMS's s0)
 
   /// Adds --braking, --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --p0-MPa, --cap-demand,

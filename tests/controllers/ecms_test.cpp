@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "controllers/ems_case.hpp"
@@ -66,6 +67,26 @@ TEST(Ecms, AdaptiveFactorIsRobustToATooHighStartWhereTheFixedOneFillsTheHpa) {
   EXPECT_LT(a250.metrics.p_final, u.v.hpa.pressure_max - 5e6);
 }
 
+TEST(Ecms, AdaptiveTargetHoldsItsShareOfTheUsableEnergyAtStandstill22MpaOnTheDefaultHpa) {
+  HHV_REQUIRE_SHARED_DATA("drive_cycles");
+  Udds u;
+  EmsCase c(u.v, u.cycle, u.o);
+  EcmsOptions o = u.o.ecms;
+  o.adaptive = true;
+  EcmsStrategy a(o);
+  const ctl::Run r = simulate(c.plant, a);
+  ASSERT_TRUE(r.ok()) << r.message;
+  // the target is highest at the lowest speed: E(P_ref) − η ½ M v², E(P_ref) = 0.276 E(P_max)
+  const Accumulator& hpa = c.plant.hpa();
+  const double e_ref = 0.276 * (hpa.energy(u.v.hpa.pressure_max) - hpa.energy(u.v.hpa.pressure_min));
+  double highest = 0.0;
+  ASSERT_EQ(r.extra_names.at(1), "energy_target");
+  for (std::size_t k = 0; k < r.points.size(); ++k) highest = std::max(highest, r.extra[k * 2 + 1]);
+  EXPECT_LE(highest, e_ref);
+  EXPECT_GT(highest, 0.99 * e_ref);
+  EXPECT_NEAR(hpa.pressure_from_energy(e_ref), 22.0e6, 0.05e6);  // the calibrated P_ref (header)
+}
+
 TEST(Ecms, OptionsNameTheRuleTheyBreak) {
   EcmsOptions o;
   o.adaptation_gain = -1;
@@ -74,6 +95,14 @@ TEST(Ecms, OptionsNameTheRuleTheyBreak) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "adaptation_gain = -1 must be >= 0");
+  }
+  o = EcmsOptions{};
+  o.target_energy_share = 1.5;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "target_energy_share = 1.5 must be in [0, 1]");
   }
 }
 
