@@ -20,9 +20,10 @@
 //              below it is dear and is kept or charged. E(P_ref), what the HPA holds at standstill,
 //              is by default 0.276 of its usable energy E(P_max) − E(P_min): 22 MPa on the
 //              17–40 MPa, 70 L HPA, chosen over P_ref = 18, 20, 22, 25 and 30 MPa (the start
-//              pressure) on the training cycles New York bus, Orange County bus, UDDS HDV and CBD
-//              truck at 7000 kg under `bd` braking (mean gap to the DP 1.58 % at 22 MPa, 5.66 % at
-//              30; docs/ems.md). Enough for half a launch to 40 km/h, room for any braking from it.
+//              pressure) at k = 2, then k = 1 over k = 0.5, 1, 2 at 22 MPa, on the training cycles
+//              New York bus, Orange County bus, UDDS HDV and CBD truck at 7000 kg under `bd`
+//              braking (mean gap to the DP 1.33 %; 1.58 % at k = 2, 5.66 % at 30 MPa and k = 2;
+//              docs/ems.md). Enough for half a launch to 40 km/h, room for any braking from it.
 //              A fixed s set too high fills the HPA and leaves nothing for braking; the feedback
 //              pulls it back (tests/controllers/ecms_test.cpp).
 #pragma once
@@ -37,7 +38,7 @@ namespace hhv::ctl {
 struct EcmsOptions {
   double equivalence_factor = 0.0;  ///< kg/J; 0: s0 = 0.85 · the engine's best BSFC
   bool adaptive = false;            ///< A-ECMS
-  double adaptation_gain = 2.0;     ///< k of the A-ECMS feedback (−)
+  double adaptation_gain = 1.0;     ///< k of the A-ECMS feedback (−), chosen with P_ref (header)
   double regen_efficiency = 0.6;    ///< η_regen of the A-ECMS target (−)
   double target_pressure = 0.0;     ///< Pa, P_ref of the A-ECMS target; 0: from target_energy_share
   double target_energy_share = 0.276;  ///< E(P_ref) as a share of the usable energy, when target_pressure is 0
