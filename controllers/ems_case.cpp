@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/units.hpp"
+#include "controllers/rule_parameters_file.hpp"
 #include "dp/solver.hpp"
 
 namespace hhv::ctl {
@@ -16,8 +17,14 @@ namespace hhv::ctl {
 void RuleOptions::validate() const {
   HHV_THROW_UNLESS(std::isfinite(hysteresis_kmh) && hysteresis_kmh >= 0,
                    "hysteresis_kmh = " + format_number(hysteresis_kmh) + " must be >= 0");
-  HHV_THROW_UNLESS(std::isfinite(pressure_reserve) && pressure_reserve >= 0,
-                   "pressure_reserve = " + format_number(pressure_reserve / 1e6) + " MPa must be >= 0");
+  parameters.validate();
+  if (calibrated) calibrated->validate();
+}
+
+EmsOptions with_calibrated_rule(const EmsOptions& o) {
+  EmsOptions r = o;
+  if (!r.rule.calibrated) r.rule.calibrated = read_rule_parameters(find_rule_parameters(o.rule.calibrated_file)).parameters;
+  return r;
 }
 
 EmsCase::EmsCase(const VehicleConfig& v, const DriveCycle& cycle, const EmsOptions& o,
@@ -138,24 +145,31 @@ EvaluatedRun simulate_evaluated(EmsCase& c, Strategy& strategy) {
 }
 }  // namespace
 
+EvaluatedRun simulate_rule(EmsCase& c, const ShiftSchedule& schedule, const RuleParameters& parameters,
+                           const std::string& name) {
+  RuleBasedStrategy strategy(schedule, parameters, RegenBrakingRule{}, name);
+  return simulate_evaluated(c, strategy);
+}
+
 EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule& schedule) {
   o.rule.validate();
-  RuleBasedStrategy strategy(schedule, RegenBrakingRule{}, o.rule.pressure_reserve);
-  return simulate_evaluated(c, strategy);
+  return simulate_rule(c, schedule, o.rule.parameters, "rule");
 }
 
 EvaluatedRun simulate_strategy(EmsCase& c, const EmsOptions& o, const std::string& strategy,
                                const ShiftSchedule* schedule) {
-  if (strategy == "rule") {
-    HHV_THROW_UNLESS(schedule != nullptr, "strategy rule needs a shift schedule");
-    return simulate_rule(c, o, *schedule);
+  if (uses_schedule(strategy)) {
+    HHV_THROW_UNLESS(schedule != nullptr, "strategy " + strategy + " needs a shift schedule");
+    if (strategy == "rule") return simulate_rule(c, o, *schedule);
+    const EmsOptions oc = with_calibrated_rule(o);
+    return simulate_rule(c, *schedule, *oc.rule.calibrated, strategy);
   }
   if (strategy == "mpc") {
     MpcStrategy s(o.mpc, o.problem, o.threads);
     return simulate_evaluated(c, s);
   }
   HHV_THROW_UNLESS(strategy == "ecms" || strategy == "aecms",
-                   "strategy = " + strategy + " must be one of rule, ecms, aecms, mpc");
+                   "strategy = " + strategy + " must be one of rule, rule-opt, ecms, aecms, mpc");
   EcmsOptions eo = o.ecms;
   eo.adaptive = strategy == "aecms";
   EcmsStrategy s(eo);

@@ -28,11 +28,16 @@
 
 namespace hhv::ctl {
 
-/// The rule-based EMS's options (RuleBasedStrategy, controllers/shift_schedule.hpp).
+/// The rule-based EMS's options (RuleBasedStrategy, controllers/shift_schedule.hpp), for "rule"
+/// and "rule-opt" (both on the same schedule).
 struct RuleOptions {
-  std::string schedule = "dp";      ///< economic | dynamic | dp | a CSV file
-  double hysteresis_kmh = 3.0;      ///< upshift − downshift speed offset
-  double pressure_reserve = 1.0e6;  ///< Pa above pressure_min the rule keeps (RuleBasedStrategy)
+  std::string schedule = "dp";  ///< economic | dynamic | dp | a CSV file
+  double hysteresis_kmh = 3.0;  ///< upshift − downshift speed offset
+  RuleParameters parameters;    ///< "rule": the thesis's thresholds (the reserve is an option)
+  /// "rule-opt": its frozen thresholds (controllers/rule_parameters_file.hpp), a name on the data
+  /// path (data/ems/NAME.toml) or a file; read when `calibrated` is not given.
+  std::string calibrated_file = "rule_opt";
+  std::optional<RuleParameters> calibrated;
   /// @throws InputError naming the option and the rule.
   void validate() const;
 };
@@ -90,13 +95,21 @@ inline bool schedule_needs_dp(const EmsOptions& o) { return o.rule.schedule == "
 /// The schedule named by o.rule.schedule; for "dp" from `dp_run`, a completed solve_dp() of the
 /// case. @throws InputError for an unknown schedule or a bad option.
 ShiftSchedule make_schedule(EmsCase& c, const EmsOptions& o, const EvaluatedRun* dp_run);
-/// The rule-based EMS (RuleBasedStrategy) with `schedule` from p0.
+/// The rule-based EMS (RuleBasedStrategy) with `schedule` and o.rule.parameters from p0.
 EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule& schedule);
-/// The strategies by name: "rule" (needs `schedule`), "ecms", "aecms", "mpc".
+/// The same with the thresholds `parameters`, reported as strategy `name`.
+EvaluatedRun simulate_rule(EmsCase& c, const ShiftSchedule& schedule, const RuleParameters& parameters,
+                           const std::string& name);
+/// The strategies by name: "rule" and "rule-opt" (they need `schedule`), "ecms", "aecms", "mpc".
 inline const std::vector<std::string>& strategy_names() {
-  static const std::vector<std::string> names{"rule", "ecms", "aecms", "mpc"};
+  static const std::vector<std::string> names{"rule", "rule-opt", "ecms", "aecms", "mpc"};
   return names;
 }
+/// Whether the strategy runs on the rule's shift schedule (make_schedule).
+inline bool uses_schedule(const std::string& strategy) { return strategy == "rule" || strategy == "rule-opt"; }
+/// o with o.rule.calibrated read from o.rule.calibrated_file unless given. @throws InputError as
+/// read_rule_parameters does.
+EmsOptions with_calibrated_rule(const EmsOptions& o);
 /// The named strategy in the forward simulator from p0, evaluated. @throws InputError for an
 /// unknown name or bad options.
 EvaluatedRun simulate_strategy(EmsCase& c, const EmsOptions& o, const std::string& strategy,

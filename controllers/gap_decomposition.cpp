@@ -43,7 +43,11 @@ std::vector<std::uint32_t> modes_of_run(const VehiclePlant& plant, const Run& ru
 }  // namespace
 
 BrakingConstraint strategy_braking(const std::string& strategy, const EmsOptions& o) {
-  return strategy == "rule" ? BrakingConstraint::kIBeta : o.plant.braking;
+  if (strategy == "rule") return BrakingConstraint::kIBeta;
+  if (strategy == "rule-opt" && o.plant.braking != BrakingConstraint::kIBeta)
+    return o.rule.calibrated && o.rule.calibrated->regen_share >= 1.0 ? BrakingConstraint::kRearLock
+                                                                      : BrakingConstraint::kIBeta;
+  return o.plant.braking;
 }
 
 GapDecomposition decompose_gap(const VehicleConfig& v, const DriveCycle& cycle, const EmsOptions& o,

@@ -41,8 +41,9 @@ struct GapDecomposition {
   std::string note;                                       ///< empty, or the DP variant that failed
 };
 
-/// The braking constraint a strategy carries: "rule" its own I/β split (ibeta), any other the
-/// plant's.
+/// The braking constraint a strategy carries: "rule" its own I/β split (ibeta); "rule-opt" bd when
+/// its regen_share is 1 (its split is the rear-lock line), else ibeta (the nearest the DP carries
+/// below a blend), ibeta too under the plant's ibeta; any other the plant's.
 BrakingConstraint strategy_braking(const std::string& strategy, const EmsOptions& o);
 
 /// The decomposition of `run`, a completed run of a strategy with braking `braking` on vehicle v

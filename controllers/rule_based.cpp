@@ -4,13 +4,47 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/units.hpp"
 
 namespace hhv::ctl {
 
-RuleBasedStrategy::RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking, double pressure_reserve)
-    : schedule_(std::move(schedule)), rule_(braking), reserve_(pressure_reserve) {
+void RuleParameters::validate() const {
+  const auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  HHV_THROW_UNLESS(in(pressure_reserve, 0.0, 1e9), "pressure_reserve = " + format_number(pressure_reserve / 1e6) +
+                                                        " MPa must be >= 0");
+  HHV_THROW_UNLESS(hpm_only_speed_max > 0.0, "hpm_only_speed_max = " +
+                                                 format_number(units::mps_to_kmh(hpm_only_speed_max)) +
+                                                 " km/h must be > 0");
+  HHV_THROW_UNLESS(in(hpm_only_displacement_max, 0.0, 1.0) && hpm_only_displacement_max > 0.0,
+                   "hpm_only_displacement_max = " + format_number(hpm_only_displacement_max) + " must be in (0, 1]");
+  HHV_THROW_UNLESS(in(engine_load_min, 0.0, 1.0),
+                   "engine_load_min = " + format_number(engine_load_min) + " must be in [0, 1]");
+  HHV_THROW_UNLESS(std::isfinite(upshift_offset) && std::isfinite(downshift_offset),
+                   "upshift_offset and downshift_offset must be finite");
+  HHV_THROW_UNLESS(in(regen_share, 0.0, 1.0), "regen_share = " + format_number(regen_share) + " must be in [0, 1]");
+}
+
+BrakeAllocation toward_rear_lock(const BrakeAllocation& a, const RegenBrakingRule& rule, const BrakingGeometry& g,
+                                 double share) {
+  if (share <= 0.0 || a.total <= 0.0) return a;
+  // bd's limit is at least the I/β share: both keep the rear force under the same lock line.
+  const double bd = regen_force_limit(BrakingConstraint::kRearLock, rule, g, a.total);
+  BrakeAllocation b = a;
+  b.regen = a.regen + share * (bd - a.regen);
+  b.rear_mech = (1.0 - share) * a.rear_mech;
+  b.front = a.total - b.regen - b.rear_mech;
+  return b;
+}
+
+RuleBasedStrategy::RuleBasedStrategy(ShiftSchedule schedule, RuleParameters parameters, RegenBrakingRule braking,
+                                     std::string name)
+    : schedule_(schedule.shifted(parameters.upshift_offset, parameters.downshift_offset)),
+      parameters_(parameters),
+      rule_(braking),
+      name_(std::move(name)) {
   rule_.validate();
-  HHV_THROW_UNLESS(std::isfinite(reserve_) && reserve_ >= 0, "HPA pressure reserve must be >= 0");
+  parameters_.validate();
 }
 
 void RuleBasedStrategy::reset(const VehiclePlant& plant) {
@@ -48,14 +82,21 @@ Control RuleBasedStrategy::decide(const VehiclePlant& plant, const StepPhysics& 
   double x = 0.0;
   if (d.wheel_demand(gi, false, true) > 0.0 || d.wheel_demand(gi, true, true) > 0.0) {  // traction
     if (plant.has_hydraulics() && d.hpm_can_engage) {
-      const double xmax = plant.max_motor_displacement(d, p, plant.pressure_min() + reserve_);
+      const RuleParameters& q = parameters_;
+      const double xmax = plant.max_motor_displacement(d, p, plant.pressure_min() + q.pressure_reserve);
       bool sat = true;
       // a hair above the demand so that the plant's "HPM covers it" test holds despite rounding
       const double want = d.wheel_demand(gi, false, true) * (1.0 + 1e-9) + 1e-6;
       const double xneed = plant.displacement_for_wheel_torque(d, p, want, &sat);
-      if (!sat && xneed > 0.0 && xneed <= xmax) {
-        const OperatingPoint o = plant.operating_point(d, p, xneed, g);
-        x = (o.feasible && !o.engine_coupled) ? xneed : xmax;
+      const bool hpm_only = !sat && xneed > 0.0 && xneed <= xmax && xneed <= q.hpm_only_displacement_max &&
+                            d.speed <= q.hpm_only_speed_max;
+      const OperatingPoint o = hpm_only ? plant.operating_point(d, p, xneed, g) : OperatingPoint{};
+      if (hpm_only && o.feasible && !o.engine_coupled) {
+        x = xneed;
+      } else if (q.engine_load_min > 0.0) {  // the HPM tops the engine up from its minimum load
+        const double engine_wheel = q.engine_load_min * d.engine_torque_max[gi] / d.wheel_to_engine_drive[gi];
+        const double rest = d.wheel_demand(gi, true, true) - engine_wheel;
+        x = rest > 0.0 ? std::clamp(plant.displacement_for_wheel_torque(d, p, rest), 0.0, xmax) : 0.0;
       } else {
         x = xmax;
       }
@@ -63,7 +104,8 @@ Control RuleBasedStrategy::decide(const VehiclePlant& plant, const StepPhysics& 
   } else {  // braking: engine declutched
     braking_ = true;
     const double fb = -d.wheel_demand(gi, false, true) / wheel_radius_;
-    alloc_ = allocate_braking(rule_, plant.braking(), fb);
+    alloc_ = toward_rear_lock(allocate_braking(rule_, plant.braking(), fb), rule_, plant.braking(),
+                              parameters_.regen_share);
     if (plant.has_hydraulics() && d.hpm_can_engage && alloc_.regen > 0.0) {
       const double want = -alloc_.regen * wheel_radius_ * (1.0 - 1e-9);
       const double xt = plant.displacement_for_wheel_torque(d, p, want);

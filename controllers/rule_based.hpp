@@ -24,7 +24,28 @@
 //             declutched); the mechanical brakes take the rest.
 //   standstill HPM valve closed, 1st gear.
 // The original vehicle (no hydraulics) runs the same code with the HPM absent: schedule only.
+//
+// RuleParameters hold the rule's thresholds; the defaults are the thesis's rule above, and
+// `rule-opt` is the same code with thresholds calibrated on training cycles
+// (design/rule_calibration.hpp). Each threshold moves one physical choice of the rule:
+//   pressure_reserve            how far down the HPM may drain the HPA for traction (the reserve above);
+//   hpm_only_speed_max          HPM alone only below this speed: the HPM suits launches (high torque,
+//                               low speed), the engine cruising;
+//   hpm_only_displacement_max   HPM alone only up to this displacement: at small displacements the
+//                               HPM's losses are a large part of its work;
+//   engine_load_min             with the engine coupled the HPM gives only what takes the engine's
+//                               torque down to this share of its full load, so that the engine does
+//                               not run at the light loads of its worst BSFC (0: the HPM at its
+//                               largest displacement, as the thesis);
+//   upshift_offset, downshift_offset   added to the schedule's upshift and downshift speeds (the
+//                               downshift speed held at most at the upshift's);
+//   regen_share                 the regenerative share of a braking force from the thesis's I/β
+//                               split (0, eq 3.12–3.15) to the rear-lock line BD of Fig. 3.3 with
+//                               no rear mechanical brake below it (1, braking "bd"), linearly.
 #pragma once
+
+#include <limits>
+#include <string>
 
 #include "core/regen_braking.hpp"
 #include "controllers/shift_schedule.hpp"
@@ -32,11 +53,32 @@
 
 namespace hhv::ctl {
 
+/// The rule's thresholds, SI (the thesis's rule as defaults; see the header comment).
+struct RuleParameters {
+  double pressure_reserve = 1.0e6;                                         ///< Pa above P_min
+  double hpm_only_speed_max = std::numeric_limits<double>::infinity();     ///< m/s
+  double hpm_only_displacement_max = 1.0;                                  ///< (0, 1]
+  double engine_load_min = 0.0;                                            ///< [0, 1] of the full load
+  double upshift_offset = 0.0, downshift_offset = 0.0;                     ///< m/s
+  double regen_share = 0.0;                                                ///< [0, 1]
+  /// @throws InputError naming the parameter and the rule it breaks.
+  void validate() const;
+  bool operator==(const RuleParameters&) const = default;
+};
+
+/// The braking allocation `a` (of allocate_braking) with its regenerative share moved a fraction
+/// `share` ∈ [0, 1] of the way to the rear-lock limit (regen_force_limit, braking bd), the
+/// mechanical brakes scaled to take the rest (all on the front at share 1).
+BrakeAllocation toward_rear_lock(const BrakeAllocation& a, const RegenBrakingRule& rule, const BrakingGeometry& g,
+                                 double share);
+
 class RuleBasedStrategy final : public Strategy {
  public:
-  RuleBasedStrategy(ShiftSchedule schedule, RegenBrakingRule braking = {}, double pressure_reserve = 1.0e6);
+  /// `name`: "rule" for the thesis's thresholds, "rule-opt" for calibrated ones (run.source).
+  RuleBasedStrategy(ShiftSchedule schedule, RuleParameters parameters = {}, RegenBrakingRule braking = {},
+                    std::string name = "rule");
 
-  std::string name() const override { return "rule"; }
+  std::string name() const override { return name_; }
   void reset(const VehiclePlant& plant) override;
   Control decide(const VehiclePlant& plant, const StepPhysics& d, double pressure) override;
   void observe(const OperatingPoint& point) override;
@@ -53,9 +95,10 @@ class RuleBasedStrategy final : public Strategy {
   // First feasible gear at displacement x: g, then g−1 … 1, then g+1 … n; 0 if none.
   int feasible_gear(const VehiclePlant& plant, const StepPhysics& d, double p, double x, int g) const;
 
-  ShiftSchedule schedule_;
+  ShiftSchedule schedule_;  // with the parameters' shift offsets
+  RuleParameters parameters_;
   RegenBrakingRule rule_;
-  double reserve_ = 1.0e6;  // Pa above P_min kept for steps the engine alone cannot follow
+  std::string name_;
   double wheel_radius_ = 1, beta_ = 0.5;
   int gear_ = 1;
   int forced_ = 0;

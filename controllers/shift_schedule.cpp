@@ -132,6 +132,16 @@ double ShiftSchedule::interp(const std::vector<double>& line, double a) const {
   return line[j] + f * (line[j + 1] - line[j]);
 }
 
+ShiftSchedule ShiftSchedule::shifted(double up_offset, double down_offset) const {
+  std::vector<std::vector<double>> up = up_, down = down_;
+  for (std::size_t i = 0; i < up.size(); ++i)
+    for (std::size_t j = 0; j < pedal_.size(); ++j) {
+      up[i][j] = std::max(0.0, up[i][j] + up_offset);
+      down[i][j] = std::min(up[i][j], std::max(0.0, down[i][j] + down_offset));
+    }
+  return ShiftSchedule(name_, pedal_, std::move(up), std::move(down));
+}
+
 int ShiftSchedule::next_gear(int g, double v, double a) const {
   const int n = static_cast<int>(gears());
   g = std::clamp(g, 1, n);

@@ -55,6 +55,9 @@ class ShiftSchedule {
   /// The gear after this step: from `current` (1-based) at speed v [m/s] and pedal a; several
   /// shifts in one step are allowed (a launch from standstill in a high gear).
   int next_gear(int current, double v, double a) const;
+  /// The schedule with `up_offset` added to every upshift speed and `down_offset` to every
+  /// downshift speed [m/s], each held at ≥ 0 and the downshift at most the upshift.
+  ShiftSchedule shifted(double up_offset, double down_offset) const;
 
   /// Writes the CSV atomically (core/output_file.hpp). @throws InputError, OutputError as it does.
   void write_csv(const std::filesystem::path& file) const;

@@ -57,7 +57,7 @@ ctl::EmsOptions ems_options(const Study& st, int threads) {
   if (st.dp.p0_MPa) o.p0 = units::MPa_to_Pa(*st.dp.p0_MPa);
   o.rule.schedule = st.rule.schedule;
   o.rule.hysteresis_kmh = st.rule.hysteresis_kmh;
-  o.rule.pressure_reserve = units::MPa_to_Pa(st.rule.pressure_reserve_MPa);
+  o.rule.parameters.pressure_reserve = units::MPa_to_Pa(st.rule.pressure_reserve_MPa);
   return o;
 }
 

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <exception>
 #include <map>
-#include <nlopt.hpp>
 #include <optional>
 #include <random>
 #include <string>
@@ -18,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "design/nlopt_minimize.hpp"
 #include "design/sweep.hpp"
 
 namespace hhv::design {
@@ -197,84 +197,17 @@ StartSearch nearest_feasible(const Problem& p, const std::vector<double>& u0) {
   return {{}, where + ": " + viol};
 }
 
-nlopt::algorithm nlopt_algorithm(const std::string& name) {
-  if (name == "LN_COBYLA") return nlopt::LN_COBYLA;
-  if (name == "LN_BOBYQA") return nlopt::LN_BOBYQA;
-  if (name == "LN_SBPLX") return nlopt::LN_SBPLX;
-  if (name == "GN_DIRECT_L") return nlopt::GN_DIRECT_L;
-  if (name == "GN_CRS2_LM") return nlopt::GN_CRS2_LM;
-  return nlopt::GN_ISRES;
-}
-bool native_constraints(const std::string& name) { return name == "LN_COBYLA" || name == "GN_ISRES"; }
-
-// NLopt turns an exception thrown by a callback into its generic "nlopt failure" and drops it:
-// each callback keeps the first one here and stops NLopt with forced_stop, and run_nlopt
-// rethrows it.
-struct NloptCtx {
-  Problem* p;
-  bool penalize;
-  std::size_t ci;
-  std::exception_ptr* error;
-};
-
-template <class F>
-double capturing(const NloptCtx* c, F f) {
-  try {
-    return f();
-  } catch (...) {
-    if (!*c->error) *c->error = std::current_exception();
-    throw nlopt::forced_stop();
-  }
-}
-
-double nlopt_f(const std::vector<double>& u, std::vector<double>& /*grad*/, void* data) {
-  const auto* c = static_cast<NloptCtx*>(data);
-  return capturing(c, [&] { return c->p->objective(u, c->penalize); });
-}
-double nlopt_g(const std::vector<double>& u, std::vector<double>& /*grad*/, void* data) {
-  const auto* c = static_cast<NloptCtx*>(data);
-  return capturing(c, [&] { return c->p->constraints(u)[c->ci]; });
-}
-
 /// NLopt's termination as a word ("xtol_reached", …). @throws what a callback threw.
 std::string run_nlopt(Problem& p, const std::string& alg, std::vector<double> u0, int max_eval) {
-  const std::size_t n = p.n();
-  nlopt::opt opt(nlopt_algorithm(alg), static_cast<unsigned>(n));
-  opt.set_lower_bounds(std::vector<double>(n, 0.0));
-  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  NloptRunOptions o;
+  o.algorithm = alg;
+  o.max_evaluations = max_eval;
+  o.xtol_rel = p.study().optimize.xtol_rel;
   const bool native = native_constraints(alg);
-  std::exception_ptr error;
-  NloptCtx fctx{&p, !native, 0, &error};
-  opt.set_min_objective(nlopt_f, &fctx);
-  std::vector<NloptCtx> gctx;
-  const auto g0 = p.constraints(u0);
-  for (std::size_t i = 0; i < g0.size(); ++i) gctx.push_back({&p, false, i, &error});
-  if (native)
-    for (auto& c : gctx) opt.add_inequality_constraint(nlopt_g, &c, 1e-9);
-  opt.set_maxeval(max_eval);
-  opt.set_xtol_rel(p.study().optimize.xtol_rel);
-  if (alg == "LN_COBYLA" || alg == "LN_BOBYQA" || alg == "LN_SBPLX") opt.set_initial_step(0.1);
-  std::string status;
-  double f = 0;
-  try {
-    switch (opt.optimize(u0, f)) {
-      case nlopt::SUCCESS: status = "success"; break;
-      case nlopt::STOPVAL_REACHED: status = "stopval_reached"; break;
-      case nlopt::FTOL_REACHED: status = "ftol_reached"; break;
-      case nlopt::XTOL_REACHED: status = "xtol_reached"; break;
-      case nlopt::MAXEVAL_REACHED: status = "maxeval_reached"; break;
-      case nlopt::MAXTIME_REACHED: status = "maxtime_reached"; break;
-      default: status = "failure"; break;
-    }
-  } catch (const nlopt::roundoff_limited&) {
-    status = "roundoff_limited";
-  } catch (const nlopt::forced_stop&) {
-    status = "forced_stop";
-  } catch (const std::runtime_error& e) {
-    status = std::string("nlopt failure: ") + e.what();
-  }
-  if (error) std::rethrow_exception(error);
-  return status;
+  std::vector<ScaledFunction> g;
+  for (std::size_t i = 0; i < p.constraints(u0).size(); ++i)
+    g.push_back([&p, i](const std::vector<double>& u) { return p.constraints(u)[i]; });
+  return nlopt_minimize(o, std::move(u0), [&](const std::vector<double>& u) { return p.objective(u, !native); }, g);
 }
 
 // ---- quadratic surrogate + Ipopt -------------------------------------------------------------

@@ -72,7 +72,7 @@ struct RuleSettings {
   std::size_t schedule_gears = 0;                      ///< CSV: the gears it schedules (checked against the vehicle)
   std::string schedule_hash;                           ///< CSV: FNV-1a of its contents (in the fingerprint)
   double hysteresis_kmh = ctl::RuleOptions{}.hysteresis_kmh;
-  double pressure_reserve_MPa = units::Pa_to_MPa(ctl::RuleOptions{}.pressure_reserve);
+  double pressure_reserve_MPa = units::Pa_to_MPa(ctl::RuleParameters{}.pressure_reserve);
 };
 
 struct DesignConstraints {

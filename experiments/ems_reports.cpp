@@ -14,7 +14,15 @@ namespace {
 void check_strategy(const std::string& strategy) {
   const auto& names = ctl::strategy_names();
   HHV_THROW_UNLESS(std::find(names.begin(), names.end(), strategy) != names.end(),
-                   "strategy = " + strategy + " must be one of rule, ecms, aecms, mpc");
+                   "strategy = " + strategy + " must be one of rule, rule-opt, ecms, aecms, mpc");
+}
+
+// The options with rule-opt's frozen thresholds read, when a strategy needs them: a bad file
+// fails before any run too.
+ctl::EmsOptions resolve_calibrated(const ctl::EmsOptions& o, const std::vector<std::string>& strategies) {
+  return std::find(strategies.begin(), strategies.end(), "rule-opt") != strategies.end()
+             ? ctl::with_calibrated_rule(o)
+             : o;
 }
 
 }  // namespace
@@ -82,13 +90,14 @@ void write_dp_report(ResultFile& f, const DpReport& report, const DriveCycle& cy
   }
 }
 
-SimulateReport simulate_report(const VehicleConfig& vehicle, const DriveCycle& cycle, const ctl::EmsOptions& options,
-                               const std::string& strategy) {
+SimulateReport simulate_report(const VehicleConfig& vehicle, const DriveCycle& cycle,
+                               const ctl::EmsOptions& given_options, const std::string& strategy) {
   check_strategy(strategy);
+  const ctl::EmsOptions options = resolve_calibrated(given_options, {strategy});
   SimulateReport r;
   r.ems_case = std::make_unique<ctl::EmsCase>(vehicle, cycle, options);
   ctl::EmsCase& c = *r.ems_case;
-  if (strategy == "rule") {  // the ECMS choose their gears themselves
+  if (ctl::uses_schedule(strategy)) {  // the ECMS choose their gears themselves
     std::optional<ctl::EvaluatedRun> dp_run;
     if (ctl::schedule_needs_dp(options)) dp_run = require_completed(ctl::solve_dp(c, options));
     r.schedule = std::make_unique<ctl::ShiftSchedule>(ctl::make_schedule(c, options, dp_run ? &*dp_run : nullptr));
@@ -115,12 +124,13 @@ void write_simulate_report(ResultFile& f, const SimulateReport& report, const Dr
 }
 
 CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& original, const DriveCycle& cycle,
-                             const ctl::EmsOptions& options, const std::vector<std::string>& strategies,
+                             const ctl::EmsOptions& given_options, const std::vector<std::string>& strategies,
                              bool keep_runs, bool decompose) {
   HHV_THROW_UNLESS(phhv.has_hydraulics(), "compare: the vehicle '" + phhv.name + "' has no hydraulic drive");
   HHV_THROW_UNLESS(!original.has_hydraulics(),
                    "compare: the original vehicle '" + original.name + "' must be of kind 'original'");
   for (const std::string& name : strategies) check_strategy(name);
+  const ctl::EmsOptions options = resolve_calibrated(given_options, strategies);
   auto co = std::make_unique<ctl::EmsCase>(original, cycle, options);
   auto ch = std::make_unique<ctl::EmsCase>(phhv, cycle, options);
   ctl::EvaluatedRun odp = require_completed(ctl::solve_dp(*co, options));
@@ -185,7 +195,7 @@ CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& ori
   if (decompose && options.plant.braking == BrakingConstraint::kIdeal) dp_ideal = hdp;
   for (const std::string& name : strategies) {
     const ctl::EvaluatedRun r =
-        name == "rule" ? hrule : require_completed(ctl::simulate_strategy(*ch, options, name, nullptr));
+        name == "rule" ? hrule : require_completed(ctl::simulate_strategy(*ch, options, name, &hs));
     if (name != "rule") {
       s.add("phhv_" + name + "_g", r.metrics.fuel_corrected * 1e3, "g");
       s.add("phhv_" + name + "_p_final_MPa", r.metrics.p_final / 1e6, "MPa");

@@ -132,6 +132,7 @@ int run(int argc, char** argv) {
   add_dp_example_command(app);
   add_simulate_command(app);
   add_compare_command(app);
+  add_calibrate_rule_command(app);
   add_sweep_command(app);
   add_optimize_command(app);
   add_experiments_command(app);

@@ -24,6 +24,7 @@ void add_vibration_command(CLI::App& app);         // experiments/cli/cmd_vibrat
 void add_dp_example_command(CLI::App& app);        // experiments/cli/cmd_dp_example.cpp
 void add_simulate_command(CLI::App& app);          // experiments/cli/cmd_simulate.cpp
 void add_compare_command(CLI::App& app);           // experiments/cli/cmd_compare.cpp
+void add_calibrate_rule_command(CLI::App& app);    // experiments/cli/cmd_calibrate_rule.cpp
 void add_sweep_command(CLI::App& app);             // experiments/cli/cmd_sweep.cpp
 void add_optimize_command(CLI::App& app);          // experiments/cli/cmd_optimize.cpp
 void add_experiments_command(CLI::App& app);       // experiments/cli/cmd_experiments.cpp

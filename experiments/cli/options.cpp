@@ -118,6 +118,11 @@ void EmsCliOptions::add_to(CLI::App& command) {
       .add_option("--pressure-reserve-MPa", reserve_MPa,
                   "HPA pressure above its minimum the rule keeps for steps the engine alone cannot follow [MPa]")
       ->capture_default_str();
+  command
+      .add_option("--rule-params", ems.rule.calibrated_file,
+                  "the frozen thresholds of rule-opt: a name on the data path (data/ems/NAME.toml) or a TOML file "
+                  "written by hhv calibrate-rule")
+      ->capture_default_str();
   command.add_option("--p0-MPa", p0_MPa, "initial HPA pressure [MPa] (default hpa.pressure_initial_MPa, 30)");
   command.add_flag("--cap-demand", ems.plant.cap_demand,
                    "lower the acceleration of steps beyond the engine's capability (as hhv dp --cap-demand)");
@@ -154,7 +159,7 @@ void EmsCliOptions::add_to(CLI::App& command) {
 ctl::EmsOptions EmsCliOptions::resolved() const {
   ctl::EmsOptions o = ems;
   if (p0_MPa) o.p0 = units::MPa_to_Pa(*p0_MPa);
-  o.rule.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
+  o.rule.parameters.pressure_reserve = units::MPa_to_Pa(reserve_MPa);
   o.ecms.equivalence_factor = ecms_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
   o.ecms.shift_penalty = ecms_shift_penalty_g * 1e-3;
   o.mpc.terminal_factor = mpc_terminal_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;

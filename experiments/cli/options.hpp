@@ -70,12 +70,12 @@ struct OutputOptions {
 struct EmsCliOptions {
   ctl::EmsOptions ems;
   std::optional<double> p0_MPa;
-  double reserve_MPa = units::Pa_to_MPa(ctl::RuleOptions{}.pressure_reserve);
+  double reserve_MPa = units::Pa_to_MPa(ctl::RuleParameters{}.pressure_reserve);
   double ecms_factor_g_per_kWh = 0.0;  // --ecms-factor-g-per-kWh (0: the strategy's default)
   double ecms_shift_penalty_g = 0.0;   // --ecms-shift-penalty-g
   double mpc_terminal_factor_g_per_kWh = 0.0;  // --mpc-terminal-factor-g-per-kWh (0: the ECMS's s0)
 
-  /// Adds --braking, --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --p0-MPa, --cap-demand,
+  /// Adds --braking, --schedule, --hysteresis-kmh, --pressure-reserve-MPa, --rule-params, --p0-MPa, --cap-demand,
   /// --grid-pressure, --grid-displacement, --threads, the ECMS options --ecms-factor-g-per-kWh,
   /// --aecms-gain, --ecms-shift-penalty-g and the MPC's --mpc-horizon-s, --mpc-grid-pressure,
   /// --mpc-grid-displacement, --mpc-terminal-factor-g-per-kWh, --mpc-terminal-gain.

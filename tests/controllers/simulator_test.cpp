@@ -222,7 +222,9 @@ TEST_F(RuleOnEce, NoReserveRunsUddsWithinThePressureLimits) {
   const DriveCycle udds = load_drive_cycle((hhv::test::shared_data_dir() / "drive_cycles/udds.csv").string());
   const Case c(vehicle("phhv"), udds, coarse());
   const VehiclePlant& plant = c.plant;
-  RuleBasedStrategy s(schedule(plant), RegenBrakingRule{}, 0.0);
+  RuleParameters none;
+  none.pressure_reserve = 0.0;
+  RuleBasedStrategy s(schedule(plant), none);
   const ctl::Run r = simulate(plant, s);
   const auto lowest = *std::min_element(r.pressure.begin(), r.pressure.end());
   EXPECT_GE(lowest, plant.pressure_min());
