@@ -18,6 +18,9 @@ void RuleParameters::validate() const {
                                                  " km/h must be > 0");
   HHV_THROW_UNLESS(in(hpm_only_displacement_max, 0.0, 1.0) && hpm_only_displacement_max > 0.0,
                    "hpm_only_displacement_max = " + format_number(hpm_only_displacement_max) + " must be in (0, 1]");
+  HHV_THROW_UNLESS(in(assist_margin, 0.0, 1e9),
+                   "assist_margin = " + format_number(assist_margin / 1e6) + " MPa must be >= 0");
+  HHV_THROW_UNLESS(in(engine_hold_s, 0.0, 1e6), "engine_hold_s = " + format_number(engine_hold_s) + " s must be >= 0");
   HHV_THROW_UNLESS(in(engine_load_min, 0.0, 1.0),
                    "engine_load_min = " + format_number(engine_load_min) + " must be in [0, 1]");
   HHV_THROW_UNLESS(std::isfinite(upshift_offset) && std::isfinite(downshift_offset),
@@ -55,6 +58,7 @@ void RuleBasedStrategy::reset(const VehiclePlant& plant) {
   beta_ = plant.braking().beta;
   gear_ = 1;
   forced_ = 0;
+  hold_left_ = 0;
 }
 
 int RuleBasedStrategy::feasible_gear(const VehiclePlant& plant, const StepPhysics& d, double p, double x, int g) const {
@@ -71,6 +75,8 @@ Control RuleBasedStrategy::decide(const VehiclePlant& plant, const StepPhysics& 
   alloc_ = BrakeAllocation{};
   braking_ = false;
   forced_now_ = false;
+  engine_needed_ = false;
+  dt_ = d.dt;
   if (d.standstill) {
     pedal_ = 0.0;
     gear_ = schedule_.next_gear(gear_, 0.0, 0.0);
@@ -81,6 +87,7 @@ Control RuleBasedStrategy::decide(const VehiclePlant& plant, const StepPhysics& 
   const std::size_t gi = static_cast<std::size_t>(g - 1);
   double x = 0.0;
   if (d.wheel_demand(gi, false, true) > 0.0 || d.wheel_demand(gi, true, true) > 0.0) {  // traction
+    engine_needed_ = true;  // unless the HPM can drive alone
     if (plant.has_hydraulics() && d.hpm_can_engage) {
       const RuleParameters& q = parameters_;
       const double xmax = plant.max_motor_displacement(d, p, plant.pressure_min() + q.pressure_reserve);
@@ -91,14 +98,23 @@ Control RuleBasedStrategy::decide(const VehiclePlant& plant, const StepPhysics& 
       const bool hpm_only = !sat && xneed > 0.0 && xneed <= xmax && xneed <= q.hpm_only_displacement_max &&
                             d.speed <= q.hpm_only_speed_max;
       const OperatingPoint o = hpm_only ? plant.operating_point(d, p, xneed, g) : OperatingPoint{};
-      if (hpm_only && o.feasible && !o.engine_coupled) {
+      engine_needed_ = !(hpm_only && o.feasible && !o.engine_coupled);
+      if (!engine_needed_ && hold_left_ > 0.0) {
+        x = 0.0;  // held: the engine alone
+      } else if (!engine_needed_) {
         x = xneed;
-      } else if (q.engine_load_min > 0.0) {  // the HPM tops the engine up from its minimum load
-        const double engine_wheel = q.engine_load_min * d.engine_torque_max[gi] / d.wheel_to_engine_drive[gi];
-        const double rest = d.wheel_demand(gi, true, true) - engine_wheel;
-        x = rest > 0.0 ? std::clamp(plant.displacement_for_wheel_torque(d, p, rest), 0.0, xmax) : 0.0;
-      } else {
-        x = xmax;
+      } else {  // with the engine: the HPM's assist keeps the assist margin too
+        const double xassist =
+            q.assist_margin > 0.0
+                ? plant.max_motor_displacement(d, p, plant.pressure_min() + q.pressure_reserve + q.assist_margin)
+                : xmax;
+        if (q.engine_load_min > 0.0) {  // the HPM tops the engine up from its minimum load
+          const double engine_wheel = q.engine_load_min * d.engine_torque_max[gi] / d.wheel_to_engine_drive[gi];
+          const double rest = d.wheel_demand(gi, true, true) - engine_wheel;
+          x = rest > 0.0 ? std::clamp(plant.displacement_for_wheel_torque(d, p, rest), 0.0, xassist) : 0.0;
+        } else {
+          x = xassist;
+        }
       }
     }
   } else {  // braking: engine declutched
@@ -138,6 +154,12 @@ Control RuleBasedStrategy::decide(const VehiclePlant& plant, const StepPhysics& 
 }
 
 void RuleBasedStrategy::observe(const OperatingPoint& o) {
+  if (!o.engine_coupled)
+    hold_left_ = 0.0;  // stopped: nothing to hold
+  else if (engine_needed_)
+    hold_left_ = parameters_.engine_hold_s;
+  else
+    hold_left_ -= dt_;
   regen_actual_ = braking_ ? std::max(0.0, -o.hpm_wheel_torque / wheel_radius_) : 0.0;
   shortfall_ = braking_ ? std::max(0.0, alloc_.regen - regen_actual_) : 0.0;
 }

@@ -29,10 +29,20 @@
 // `rule-opt` is the same code with thresholds calibrated on training cycles
 // (design/rule_calibration.hpp). Each threshold moves one physical choice of the rule:
 //   pressure_reserve            how far down the HPM may drain the HPA for traction (the reserve above);
+//   assist_margin               with the engine coupled the HPM assists only above P_min + reserve +
+//                               this: the energy below it is kept for launches on the HPM alone,
+//                               where it replaces the engine's worst operating points (0: the
+//                               thesis's rule, full assist down to the reserve);
 //   hpm_only_speed_max          HPM alone only below this speed: the HPM suits launches (high torque,
 //                               low speed), the engine cruising;
 //   hpm_only_displacement_max   HPM alone only up to this displacement: at small displacements the
 //                               HPM's losses are a large part of its work;
+//   engine_hold_s               once the engine has been needed (a traction step the HPM could not
+//                               drive alone), it stays coupled for this long: it drives alone where
+//                               the HPM alone could take over (a braking stops it, as in the thesis's rule);
+//                               An engine start costs about a gram of fuel, so HPM-only spells of
+//                               a few seconds between engine steps cost more than they save (0:
+//                               the thesis's rule, which restarts);
 //   engine_load_min             with the engine coupled the HPM gives only what takes the engine's
 //                               torque down to this share of its full load, so that the engine does
 //                               not run at the light loads of its worst BSFC (0: the HPM at its
@@ -56,8 +66,10 @@ namespace hhv::ctl {
 /// The rule's thresholds, SI (the thesis's rule as defaults; see the header comment).
 struct RuleParameters {
   double pressure_reserve = 1.0e6;                                         ///< Pa above P_min
+  double assist_margin = 0.0;                                              ///< Pa above the reserve
   double hpm_only_speed_max = std::numeric_limits<double>::infinity();     ///< m/s
   double hpm_only_displacement_max = 1.0;                                  ///< (0, 1]
+  double engine_hold_s = 0.0;                                              ///< s
   double engine_load_min = 0.0;                                            ///< [0, 1] of the full load
   double upshift_offset = 0.0, downshift_offset = 0.0;                     ///< m/s
   double regen_share = 0.0;                                                ///< [0, 1]
@@ -102,6 +114,9 @@ class RuleBasedStrategy final : public Strategy {
   double wheel_radius_ = 1, beta_ = 0.5;
   int gear_ = 1;
   int forced_ = 0;
+  double hold_left_ = 0;              // s the engine stays coupled (engine_hold_s)
+  bool engine_needed_ = false;        // this step's traction needs the engine
+  double dt_ = 0;                     // s, this step's
   // last step, for signals()
   double pedal_ = 0;
   BrakeAllocation alloc_;

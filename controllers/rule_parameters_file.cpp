@@ -17,17 +17,19 @@ constexpr double kKmh = 1.0 / 3.6;  // km/h → m/s
 template <class V>
 void bind(V& v, RuleParameters& p) {
   v.number("rule.pressure_reserve_MPa", p.pressure_reserve, 1e6, config::non_negative());
+  v.number("rule.assist_margin_MPa", p.assist_margin, 1e6, config::non_negative());
   std::optional<double> speed;
   if (std::isfinite(p.hpm_only_speed_max)) speed = p.hpm_only_speed_max;
   v.optional_number("rule.hpm_only_speed_max_kmh", speed, kKmh, config::positive());
   p.hpm_only_speed_max = speed.value_or(std::numeric_limits<double>::infinity());
   v.number("rule.hpm_only_displacement_max", p.hpm_only_displacement_max, 1.0, config::efficiency());
+  v.number("rule.engine_hold_s", p.engine_hold_s, 1.0, config::non_negative());
   v.number("rule.engine_load_min", p.engine_load_min, 1.0, config::fraction());
   v.number("rule.upshift_offset_kmh", p.upshift_offset, kKmh);
   v.number("rule.downshift_offset_kmh", p.downshift_offset, kKmh);
   v.number("rule.regen_share", p.regen_share, 1.0, config::fraction());
 }
-static_assert(config::field_count<RuleParameters>() == 7, "a RuleParameters field bind() does not list");
+static_assert(config::field_count<RuleParameters>() == 9, "a RuleParameters field bind() does not list");
 
 template <class V>
 void bind(V& v, RuleCalibrationRecord& c) {

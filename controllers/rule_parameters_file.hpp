@@ -3,8 +3,8 @@
 // simulate --strategy rule-opt` and `hhv compare --strategies rule-opt` read it (data/ems/rule_opt.toml
 // by default, through the data path).
 //
-//   [rule]          pressure_reserve_MPa, hpm_only_speed_max_kmh (absent: no limit),
-//                   hpm_only_displacement_max, engine_load_min, upshift_offset_kmh,
+//   [rule]          pressure_reserve_MPa, assist_margin_MPa, hpm_only_speed_max_kmh (absent: no limit),
+//                   hpm_only_displacement_max, engine_hold_s, engine_load_min, upshift_offset_kmh,
 //                   downshift_offset_kmh, regen_share: every key but the speed limit is required;
 //   [calibration]   command, cycles, mass_kg, braking, cap_demand, date, algorithm, evaluations,
 //                   objective_thesis, objective_calibrated (mean gap to the DP over the cycles):

@@ -13,7 +13,7 @@
 namespace hhv::design {
 namespace {
 
-constexpr std::size_t kParameters = 7;
+constexpr std::size_t kParameters = 9;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kInfeasibleGap = 1.0;
 
@@ -23,8 +23,10 @@ struct Bound {
 // The box of the header comment, in RuleParameters' order.
 const std::array<Bound, kParameters> kBox{{
     {0.0, 12e6},                                          // pressure_reserve
+    {0.0, 12e6},                                          // assist_margin
     {units::kmh_to_mps(5.0), units::kmh_to_mps(100.0)},  // hpm_only_speed_max
     {0.05, 1.0},                                          // hpm_only_displacement_max
+    {0.0, 60.0},                                          // engine_hold_s
     {0.0, 0.8},                                           // engine_load_min
     {units::kmh_to_mps(-10.0), units::kmh_to_mps(10.0)},  // upshift_offset
     {units::kmh_to_mps(-10.0), units::kmh_to_mps(10.0)},  // downshift_offset
@@ -32,8 +34,9 @@ const std::array<Bound, kParameters> kBox{{
 }};
 
 std::array<double*, kParameters> fields(ctl::RuleParameters& p) {
-  return {&p.pressure_reserve, &p.hpm_only_speed_max, &p.hpm_only_displacement_max, &p.engine_load_min,
-          &p.upshift_offset,   &p.downshift_offset,   &p.regen_share};
+  return {&p.pressure_reserve, &p.assist_margin,    &p.hpm_only_speed_max, &p.hpm_only_displacement_max,
+          &p.engine_hold_s,    &p.engine_load_min,  &p.upshift_offset,     &p.downshift_offset,
+          &p.regen_share};
 }
 
 ctl::RuleParameters from_u(const std::vector<double>& u) {

@@ -9,15 +9,17 @@
 //
 // The rule's fuel is piecewise constant in its thresholds (a threshold moves the fuel only when
 // it moves some step across it), so no gradient: NLopt, bounded, derivative-free
-// (design/nlopt_minimize.hpp), in two phases on the box below scaled to [0, 1]^7: a global search
+// (design/nlopt_minimize.hpp), in two phases on the box below scaled to [0, 1]^9: a global search
 // (GN_DIRECT_L: deterministic, divides the box, needs no start), then a local one (LN_SBPLX) from
 // the best point so far. The result is the best point evaluated, the thesis's thresholds (the
 // box's clamp of them) among them. Same inputs, same bits.
 //
 // The box (RuleParameters, SI inside, here in the file's units):
 //   pressure_reserve_MPa        [0, 12]     (P_min 17 MPa, start 30 MPa)
+//   assist_margin_MPa           [0, 12]
 //   hpm_only_speed_max_kmh      [5, 100]    (100: above the HPM's clutch-open speed, no limit)
 //   hpm_only_displacement_max   [0.05, 1]
+//   engine_hold_s               [0, 60]
 //   engine_load_min             [0, 0.8]
 //   upshift_offset_kmh          [−10, 10]
 //   downshift_offset_kmh        [−10, 10]

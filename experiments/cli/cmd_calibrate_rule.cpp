@@ -52,8 +52,10 @@ Summary calibration_summary(const ctl::RuleCalibrationRecord& record, const desi
   const ctl::RuleParameters& p = r.parameters;
   s.add("parameters",
         NamedValues{{"pressure_reserve_MPa", units::Pa_to_MPa(p.pressure_reserve)},
+                    {"assist_margin_MPa", units::Pa_to_MPa(p.assist_margin)},
                     {"hpm_only_speed_max_kmh", units::mps_to_kmh(p.hpm_only_speed_max)},
                     {"hpm_only_displacement_max", p.hpm_only_displacement_max},
+                    {"engine_hold_s", p.engine_hold_s},
                     {"engine_load_min", p.engine_load_min},
                     {"upshift_offset_kmh", units::mps_to_kmh(p.upshift_offset)},
                     {"downshift_offset_kmh", units::mps_to_kmh(p.downshift_offset)},

@@ -69,6 +69,35 @@ TEST(RuleParameters, RegenShareMovesTheSplitToTheRearLockLine) {
   }
 }
 
+// Engine starts (engine off → running between consecutive steps) of a run.
+int engine_starts(const EvaluatedRun& r) {
+  int n = 0;
+  for (std::size_t k = 1; k < r.run.points.size(); ++k)
+    n += r.run.points[k].engine_coupled && !r.run.points[k - 1].engine_coupled;
+  return n;
+}
+
+// Held for 20 s after it was needed, the engine starts less often on UDDS (a braking still stops it); with an assist margin the
+// HPM assists the engine less, so the HPA's lowest pressure while the engine drives is higher.
+TEST(RuleParameters, EngineHoldCutsStartsAndTheAssistMarginKeepsPressureForLaunches) {
+  HHV_REQUIRE_SHARED_DATA("drive_cycles/udds.csv");
+  UddsRule u;
+  RuleParameters held, margin;
+  held.engine_hold_s = 20.0;
+  margin.assist_margin = 5e6;
+  const EvaluatedRun thesis = u.run(RuleParameters{}), h = u.run(held), m = u.run(margin);
+  ASSERT_TRUE(thesis.ok() && h.ok() && m.ok());
+  EXPECT_LE(engine_starts(h), engine_starts(thesis) - 8) << engine_starts(h) << " vs " << engine_starts(thesis);  // 45 vs 56
+  const auto lowest_hybrid = [](const EvaluatedRun& r) {
+    double lo = 1e9;
+    for (std::size_t k = 0; k < r.run.points.size(); ++k)
+      if (r.run.points[k].engine_coupled && r.run.points[k].hpm_displacement > 0.0) lo = std::min(lo, r.run.pressure[k]);
+    return lo;
+  };
+  EXPECT_LT(lowest_hybrid(thesis), 18.0e6 + 0.1e6);  // P_min 17 MPa + the 1 MPa reserve
+  EXPECT_GE(lowest_hybrid(m), 17.0e6 + 1e6 + 5e6 - 0.5e6);
+}
+
 TEST(RuleParameters, ShiftOffsetsMoveTheLinesAndKeepDownBelowUp) {
   const ShiftSchedule s("s", {0.0, 1.0}, {{5.0, 8.0}}, {{4.0, 6.0}});
   const ShiftSchedule t = s.shifted(1.0, -0.5);
@@ -82,6 +111,8 @@ TEST(RuleParameters, ShiftOffsetsMoveTheLinesAndKeepDownBelowUp) {
 TEST(RuleParametersFile, RoundTripsAndNamesABadKey) {
   RuleParametersFile f;
   f.parameters.pressure_reserve = 2.5e6;
+  f.parameters.assist_margin = 1.5e6;
+  f.parameters.engine_hold_s = 12.0;
   f.parameters.hpm_only_speed_max = units::kmh_to_mps(40.0);
   f.parameters.hpm_only_displacement_max = 0.6;
   f.parameters.engine_load_min = 0.3;
@@ -97,6 +128,8 @@ TEST(RuleParametersFile, RoundTripsAndNamesABadKey) {
   EXPECT_NEAR(back.parameters.hpm_only_speed_max, f.parameters.hpm_only_speed_max, 1e-12);
   EXPECT_NEAR(back.parameters.upshift_offset, f.parameters.upshift_offset, 1e-12);
   EXPECT_EQ(back.parameters.regen_share, 1.0);
+  EXPECT_NEAR(back.parameters.assist_margin, 1.5e6, 1e-6);
+  EXPECT_EQ(back.parameters.engine_hold_s, 12.0);
   EXPECT_EQ(back.calibration.cycles, f.calibration.cycles);
 
   std::string bad = text;

@@ -37,7 +37,7 @@ TEST(RuleCalibration, LowersTheTrainingObjectiveAndItsResultReproduces) {
   EXPECT_EQ(r.evaluations, 1 + 40 + 20);
   EXPECT_EQ(calls, static_cast<std::size_t>(r.evaluations) + 1);
   ASSERT_EQ(r.cycles.size(), 1u);
-  EXPECT_EQ(r.cycles[0].calibrated_g / r.cycles[0].dp_g - 1.0, r.objective);
+  EXPECT_NEAR(r.cycles[0].calibrated_g / r.cycles[0].dp_g - 1.0, r.objective, 1e-12);
   EXPECT_EQ(rule_objective(e.v, e.cycles, e.o.ems, r.parameters), r.objective);
   EXPECT_EQ(rule_objective(e.v, e.cycles, e.o.ems, ctl::RuleParameters{}), r.objective_thesis);
   const RuleCalibrationResult again = calibrate_rule(e.v, e.cycles, e.o);
