@@ -64,6 +64,7 @@ void take_ems_options(Options& o, cli::EmsCliOptions& e) {
   o.take("schedule", e.ems.rule.schedule);
   o.take("hysteresis_kmh", e.ems.rule.hysteresis_kmh);
   o.take("pressure_reserve_MPa", e.reserve_MPa);
+  o.take("rule_params", e.ems.rule.calibrated_file);
   o.take("p0_MPa", e.p0_MPa);
   o.take("cap_demand", e.ems.plant.cap_demand);
   o.take("grid_pressure", e.ems.problem.pressure_points);
@@ -130,8 +131,8 @@ std::string ems_options_doc() {
   return "Options (the command's flags in snake case, its defaults): braking ('ideal' | 'ibeta' | 'bd'), schedule ('" +
          e.ems.rule.schedule +
          "' | 'economic' | 'dynamic' | a CSV file), hysteresis_kmh (" + n(e.ems.rule.hysteresis_kmh) +
-         "), pressure_reserve_MPa (" + n(e.reserve_MPa) +
-         "), p0_MPa, cap_demand, grid_pressure, grid_displacement, threads (the DP of schedule 'dp'), "
+         "), pressure_reserve_MPa (" + n(e.reserve_MPa) + "), rule_params ('" + e.ems.rule.calibrated_file +
+         "': rule-opt's frozen thresholds), p0_MPa, cap_demand, grid_pressure, grid_displacement, threads (the DP of schedule 'dp'), "
          "ecms_factor_g_per_kWh (0: 0.85 x the best BSFC), aecms_gain (" +
          n(e.ems.ecms.adaptation_gain) + "), ecms_shift_penalty_g (0), mpc_horizon_s (" + n(e.ems.mpc.horizon_s) +
          "), mpc_grid_pressure (" + std::to_string(e.ems.mpc.horizon_pressure_points) + "), mpc_grid_displacement (" +
@@ -237,7 +238,7 @@ void bind_ems(py::module_& m) {
       },
       py::arg("vehicle"), py::arg("cycle"), py::arg("strategy") = "rule",
       ("A practical EMS in the forward simulator on the DP's plant (`hhv simulate`): strategy 'rule' (thesis "
-       "§3.3), 'ecms' or 'aecms'.\n\n" +
+       "§3.3), 'rule-opt' (its calibrated thresholds), 'ecms', 'aecms' or 'mpc'.\n\n" +
        ems_options_doc())
           .c_str());
 
@@ -270,7 +271,7 @@ void bind_ems(py::module_& m) {
       py::arg("strategies") = std::vector<std::string>{"rule"},
       (std::string("The original truck and the PHHV, each by DP and by the rule-based EMS on the same plant "
                    "(`hhv compare` at one mass, Table 3.1). original: a Vehicle, or a preset loaded at the "
-                   "vehicle's mass; strategies: the PHHV's practical strategies (rule, ecms, aecms, mpc); "
+                   "vehicle's mass; strategies: the PHHV's practical strategies (rule, rule-opt, ecms, aecms, mpc); "
                    "decompose (False): each strategy's gap to the DP in parts (--decompose).\n\n") +
        ems_options_doc())
           .c_str());

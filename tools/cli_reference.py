@@ -27,6 +27,7 @@ COMMANDS = [
     ("dp", "dp --cycle ece15 --grid-pressure 21 --grid-displacement 11 --threads 1"),
     ("simulate", "simulate --strategy ecms --cycle ece15 --grid-pressure 21 --grid-displacement 11 --threads 1"),
     ("compare", "compare --cycle ece15 --grid-pressure 21 --grid-displacement 11 --threads 1"),
+    ("calibrate-rule", "calibrate-rule --cycles ece15 --global-evaluations 4 --local-evaluations 2 --threads 1"),
     ("sweep", "sweep data/studies/smoke.toml -o {out}/sweep.h5 --threads 1 --quiet"),
     ("maps", "maps -o {out}/maps.h5"),
     ("dp-example dpm-hev", "dp-example dpm-hev --grid-soc 21 --grid-u 11"),
