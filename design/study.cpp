@@ -16,6 +16,7 @@
 #include "core/format.hpp"
 #include "core/vehicle_config.hpp"
 #include "core/version.hpp"
+#include "design/nlopt_minimize.hpp"
 
 namespace hhv::design {
 namespace {
@@ -121,8 +122,7 @@ void bind(V& v, DesignConstraints& c) {
 template <class V>
 void bind(V& v, OptimizeSettings& o) {
   v.text("optimize.method", o.method, {"nlopt", "ipopt", "pareto"});
-  v.text("optimize.algorithm", o.algorithm,
-         {"LN_COBYLA", "LN_BOBYQA", "LN_SBPLX", "GN_DIRECT_L", "GN_CRS2_LM", "GN_ISRES"});
+  v.text("optimize.algorithm", o.algorithm, nlopt_algorithm_names());
   v.integer("optimize.max_evaluations", o.max_evaluations, 1, 100000);
   v.number("optimize.xtol_rel", o.xtol_rel, 1.0, config::positive());
   v.number("optimize.penalty", o.penalty, 1.0, config::positive());

@@ -41,7 +41,8 @@ void write_dp_report(ResultFile& f, const DpReport& report, const DriveCycle& cy
 /// `hhv simulate`: a practical strategy ("rule", "ecms", "aecms") in the forward simulator.
 struct SimulateReport {
   std::unique_ptr<ctl::EmsCase> ems_case;
-  std::unique_ptr<ctl::ShiftSchedule> schedule;  ///< the rule's (made from a DP run for "dp"); null for the ECMS
+  /// the rule's (made from a DP run for "dp"; rule-opt's before its offsets); null for the ECMS and the MPC
+  std::unique_ptr<ctl::ShiftSchedule> schedule;
   ctl::EvaluatedRun run;
   Summary summary;  ///< vehicle, cycle, mass_kg, strategy, schedule (rule), the run's keys, seconds
 };

@@ -97,7 +97,7 @@ void add_compare_command(CLI::App& app) {
       ->capture_default_str();
   cc->add_option("--mass-sweep", cmd->mass_sweep, "LO:HI:N masses [kg] (Fig. 3.19), e.g. 3300:10700:9");
   cc->add_option("--strategies", cmd->strategies,
-                 "the PHHV's practical strategies, comma-separated: rule (always run), ecms, aecms, mpc; each adds "
+                 "the PHHV's practical strategies, comma-separated: rule (always run), rule-opt, ecms, aecms, mpc; each adds "
                  "phhv_<s>_g and gap_<s> (against the DP)")
       ->delimiter(',')
       ->check(CLI::IsMember(ctl::strategy_names()))

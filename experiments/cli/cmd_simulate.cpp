@@ -1,4 +1,4 @@
-// `hhv simulate --strategy rule|ecms|aecms|mpc --vehicle phhv|original|FILE --cycle X [--mass KG]
+// `hhv simulate --strategy rule|rule-opt|ecms|aecms|mpc --vehicle phhv|original|FILE --cycle X [--mass KG]
 // [--schedule economic|dynamic|dp|FILE] [--schedule-out F.csv] [-o FILE.h5] [--json]`: a practical
 // strategy over a cycle in the forward simulator on the DP's plant (thesis §3.3–3.5,
 // controllers/ems_case.hpp). `--schedule dp` (default) extracts the two-parameter schedule of
@@ -36,7 +36,8 @@ void add_simulate_command(CLI::App& app) {
   cmd->cycle.add_to(*sc);
   cmd->output.add_to(*sc);
   sc->add_option("--strategy", cmd->strategy,
-                 "strategy: rule (thesis 3.3), ecms, aecms (controllers/ecms.hpp), mpc (controllers/mpc.hpp)")
+                 "strategy: rule (thesis 3.3), rule-opt (its calibrated thresholds, --rule-params), ecms, aecms "
+                 "(controllers/ecms.hpp), mpc (controllers/mpc.hpp)")
       ->check(CLI::IsMember(ctl::strategy_names()))
       ->capture_default_str();
   cmd->ems.add_to(*sc);

@@ -110,5 +110,5 @@ def test_bad_options_raise_input_errors_in_python_terms(truck):
         hhv.dp(truck, "nedc", grid_pressure="x")
     with pytest.raises(hhv.InputError, match="engine_stop = 'off' must be start-stop or idle"):
         hhv.dp(truck, "nedc", engine_stop="off")
-    with pytest.raises(hhv.InputError, match="strategy = fuzzy must be one of rule, ecms, aecms"):
+    with pytest.raises(hhv.InputError, match="strategy = fuzzy must be one of rule, rule-opt, ecms, aecms"):
         hhv.simulate(truck, "nedc", strategy="fuzzy")
