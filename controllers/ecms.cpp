@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/units.hpp"
 
 namespace hhv::ctl {
 namespace {
@@ -17,13 +18,14 @@ constexpr std::size_t kGridDisplacements = 21;
 
 void EcmsOptions::validate() const {
   HHV_THROW_UNLESS(equivalence_factor >= 0.0 && std::isfinite(equivalence_factor),
-                   "equivalence_factor = " + format_number(equivalence_factor) + " must be >= 0");
+                   "equivalence_factor = " + format_number(equivalence_factor / units::kGramPerKWhToKgPerJ) +
+                       " g/kWh must be >= 0");
   HHV_THROW_UNLESS(adaptation_gain >= 0.0 && std::isfinite(adaptation_gain),
                    "adaptation_gain = " + format_number(adaptation_gain) + " must be >= 0");
   HHV_THROW_UNLESS(regen_efficiency >= 0.0 && regen_efficiency <= 1.0,
                    "regen_efficiency = " + format_number(regen_efficiency) + " must be in [0, 1]");
   HHV_THROW_UNLESS(target_pressure >= 0.0 && std::isfinite(target_pressure),
-                   "target_pressure = " + format_number(target_pressure) + " must be >= 0");
+                   "target_pressure = " + format_number(units::Pa_to_MPa(target_pressure)) + " MPa must be >= 0");
   HHV_THROW_UNLESS(target_energy_share >= 0.0 && target_energy_share <= 1.0,
                    "target_energy_share = " + format_number(target_energy_share) + " must be in [0, 1]");
   HHV_THROW_UNLESS(shift_penalty >= 0.0 && std::isfinite(shift_penalty),

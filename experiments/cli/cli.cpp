@@ -47,6 +47,10 @@ constexpr std::pair<const char*, const char*> kFlagOfOption[] = {
     {"horizon_displacement_points", "--mpc-grid-displacement"},
     {"terminal_factor", "--mpc-terminal-factor-g-per-kWh"},
     {"terminal_gain", "--mpc-terminal-gain"},
+    // controllers/ecms.hpp
+    {"equivalence_factor", "--ecms-factor-g-per-kWh"},
+    {"adaptation_gain", "--aecms-gain"},
+    {"target_pressure", "--aecms-target-MPa"},
     {"schedule", "--schedule"},
     {"pressures", "--pressures-MPa"},
     {"override", "--set"},  // core/config: a key=value override of a vehicle

@@ -143,7 +143,6 @@ void EmsCliOptions::add_to(CLI::App& command) {
       .add_option("--aecms-target-MPa", aecms_target_MPa,
                   "A-ECMS reference pressure P_ref of its HPA energy target [MPa] (0: where the HPA holds 0.276 of its usable "
                   "energy, 22 MPa on the default HPA)")
-      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   command.add_option("--mpc-horizon-s", ems.mpc.horizon_s, "MPC preview of the cycle [s]")->capture_default_str();
   grid_points(command.add_option("--mpc-grid-pressure", ems.mpc.horizon_pressure_points, "MPC sub-DP pressure grid"))
@@ -170,6 +169,10 @@ ctl::EmsOptions EmsCliOptions::resolved() const {
   o.ecms.shift_penalty = ecms_shift_penalty_g * 1e-3;
   o.ecms.target_pressure = units::MPa_to_Pa(aecms_target_MPa);
   o.mpc.terminal_factor = mpc_terminal_factor_g_per_kWh * units::kGramPerKWhToKgPerJ;
+  // the strategies' options before any run (each strategy checks its own again when made)
+  o.rule.validate();
+  o.ecms.validate();
+  o.mpc.validate();
   auto bar = std::make_shared<ProgressBar>("hhv dp");
   o.dp_progress = [bar](std::size_t done, std::size_t total) { bar->update(done, total); };
   return o;

@@ -230,6 +230,11 @@ TEST(CmdCompare, BadInputAndInfeasibleCycles) {
   expect_failure("simulate --cycle ece15 --strategy mpc --mpc-horizon-s 0", 2, "--mpc-horizon-s = 0 must be > 0");
   expect_failure("simulate --cycle ece15 --strategy mpc --mpc-terminal-factor-g-per-kWh -5", 2,
                  "--mpc-terminal-factor-g-per-kWh = -5 g/kWh must be >= 0");
+  // the strategies' options are checked before the DP runs of compare
+  expect_failure("compare --cycle ece15 --strategies aecms --aecms-target-MPa -1", 2,
+                 "--aecms-target-MPa = -1 MPa must be >= 0");
+  expect_failure("compare --cycle ece15 --strategies ecms --ecms-factor-g-per-kWh -3", 2,
+                 "--ecms-factor-g-per-kWh = -3 g/kWh must be >= 0");
   // the NEDC's 120 km/h is beyond the 7000 kg truck without --cap-demand
   expect_failure("simulate --vehicle original --cycle nedc --schedule economic", 3, "step");
 }
