@@ -11,6 +11,12 @@
 
 namespace hhv::transient {
 
+void ProcessDisturbance::validate() const {
+  for (auto [name, v] : {std::pair{"disturbance.engine_torque", engine_torque}, std::pair{"disturbance.road_torque", road_torque},
+                         std::pair{"disturbance.clutch_torque", clutch_torque}})
+    if (!(v >= 0.0) || !std::isfinite(v)) throw ParameterError(name, format_printf("%s = %g must be >= 0", name, v));
+}
+
 void EstimatorOptions::validate() const {
   auto positive = [](const char* name, double v) {
     if (!(v > 0.0) || !std::isfinite(v)) throw ParameterError(name, format_printf("%s = %g must be > 0", name, v));
@@ -32,6 +38,7 @@ void EstimatorOptions::validate() const {
   positive("engine_torque_lag", engine_torque_lag);
   positive("clutch_torque_lag", clutch_torque_lag);
   positive("hpm_torque_lag", hpm_torque_lag);
+  disturbance.validate();
   if (!(std::abs(clutch_model_error) < 1.0))
     throw ParameterError("clutch_model_error", format_printf("clutch_model_error = %g must be in (-1, 1)", clutch_model_error));
   if (runs < 1) throw ParameterError("runs", format_printf("runs = %d must be >= 1", runs));
@@ -163,6 +170,7 @@ EngagementModel engagement_model(const VehicleConfig& vehicle, const std::string
   m.Qc(m.th, m.th) = o.hpm_torque_noise * o.hpm_torque_noise;
   m.Qc(m.phi, m.phi) = o.friction_factor_noise * o.friction_factor_noise;
   m.Qc(m.hpm_bias, m.hpm_bias) = o.hpm_bias_noise * o.hpm_bias_noise;
+  m.disturbance_sigma << o.disturbance.engine_torque, o.disturbance.road_torque, o.disturbance.clutch_torque;
   return m;
 }
 
@@ -189,14 +197,33 @@ void EngagementModel::step(const Eigen::VectorXd& x, const Eigen::Vector3d& u, c
   x_next = x + E.block(0, n, n, 1);
 }
 
-// Van Loan: Q_d = F₂₂ᵀ F₁₂ of expm([[−A, Q_c], [0, Aᵀ]] Δt).
-Eigen::MatrixXd EngagementModel::discrete_noise(const Eigen::MatrixXd& A_lin, double dt) const {
+Eigen::MatrixXd EngagementModel::disturbance_jacobian(const Eigen::VectorXd& x) const {
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, 3);
+  b(engine, 0) = A(engine, te);  // 1/J_e
+  b(te, 0) = drag_slope(*engine_map, x(engine)) * b(engine, 0);
+  b(wheel, 1) = 1.0 / inertia_wheel;
+  b.col(2) = -b.col(0);
+  b(clutch, 2) = A(clutch, tc);  // 1/J_c
+  return b;
+}
+
+// Van Loan: Q_d = F₂₂ᵀ F₁₂ of expm([[−A, Q_c], [0, Aᵀ]] Δt); Γ the top-right block of
+// expm([[A, I], [0, 0]] Δt).
+Eigen::MatrixXd EngagementModel::discrete_noise(const Eigen::VectorXd& x, const Eigen::Vector3d& u, double dt) const {
+  const Eigen::MatrixXd A_lin = jacobian(x, u);
   Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   M.topLeftCorner(n, n) = -A_lin * dt;
   M.topRightCorner(n, n) = Qc * dt;
   M.bottomRightCorner(n, n) = A_lin.transpose() * dt;
   const Eigen::MatrixXd E = M.exp();
   Eigen::MatrixXd Q = E.bottomRightCorner(n, n).transpose() * E.topRightCorner(n, n);
+  if (disturbance_sigma.any()) {
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+    G.topLeftCorner(n, n) = A_lin * dt;
+    G.topRightCorner(n, n) = Eigen::MatrixXd::Identity(n, n) * dt;
+    const Eigen::MatrixXd Gb = G.exp().topRightCorner(n, n) * disturbance_jacobian(x);
+    Q += Gb * disturbance_sigma.cwiseAbs2().asDiagonal() * Gb.transpose();
+  }
   return 0.5 * (Q + Q.transpose());
 }
 

@@ -60,8 +60,27 @@ struct SensorNoise {
   double hpm_torque = 5.0;      ///< N·m
 };
 
+/// Process disturbances of the engagement: torques on the driveline's nodes, each held over one
+/// sample interval Δt and drawn anew (independent, normal) at every sample: piecewise constant, so
+/// that a discrete filter represents them exactly without a state of their own (its Q_d gets
+/// Γ b σ² bᵀ Γᵀ, Γ = ∫₀^Δt e^{Aτ} dτ, b the torque's column of ∂f/∂T); the simulation changes them at
+/// events on the samples (gear_shift.hpp). A held sample of σ has the low-frequency spectral density
+/// σ² Δt of a white noise of intensity σ √Δt. 1σ per sample (physical_disturbance() in
+/// shift_estimator.hpp argues the figures); 0: none.
+struct ProcessDisturbance {
+  double engine_torque = 0.0;  ///< N·m on the engine's node: the combustion's cycle-to-cycle variation
+  double road_torque = 0.0;    ///< N·m on the vehicle node (at the wheels): the road's slope
+  /// N·m from the engine's node to the clutch disc's: the slipping clutch's friction fluctuating
+  double clutch_torque = 0.0;
+  bool any() const { return engine_torque > 0.0 || road_torque > 0.0 || clutch_torque > 0.0; }
+  void validate() const;  ///< @throws ParameterError naming the field (each ≥ 0)
+};
+
 struct EstimatorOptions {
   SensorNoise noise;
+  /// The process disturbances the filter knows of (their Q_d: ProcessDisturbance); none by default,
+  /// the truth being then the deterministic simulated shift.
+  ProcessDisturbance disturbance;
   /// Process noise (1σ of w), sized from the modelling errors left once the clutch's friction is a
   /// state, each measured on the simulated 3→4 upshift's engagement (the default shift) from its
   /// second sample on (the first has no command rate for the hold and spans the phase's switch: its
@@ -141,6 +160,7 @@ struct EngagementModel {
   double friction_factor_sigma = 0.15;  ///< φ's initial 1σ
   double hpm_bias_sigma = 10.0;         ///< N·m, b_h's initial 1σ
   Eigen::MatrixXd H, R, Qc;    ///< measurement matrix, its noise, the continuous process noise
+  Eigen::Vector3d disturbance_sigma = Eigen::Vector3d::Zero();  ///< N·m per sample: engine, road, clutch (ProcessDisturbance)
   std::vector<std::string> dof_node;  ///< the simulator's node for each DOF speed
   std::vector<std::string> shaft;     ///< element names, in state order
 
@@ -153,8 +173,12 @@ struct EngagementModel {
   /// and held constant they would lag by half a sample): x⁺ and F.
   void step(const Eigen::VectorXd& x, const Eigen::Vector3d& u, const Eigen::Vector3d& u_rate, double dt,
             Eigen::VectorXd& x_next, Eigen::MatrixXd& F) const;
-  /// Van Loan's discrete process noise at the linearization A.
-  Eigen::MatrixXd discrete_noise(const Eigen::MatrixXd& A, double dt) const;
+  /// The columns of ∂f/∂T of a torque on the engine's node, on the vehicle node and from the engine's
+  /// to the clutch disc's, n×3 (on the engine it moves the brake torque too, through the drag's slope).
+  Eigen::MatrixXd disturbance_jacobian(const Eigen::VectorXd& x) const;
+  /// The discrete process noise at the linearization at (x, u): Van Loan's of Qc, plus the held
+  /// disturbances' Γ b σ² bᵀ Γᵀ.
+  Eigen::MatrixXd discrete_noise(const Eigen::VectorXd& x, const Eigen::Vector3d& u, double dt) const;
   /// The initial estimate's covariance: 2 rad/s, 0.2 mrad, 30 N·m, friction_factor_sigma,
   /// hpm_bias_sigma (1σ).
   Eigen::MatrixXd initial_covariance() const;

@@ -97,6 +97,7 @@ GearShiftOptions GearShiftOptions::resolved(const VehicleConfig& vehicle) const 
     o.estimator.validate();
     positive("estimator_interval", o.estimator_interval);
   }
+  o.disturbance.validate();
   o.powertrain.validate();
   o.integrator.validate();
   return o;
@@ -163,8 +164,8 @@ class GearShiftSystem final : public HybridSystem {
   }
 
   // Events: the plant's friction elements, the phase's own end, the HPA's minimum, the phase's time
-  // limit, the estimator's next sample.
-  int event_count() const override { return plant_.event_count() + 4; }
+  // limit, the estimator's next sample, the disturbances' next sample.
+  int event_count() const override { return plant_.event_count() + 5; }
   void event_functions(double t, std::span<const double> y, std::span<double> g) override {
     const Control c = control(t, y);
     const int nf = plant_.event_count();
@@ -185,6 +186,7 @@ class GearShiftSystem final : public HybridSystem {
                          phase_ == ShiftPhase::kClutchEngagement;
     g[nf + 2] = limited ? phase_start_ + o_.max_phase_time - t : 1.0;
     g[nf + 3] = ekf_ && phase_ == ShiftPhase::kClutchEngagement ? next_sample_ - t : 1.0;
+    g[nf + 4] = disturbance_noise_ && phase_ == ShiftPhase::kClutchEngagement ? disturbance_index_ * disturbance_interval_ - t : 1.0;
   }
   int event_direction(int i) const override {
     const int nf = plant_.event_count();
@@ -194,8 +196,10 @@ class GearShiftSystem final : public HybridSystem {
   bool handle_events(double t, std::span<double> y, std::span<const int> found) override {
     const int nf = plant_.event_count();
     fired_.assign(found.begin(), found.begin() + nf);
-    // The estimator's sample alone changes only the LQR's input (the command states' derivatives).
-    sample_only_ = found[nf + 3] != 0 && std::count(found.begin(), found.end(), 0) + 1 == static_cast<long>(found.size());
+    // The estimator's and the disturbances' samples alone change only the right-hand side's value (the
+    // LQR's input, constant torques on nodes).
+    const long samples = (found[nf + 3] != 0) + (found[nf + 4] != 0);
+    sample_only_ = samples > 0 && std::count(found.begin(), found.end(), 0) + samples == static_cast<long>(found.size());
     if (found[nf + 1])
       return stop(t, format_printf("the HPA reaches its minimum pressure %g MPa at t = %.3f s (%s)",
                                    plant_.vehicle().hpa.pressure_min / 1e6, t, shift_phase_name(phase_)));
@@ -203,6 +207,7 @@ class GearShiftSystem final : public HybridSystem {
       return stop(t, format_printf("%s does not end within %g s (t = %.3f s)", shift_phase_name(phase_),
                                    o_.max_phase_time, t));
     if (found[nf + 3]) estimator_sample(t, y);
+    if (found[nf + 4]) draw_disturbance();
     if (found[nf]) {
       if (phase_ == ShiftPhase::kSynchronizing) {
         select_target_gear(t);
@@ -389,6 +394,11 @@ class GearShiftSystem final : public HybridSystem {
         break;
       case ShiftPhase::kEngineSpeed: start_engagement(t, y, c); break;
       case ShiftPhase::kClutchEngagement:
+        if (disturbance_noise_) {
+          plant_.set_external_torque(plant_.engine_node(), 0.0);
+          plant_.set_external_torque(plant_.clutch_node(), 0.0);
+          plant_.set_external_torque(plant_.vehicle_node(), 0.0);
+        }
         te7_ = y[te_];
         th7_ = c.hpm_torque_ref;
         y[tc_] = clutch_max_;  // locked: the clutch closes fully
@@ -433,6 +443,23 @@ class GearShiftSystem final : public HybridSystem {
     if (!gains_->ok()) throw InfeasibleError("gear shift: the engagement LQR is ill posed over its window: " + gains_->message);
     enter(ShiftPhase::kClutchEngagement, t);
     if (model_) start_estimator(t, y);
+    if (o_.disturbance.any()) {
+      disturbance_noise_.emplace(o_.disturbance_seed);
+      disturbance_interval_ = 1.0 / o_.integrator.output_rate;
+      disturbance_index_ = std::floor(t / disturbance_interval_);  // the recorded sample before t
+      draw_disturbance();
+    }
+  }
+
+  // The disturbances held until the next sample (gear_shift.hpp).
+  void draw_disturbance() {
+    const double engine = o_.disturbance.engine_torque * (*disturbance_noise_)();
+    const double road = o_.disturbance.road_torque * (*disturbance_noise_)();
+    const double clutch = o_.disturbance.clutch_torque * (*disturbance_noise_)();
+    plant_.set_external_torque(plant_.engine_node(), engine - clutch);
+    plant_.set_external_torque(plant_.clutch_node(), clutch);
+    plant_.set_external_torque(plant_.vehicle_node(), road);
+    ++disturbance_index_;
   }
 
   // The true state in the estimator's coordinates (its DOFs are nodes of the plant's network).
@@ -459,7 +486,7 @@ class GearShiftSystem final : public HybridSystem {
     ekf_.emplace(model_->initial_estimate(x_true, *noise_), P0);
     u_ = Eigen::Vector3d(c.cmd.engine_torque, y[tc_], c.hpm_torque_ref);
     u_rate_.setZero();
-    Qd_ = model_->discrete_noise(model_->jacobian(x_true, u_), o_.estimator_interval);
+    Qd_ = model_->discrete_noise(x_true, u_, o_.estimator_interval);
     R_chol_ = model_->R.llt().matrixL();
     next_sample_ = t + o_.estimator_interval;
   }
@@ -501,6 +528,8 @@ class GearShiftSystem final : public HybridSystem {
   Eigen::MatrixXd Qd_, R_chol_;
   Eigen::Vector3d u_ = Eigen::Vector3d::Zero(), u_rate_ = Eigen::Vector3d::Zero();  // the held commands, their last rate
   double next_sample_ = 0.0;
+  std::optional<control::NormalNoise> disturbance_noise_;  // with disturbances, from the engagement on
+  double disturbance_interval_ = 1e-3, disturbance_index_ = 0.0;  // the next draw at index × interval
   bool sample_only_ = false;  // the last event was the estimator's sample alone
   std::vector<ShiftPhaseRecord> phases_;
   std::vector<EventRecord> events_;

@@ -84,6 +84,13 @@ struct GearShiftOptions {
   bool estimated_feedback = false;
   EstimatorOptions estimator;
   double estimator_interval = 1e-3;  ///< s (1 kHz)
+  /// Process disturbances over the clutch engagement (engagement_model.hpp: torques on the engine's
+  /// and the vehicle's nodes), held over each output sample interval (1/integrator.output_rate, on the
+  /// recorded samples' grid) and drawn anew at each (an event), seeded by `disturbance_seed`: the
+  /// truth of a Monte-Carlo run of its own (shift_estimator.hpp). None by default; the rest of the
+  /// shift is undisturbed, so every run enters the engagement from the same state.
+  ProcessDisturbance disturbance;
+  std::uint64_t disturbance_seed = 1;
   /// Grouped difference-quotient Jacobians (hybrid_system.hpp): the shift has no grazing event.
   IntegratorOptions integrator = grouped_jacobian_integrator();
   /// @throws ParameterError naming the field (impossible gear pairs, a speed beyond the gear's range…)

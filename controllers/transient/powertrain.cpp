@@ -97,6 +97,7 @@ Powertrain::Powertrain(const VehicleConfig& vehicle, const PowertrainOptions& op
   actuator_ = m + 4;
   hpa_oil_ = actuator_ + HpmActuator::kStates;
   torque_.assign(driveline_.nodes(), 0.0);
+  external_.assign(driveline_.nodes(), 0.0);
   capacity_.assign(driveline_.frictions(), 0.0);
   mech_dot_.assign(m, 0.0);
   forces_ = driveline_.make_forces();
@@ -174,7 +175,7 @@ double Powertrain::stored_energy(std::span<const double> y) const {
 
 double Powertrain::energy_residual_relative(std::span<const double> y_start, std::span<const double> y_end,
                                             std::span<const double> q) const {
-  const double input = q[kCombustion] + q[kHpmShaft];
+  const double input = q[kCombustion] + q[kHpmShaft] + q[kExternal];
   double losses = q[kAero] + q[kDamping];
   for (int f = 0; f < driveline_.frictions(); ++f) losses += q[kFriction0 + f];
   const double stored = stored_energy(y_end) - stored_energy(y_start);
@@ -201,9 +202,9 @@ std::size_t Powertrain::sample_driveline(std::span<const double> y, const Powert
 }
 
 void Powertrain::loads(std::span<const double> y, std::span<double> torque, std::span<double> capacity) {
-  std::fill(torque.begin(), torque.end(), 0.0);
+  std::copy(external_.begin(), external_.end(), torque.begin());
   const double we = y[engine_node_];
-  torque[engine_node_] = y[engine_torque_];
+  torque[engine_node_] += y[engine_torque_];
   if (has_hpm()) {
     x_ = actuator_model_.displacement(y.subspan(actuator_, HpmActuator::kStates));
     p_hpa_ = hpa_pressure(y);
@@ -212,7 +213,7 @@ void Powertrain::loads(std::span<const double> y, std::span<double> torque, std:
     // (kinetic at the rotor's speed; Coulomb's part alone at rest), so a declutched rotor comes to rest.
     const double wh = y[hpm_node_];
     hp_ = hpm_.evaluate(x_, dp_, wh != 0.0 ? wh : 1e-300);
-    torque[hpm_node_] = hp_.torque_ideal;
+    torque[hpm_node_] += hp_.torque_ideal;
     capacity[hpm_friction_] = hp_.torque_loss;
     capacity[hpm_clutch_] = hpm_clutch_gain() * std::max(y[hpm_clutch_force_], 0.0);
   }
@@ -223,7 +224,7 @@ void Powertrain::loads(std::span<const double> y, std::span<double> torque, std:
                                   : synchronizer_gain() * std::max(y[synchronizer_force_], 0.0);
   const auto& v = vehicle_.vehicle;
   const double speed = y[vehicle_node_] * v.wheel_radius;
-  torque[vehicle_node_] = -0.5 * v.air_density * v.frontal_area * v.drag_coefficient * speed * std::abs(speed) *
+  torque[vehicle_node_] += -0.5 * v.air_density * v.frontal_area * v.drag_coefficient * speed * std::abs(speed) *
                           v.wheel_radius;
   capacity[engine_clutch_] = engine_clutch_gain() * std::max(y[engine_clutch_force_], 0.0);
   drag_ = engine_.drag_torque(std::abs(we));
@@ -287,10 +288,12 @@ void Powertrain::quadratures(std::span<const double> y, const PowertrainCommand&
     q[kHpmShaft] = hp_.torque_ideal * wh;
     q[kHydraulic] = dp_ * hp_.flow_from_hpa;
   }
-  q[kAero] = -torque_[vehicle_node_] * y[vehicle_node_];
+  q[kAero] = -(torque_[vehicle_node_] - external_[vehicle_node_]) * y[vehicle_node_];
   q[kDamping] = forces_.damping_power;
   const double brake = y[engine_torque_] + drag_;
   q[kFuel] = cmd.engine_fuelled && we > 0.0 ? engine_.fuel_rate(we, brake) : 0.0;
+  q[kExternal] = 0.0;
+  for (std::size_t n = 0; n < external_.size(); ++n) q[kExternal] += external_[n] * y[n];
   for (int f = 0; f < driveline_.frictions(); ++f) q[kFriction0 + f] = forces_.friction_power[f];
 }
 

@@ -120,8 +120,9 @@ class Powertrain {
   int actuator_state() const { return actuator_; }
   int hpa_oil_state() const { return hpa_oil_; }
   /// The quadratures, J (fuel in kg), in this order (kHpmShaft: the HPM's ideal torque's work; its
-  /// losses are in the friction terms; kFriction0 + f: friction element f's work):
-  enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kFriction0 };
+  /// losses are in the friction terms; kExternal: the external torques' work; kFriction0 + f:
+  /// friction element f's work):
+  enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kExternal, kFriction0 };
   int quadrature_count() const { return kFriction0 + driveline_.frictions(); }
   void quadratures(std::span<const double> y, const PowertrainCommand& cmd, std::span<double> qdot);
 
@@ -174,6 +175,13 @@ class Powertrain {
     if (driveline_.contact(friction) == Contact::kStuck) driveline_.set_contact(friction, Contact::kSlipping, 0);
     invalidate();
   }
+  /// An external torque on a node (N·m, in the node's coordinates; a process disturbance such as the
+  /// road's or the combustion's), constant until set again: a change of the discrete state, so set it
+  /// at an event. Its work is a quadrature (kExternal), an input of the energy balance.
+  void set_external_torque(int node, double torque) {
+    external_.at(static_cast<std::size_t>(node)) = torque;
+    invalidate();
+  }
   const PowertrainOptions& options() const { return options_; }
   double gear_ratio() const;
   /// N·m of clutch capacity per N of normal force.
@@ -222,6 +230,7 @@ class Powertrain {
   int engine_torque_ = 0, engine_clutch_force_ = 0, hpm_clutch_force_ = 0, synchronizer_force_ = 0, actuator_ = 0;
   int hpa_oil_ = 0;
   std::vector<double> torque_, capacity_, mech_dot_;
+  std::vector<double> external_;  // N·m per node
 };
 
 }  // namespace hhv::transient

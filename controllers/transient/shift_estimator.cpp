@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <numbers>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/units.hpp"
 
 namespace hhv::transient {
 
@@ -34,6 +37,9 @@ Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
   Truth t;
   for (std::size_t k = 0; k < tr.time.size(); ++k) {
     if (phase[k] != static_cast<double>(ShiftPhase::kClutchEngagement)) continue;
+    // The model's clutch torque drives the disc forward: a disturbed run whose disc overtakes the engine
+    // before the clutch locks ends its truth there.
+    if (speed[m.engine][k] <= speed[m.clutch][k]) break;
     Eigen::VectorXd x(m.n);
     for (int d = 0; d < m.dofs; ++d) x(d) = speed[d][k];
     for (int e = 0; e < m.shafts; ++e) x(m.dofs + e) = twist[e][k];
@@ -126,21 +132,23 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
   return r;
 }
 
-EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& run, const EstimatorOptions& options,
+// The runs over their truths: one shared by all (the simulated shift, or the filter's own model's
+// draws from it) or one each (the stochastic truths); the per-step means over the steps all runs have.
+EstimationResult run_filters(const EngagementModel& m, const std::vector<Truth>& truths, const EstimatorOptions& options,
                              bool synthetic) {
-  HHV_THROW_UNLESS(vehicle.has_hydraulics(), "estimator: the engagement EKF is the PHHV's (it measures the HPM)");
-  HHV_THROW_UNLESS(run.completed, "estimator: the shift did not complete: " + run.message);
-  const EngagementModel m = engagement_model(vehicle, run.options.powertrain.driveline, run.options.to_gear, options);
-  const Truth truth = truth_of(run, m);
-  const double dt = truth.time[1] - truth.time[0];
-  const Eigen::MatrixXd Qd = m.discrete_noise(m.jacobian(truth.x[0], truth.u[0]), dt);
+  const Truth& first = truths.front();
+  const double dt = first.time[1] - first.time[0];
+  const Eigen::MatrixXd Qd = m.discrete_noise(first.x[0], first.u[0], dt);
   std::vector<RunFigures> figures(options.runs);
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < options.runs; ++r)
-    figures[r] = filter_run(m, truth, options.seed + static_cast<std::uint64_t>(r), synthetic, Qd, r == 0);
+    figures[r] = filter_run(m, truths[truths.size() == 1 ? 0 : r], options.seed + static_cast<std::uint64_t>(r), synthetic, Qd,
+                            r == 0);
   EstimationResult out;
   out.runs = options.runs;
-  out.samples = static_cast<int>(truth.x.size()) - 1;
+  std::size_t samples = figures.front().nees.size();
+  for (const auto& f : figures) samples = std::min(samples, f.nees.size());
+  out.samples = static_cast<int>(samples);
   double ss = 0.0, st = 0.0, os = 0.0, ot = 0.0, ff = 0.0, fe = 0.0, sb = 0.0;
   for (const auto& f : figures) {  // in run order: the same sums on any thread count
     ff += f.friction_factor;
@@ -179,7 +187,7 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   out.nees_in_bounds = static_cast<double>(nees_in) / out.samples;
   out.nees_above_bounds = static_cast<double>(nees_above) / out.samples;
   out.nis_in_bounds = static_cast<double>(nis_in) / out.samples;
-  out.time.assign(truth.time.begin() + 1, truth.time.end());
+  out.time.assign(first.time.begin() + 1, first.time.end());
   const auto& f0 = figures.front();
   out.clutch_speed_estimate = f0.speed_est;
   out.clutch_speed_sigma = f0.speed_sigma;
@@ -192,10 +200,22 @@ EstimationResult run_filters(const VehicleConfig& vehicle, const GearShiftRun& r
   return out;
 }
 
+EngagementModel shift_model(const VehicleConfig& vehicle, const GearShiftRun& run, const EstimatorOptions& options) {
+  HHV_THROW_UNLESS(vehicle.has_hydraulics(), "estimator: the engagement EKF is the PHHV's (it measures the HPM)");
+  HHV_THROW_UNLESS(run.completed, "estimator: the shift did not complete: " + run.message);
+  return engagement_model(vehicle, run.options.powertrain.driveline, run.options.to_gear, options);
+}
+
 }  // namespace
 
 namespace {
 constexpr double kTruthRelativeTolerance = 1e-8, kTruthAbsoluteTolerance = 1e-10;  // header
+// physical_disturbance() (header): ISO 8608's class A road (G_d(n₀) = 16·10⁻⁶ m³ at n₀ = 0.1 cycle/m)
+// and a diesel's cycle-to-cycle variation of the indicated work (COV 2 %).
+constexpr double kRoadClassA = 16e-6, kIsoReferenceFrequency = 0.1, kCombustionVariation = 0.02;
+constexpr double kClutchFrictionVariation = 0.02, kClutchFrictionCorrelation = 1e-3;  // 1, s
+// The truths' disturbance streams are seeded apart from the filters' noise (seed + r).
+constexpr std::uint64_t kDisturbanceStream = std::uint64_t{1} << 32;
 }  // namespace
 
 IntegratorOptions estimation_truth_integrator(IntegratorOptions integrator) {
@@ -215,12 +235,75 @@ EstimationResult estimate_engagement(const VehicleConfig& vehicle, const GearShi
                                            "need rtol <= %g, atol <= %g (estimation_truth_integrator)",
                                            used.relative_tolerance, used.absolute_tolerance, kTruthRelativeTolerance,
                                            kTruthAbsoluteTolerance));
-  return run_filters(vehicle, truth, options, false);
+  const EngagementModel m = shift_model(vehicle, truth, options);
+  return run_filters(m, {truth_of(truth, m)}, options, false);
 }
 
 EstimationResult model_consistency(const VehicleConfig& vehicle, const GearShiftRun& truth,
                                    const EstimatorOptions& options) {
-  return run_filters(vehicle, truth, options, true);
+  const EngagementModel m = shift_model(vehicle, truth, options);
+  return run_filters(m, {truth_of(truth, m)}, options, true);
+}
+
+ProcessDisturbance physical_disturbance(const VehicleConfig& vehicle, const GearShiftRun& shift) {
+  HHV_THROW_UNLESS(shift.completed, "estimator: the shift did not complete: " + shift.message);
+  const auto& tr = shift.trajectory;
+  const auto phase = tr.column("phase");
+  const auto speed = tr.column("vehicle_speed_m_per_s"), we = tr.column("speed_engine_rad_per_s"),
+             brake = tr.column("engine_torque_Nm"), tc = tr.column("torque_engine_clutch_Nm");
+  const EngineModel engine(vehicle.engine);
+  double v = 0.0, w = 0.0, indicated = 0.0, clutch = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < tr.time.size(); ++k) {
+    if (phase[k] != static_cast<double>(ShiftPhase::kClutchEngagement)) continue;
+    v += speed[k];
+    w += we[k];
+    indicated += brake[k] - engine.drag_torque(std::abs(we[k]));  // the drag is negative
+    clutch += tc[k];
+    ++n;
+  }
+  HHV_THROW_UNLESS(n > 0, "estimator: the shift has no clutch engagement");
+  v /= n;
+  w /= n;
+  indicated /= n;
+  clutch /= n;
+  const double dt = 1.0 / shift.options.integrator.output_rate;
+  const double weight_torque = vehicle.vehicle.mass * units::kGravity * vehicle.vehicle.wheel_radius;
+  const double slope_density = std::pow(2.0 * std::numbers::pi * kIsoReferenceFrequency, 2) * kRoadClassA;
+  const double firing_interval = 4.0 * std::numbers::pi / (vehicle.engine.cylinders * w);
+  ProcessDisturbance d;
+  d.road_torque = weight_torque * std::sqrt(slope_density / (2.0 * v * dt));
+  d.engine_torque = kCombustionVariation * indicated * std::sqrt(firing_interval / dt);
+  d.clutch_torque = kClutchFrictionVariation * clutch * std::sqrt(kClutchFrictionCorrelation / dt);
+  return d;
+}
+
+EstimationResult stochastic_truth_consistency(const VehicleConfig& vehicle, const GearShiftOptions& shift,
+                                              const EstimatorOptions& options) {
+  HHV_THROW_UNLESS(options.disturbance.any(), "estimator: a stochastic truth needs process disturbances");
+  std::vector<GearShiftRun> runs(options.runs);
+  std::vector<std::exception_ptr> failed(options.runs);
+#pragma omp parallel for schedule(dynamic)
+  for (int r = 0; r < options.runs; ++r) {
+    try {
+      GearShiftOptions o = shift;
+      o.integrator = estimation_truth_integrator(o.integrator);
+      o.disturbance = options.disturbance;
+      o.disturbance_seed = options.seed + static_cast<std::uint64_t>(r) + kDisturbanceStream;
+      runs[r] = simulate_gear_shift(vehicle, o);
+    } catch (...) {
+      failed[r] = std::current_exception();
+    }
+  }
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  const EngagementModel m = shift_model(vehicle, runs.front(), options);
+  std::vector<Truth> truths;
+  for (const auto& run : runs) {
+    HHV_THROW_UNLESS(run.completed, "estimator: a disturbed shift did not complete: " + run.message);
+    truths.push_back(truth_of(run, m));
+  }
+  return run_filters(m, truths, options, false);
 }
 
 }  // namespace hhv::transient

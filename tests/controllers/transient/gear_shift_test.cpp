@@ -1,5 +1,5 @@
 // Power-on gear shifting (thesis §6.2): the PHHV against the original truck at the same operating
-// point (Fig. 6.6 e–f, Fig. 6.7), the energy balance, and the refusals.
+// point (Fig. 6.6 e–f, Fig. 6.7), the energy balance (with process disturbances too), and the refusals.
 #include "controllers/transient/gear_shift.hpp"
 
 #include <gtest/gtest.h>
@@ -56,6 +56,25 @@ TEST(GearShift, InputWorkBalancesStoredEnergyDampingAndFrictionToOnePartPerMilli
   const GearShiftRun run = simulate_gear_shift(load_vehicle("phhv"), o);
   ASSERT_TRUE(run.completed) << run.message;
   EXPECT_LT(std::abs(run.metrics.energy_residual_relative), 1e-6);
+}
+
+TEST(GearShift, ProcessDisturbancesChangeTheShiftByTheirSeedAndTheirWorkBalancesToo) {
+  GearShiftOptions o;
+  o.integrator.relative_tolerance = 1e-9;
+  o.integrator.absolute_tolerance = 1e-9;
+  o.disturbance.engine_torque = 10.0;  // N·m per 1 ms sample
+  o.disturbance.road_torque = 500.0;
+  o.disturbance.clutch_torque = 5.0;
+  const VehicleConfig phhv = load_vehicle("phhv");
+  const GearShiftRun a = simulate_gear_shift(phhv, o), again = simulate_gear_shift(phhv, o);
+  o.disturbance_seed = 2;
+  const GearShiftRun b = simulate_gear_shift(phhv, o);
+  ASSERT_TRUE(a.completed) << a.message;
+  ASSERT_TRUE(b.completed) << b.message;
+  // Their work is an input of the balance (Powertrain::kExternal).
+  EXPECT_LT(std::abs(a.metrics.energy_residual_relative), 1e-6);
+  EXPECT_EQ(a.trajectory.values, again.trajectory.values);
+  EXPECT_NE(a.metrics.clutch_work, b.metrics.clutch_work);
 }
 
 TEST(GearShift, TheLqrFedByTheEkfShiftsAsWellAsWithTheTrueState) {

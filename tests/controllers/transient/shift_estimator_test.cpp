@@ -1,10 +1,15 @@
 // The engagement EKF of thesis §6.3: consistent on its own model; on the simulated shift its NIS
-// consistent, its NEES never above its bounds but conservative (not yet consistent step by step), the clutch's friction factor
-// and the HPM's torque bias learnt, better than the model alone; deterministic for any thread count.
+// consistent, its NEES never above its bounds but conservative (not consistent step by step), the
+// clutch's friction factor and the HPM's torque bias learnt, better than the model alone; on 50
+// truths of their own, simulated with physical process disturbances, its NEES and NIS means within
+// their bounds (half the NEES's steps); deterministic for any thread count.
 #include "controllers/transient/shift_estimator.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
+
+#include <cmath>
+#include <numbers>
 
 #include "core/error.hpp"
 #include "core/vehicle_config.hpp"
@@ -89,6 +94,58 @@ TEST(ShiftEstimator, EstimatesTheUnmeasuredClutchSpeedAndTorqueBetterThanTheMode
   EXPECT_LT(r.rms_clutch_torque, 5.0);  // N·m: 4.46
 }
 
+// The disturbances of physical_disturbance() at the default upshift's engagement, where the vehicle
+// runs at 9.94 m/s, the engine at 193.4 rad/s with an indicated torque of 17.8 N·m, the clutch carries
+// 135.0 N·m (means over the engagement).
+EstimatorOptions disturbed() {
+  EstimatorOptions o;
+  o.disturbance = physical_disturbance(phhv(), upshift());
+  return o;
+}
+
+// The consistency test with a truth per run: 50 disturbed shifts (seeds 1–50), each filtered once.
+const EstimationResult& on_stochastic_truths() {
+  static const EstimationResult r = stochastic_truth_consistency(phhv(), upshift().options, disturbed());
+  return r;
+}
+
+TEST(ShiftEstimator, TheDisturbancesFollowFromTheRoadClassTheCombustionsAndTheClutchsScatter) {
+  const ProcessDisturbance d = disturbed().disturbance;
+  // ISO 8608 class A: the slope's density (2π 0.1)² 16e-6 m, M g R_w = 7000 · 9.81 · 0.439 N·m.
+  const double slope = std::pow(2.0 * std::numbers::pi * 0.1, 2) * 16e-6;
+  EXPECT_NEAR(d.road_torque, 7000.0 * 9.81 * 0.439 * std::sqrt(slope / (2.0 * 9.94 * 1e-3)), 0.5);  // 537 N·m
+  // 2 % of the indicated torque, over the firing interval of 4 cylinders: 4π/(4 · 193.4 rad/s).
+  EXPECT_NEAR(d.engine_torque, 0.02 * 17.77 * std::sqrt(std::numbers::pi / 193.4 / 1e-3), 0.01);  // 1.43 N·m
+  EXPECT_NEAR(d.clutch_torque, 0.02 * 135.0, 0.01);                                               // 2.70 N·m
+}
+
+TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNeesAndNisMeansLieWithinTheirBounds) {
+  // Measured: NEES 14.72 in [14.47, 17.61], 50.0 % of the steps within, 5.3 % above (the first
+  // 60 ms, up to 17.5); NIS 5.98, 97.2 % within. Conservative still over the last 80 ms (the NEES
+  // 12–13): the clutch torque's, the friction factor's and the engine torque's white noises, which no
+  // disturbance of the truth matches, keep their P up (docs/transient-control.md).
+  const EstimationResult& r = on_stochastic_truths();
+  ASSERT_EQ(r.runs, 50);
+  EXPECT_GT(r.samples, 300);  // the shortest of the 50 engagements
+  EXPECT_GE(r.nees_mean, r.nees_bounds.low);
+  EXPECT_LE(r.nees_mean, r.nees_bounds.high);
+  EXPECT_GE(r.nis_mean, r.nis_bounds.low);
+  EXPECT_LE(r.nis_mean, r.nis_bounds.high);
+  EXPECT_GE(r.nees_in_bounds, 0.45);
+  EXPECT_LE(r.nees_above_bounds, 0.08);
+  EXPECT_GE(r.nis_in_bounds, 0.93);
+  EXPECT_LT(r.rms_clutch_speed, 0.25);   // rad/s: 0.169
+  EXPECT_LT(r.rms_clutch_torque, 5.0);   // N·m: 4.50
+}
+
+TEST(ShiftEstimator, TheSameFilterOnTheOneDeterministicShiftFailsTheTest) {
+  // The filter that knows the disturbances, scored against the undisturbed shift: NEES 6.51, 1.5 % of
+  // the steps within its bounds (its deterministic errors far smaller than the filter's P).
+  const EstimationResult r = estimate_engagement(phhv(), upshift(), disturbed());
+  EXPECT_LT(r.nees_mean, r.nees_bounds.low);
+  EXPECT_LT(r.nees_in_bounds, 0.05);
+}
+
 TEST(ShiftEstimator, TheSameSeedGivesTheSameBitsOnOneThreadAndOnTwo) {
   EstimatorOptions o;
   o.runs = 6;
@@ -99,6 +156,15 @@ TEST(ShiftEstimator, TheSameSeedGivesTheSameBitsOnOneThreadAndOnTwo) {
   EXPECT_EQ(a.rms_clutch_torque, b.rms_clutch_torque);
   EXPECT_EQ(a.nees_mean, b.nees_mean);
   EXPECT_EQ(a.clutch_speed_estimate, b.clutch_speed_estimate);
+  EstimatorOptions d = disturbed();
+  d.runs = 3;
+  omp_set_num_threads(1);
+  const EstimationResult c = stochastic_truth_consistency(phhv(), upshift().options, d);
+  omp_set_num_threads(2);
+  const EstimationResult e = stochastic_truth_consistency(phhv(), upshift().options, d);
+  EXPECT_EQ(c.nees_mean, e.nees_mean);
+  EXPECT_EQ(c.nis_mean, e.nis_mean);
+  EXPECT_EQ(c.clutch_torque_estimate, e.clutch_torque_estimate);
 }
 
 }  // namespace
