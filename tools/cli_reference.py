@@ -40,6 +40,7 @@ COMMANDS = [
     ("launch", "launch --end-time 2"),
     ("mode-switch", "mode-switch --end-time 4"),
     ("gearshift", "gearshift"),
+    ("gearshift --estimator ekf", "gearshift --estimator ekf --runs 2"),
     ("shift-capability", "shift-capability --cycle ece15 --grid-pressure 21 --grid-displacement 11 --threads 1"),
     ("ihv-study", "ihv-study --cycle ece15 --grid-soc 11 --grid-pressure 9 --oil-volume-points 9 --threads 1"),
     ("experiments", "experiments"),

@@ -1,7 +1,9 @@
 // `hhv gearshift --from G --to G' [--vehicle phhv|original|FILE] [--speed-kmh V] [--pedal P]
 // [--pressure-MPa P] [-o F.h5] [--json]`: a power-on gear shift in the time domain (thesis §6.2,
 // controllers/transient/gear_shift.hpp). `--compare` runs the original truck at the same operating
-// point beside the PHHV (Fig. 6.6 e–f). JSON: the shift's metrics and phases (a list with --compare);
+// point beside the PHHV (Fig. 6.6 e–f). `--estimator ekf` adds the EKF's figures against the shift
+// (deterministic truth), on its own model, and on --runs truths of their own simulated with physical
+// process disturbances (stochastic_truth). JSON: the shift's metrics and phases (a list with --compare);
 // HDF5: every signal as /series (or /runs/<vehicle>/series), with units.
 #include <CLI/CLI.hpp>
 
@@ -89,7 +91,8 @@ void run_gearshift(const GearShiftCommand& c) {
   }
   for (const auto& r : runs)
     if (!r.completed) throw InfeasibleError(r.message);
-  std::optional<transient::EstimationResult> ekf, consistency;
+  std::optional<transient::EstimationResult> ekf, consistency, stochastic;
+  transient::ProcessDisturbance disturbance;
   std::optional<transient::GearShiftRun> closed_loop;
   if (c.estimator == "ekf") {
     transient::EstimatorOptions eo;
@@ -102,6 +105,10 @@ void run_gearshift(const GearShiftCommand& c) {
     if (!truth.completed) throw InfeasibleError("the estimator's truth: " + truth.message);
     ekf = transient::estimate_engagement(vehicles[0].second, truth, eo);
     consistency = transient::model_consistency(vehicles[0].second, truth, eo);
+    // Bar-Shalom's test done with a truth per run: the shift simulated with physical disturbances.
+    transient::EstimatorOptions disturbed = eo;
+    disturbance = disturbed.disturbance = transient::physical_disturbance(vehicles[0].second, truth);
+    stochastic = transient::stochastic_truth_consistency(vehicles[0].second, runs[0].options, disturbed);
     transient::GearShiftOptions o = runs[0].options;
     o.estimated_feedback = true;
     o.estimator = eo;
@@ -132,6 +139,20 @@ void run_gearshift(const GearShiftCommand& c) {
                                 {"nis_in_bounds_share", consistency->nis_in_bounds},
                                 {"nees_bounds", {consistency->nees_bounds.low, consistency->nees_bounds.high}},
                                 {"nis_bounds", {consistency->nis_bounds.low, consistency->nis_bounds.high}}};
+      j["stochastic_truth"] = {{"runs", stochastic->runs},
+                               {"samples", stochastic->samples},
+                               {"disturbance_engine_torque_Nm", disturbance.engine_torque},
+                               {"disturbance_road_torque_Nm", disturbance.road_torque},
+                               {"disturbance_clutch_torque_Nm", disturbance.clutch_torque},
+                               {"nees_mean", stochastic->nees_mean},
+                               {"nis_mean", stochastic->nis_mean},
+                               {"nees_in_bounds_share", stochastic->nees_in_bounds},
+                               {"nees_above_bounds_share", stochastic->nees_above_bounds},
+                               {"nis_in_bounds_share", stochastic->nis_in_bounds},
+                               {"nees_bounds", {stochastic->nees_bounds.low, stochastic->nees_bounds.high}},
+                               {"nis_bounds", {stochastic->nis_bounds.low, stochastic->nis_bounds.high}},
+                               {"ekf_rms_clutch_speed_rad_s", stochastic->rms_clutch_speed},
+                               {"ekf_rms_clutch_torque_Nm", stochastic->rms_clutch_torque}};
       j["closed_loop"] = run_json(vehicles[0].first + " (LQR fed by the EKF)", *closed_loop);
       j["closed_loop"].erase("events");
     }
@@ -161,6 +182,13 @@ void run_gearshift(const GearShiftCommand& c) {
                   ekf->runs, ekf->rms_clutch_speed, ekf->open_loop_rms_clutch_speed, ekf->rms_clutch_torque,
                   ekf->open_loop_rms_clutch_torque, ekf->nees_mean, ekf->nis_mean, ekf->friction_factor_mean,
                   ekf->friction_factor_true);
+    if (stochastic)
+      std::printf("EKF on %d truths of their own (disturbances per 1 ms sample: engine %.2f, road %.0f, clutch %.2f "
+                  "N·m): NEES %.2f in [%.2f, %.2f] (%.0f %% of the steps within, %.0f %% above), NIS %.2f (%.0f %% within)\n",
+                  stochastic->runs, disturbance.engine_torque, disturbance.road_torque, disturbance.clutch_torque,
+                  stochastic->nees_mean, stochastic->nees_bounds.low, stochastic->nees_bounds.high,
+                  100.0 * stochastic->nees_in_bounds, 100.0 * stochastic->nees_above_bounds, stochastic->nis_mean,
+                  100.0 * stochastic->nis_in_bounds);
   }
   if (!c.out.output.empty()) {
     ResultFile file(c.out.output, command_line(), to_toml(vehicles[0].second));
@@ -203,7 +231,10 @@ void add_gearshift_command(CLI::App& app) {
   sub->add_option("--estimator", c->estimator, "none, or ekf: estimate the clutch speed and torque (thesis 6.3)")
       ->check(CLI::IsMember({"none", "ekf"}))
       ->capture_default_str();
-  sub->add_option("--runs", c->runs, "Monte-Carlo runs of the EKF (noise seeds seed, seed+1, ...)")->capture_default_str();
+  sub->add_option("--runs", c->runs,
+                  "Monte-Carlo runs of the EKF (noise seeds seed, seed+1, ...), and as many disturbed truths for its "
+                  "consistency test")
+      ->capture_default_str();
   sub->add_option("--seed", c->seed, "first noise seed")->capture_default_str();
   c->vehicle.add_to(*sub);
   c->out.add_to(*sub);
