@@ -72,7 +72,10 @@ struct ProcessDisturbance {
   double road_torque = 0.0;    ///< N·m on the vehicle node (at the wheels): the road's slope
   /// N·m from the engine's node to the clutch disc's: the slipping clutch's friction fluctuating
   double clutch_torque = 0.0;
-  bool any() const { return engine_torque > 0.0 || road_torque > 0.0 || clutch_torque > 0.0; }
+  /// 1/√s: the clutch's friction coefficient drifting, a random walk (its factor's increments
+  /// σ √Δt at each sample; the filter's φ is the same walk, friction_factor_noise)
+  double friction_factor_walk = 0.0;
+  bool any() const { return engine_torque > 0.0 || road_torque > 0.0 || clutch_torque > 0.0 || friction_factor_walk > 0.0; }
   void validate() const;  ///< @throws ParameterError naming the field (each ≥ 0)
 };
 

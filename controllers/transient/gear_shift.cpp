@@ -245,6 +245,7 @@ class GearShiftSystem final : public HybridSystem {
              {"engine_torque_command_Nm", "N*m"},
              {"engine_clutch_capacity_Nm", "N*m"},
              {"engine_clutch_torque_command_Nm", "N*m"},
+             {"engine_clutch_friction_factor", "1"},
              {"synchronizer_torque_Nm", "N*m"},
              {"hpm_torque_Nm", "N*m"},
              {"hpm_torque_reference_Nm", "N*m"},
@@ -270,6 +271,7 @@ class GearShiftSystem final : public HybridSystem {
     v[k++] = c.cmd.engine_torque;
     v[k++] = m.engine_clutch_capacity;
     v[k++] = y[tc_];
+    v[k++] = plant_.engine_clutch_friction_factor();
     v[k++] = m.synchronizer_torque;
     v[k++] = m.hpm_torque;
     v[k++] = c.hpm_torque_ref;
@@ -459,6 +461,10 @@ class GearShiftSystem final : public HybridSystem {
     plant_.set_external_torque(plant_.engine_node(), engine - clutch);
     plant_.set_external_torque(plant_.clutch_node(), clutch);
     plant_.set_external_torque(plant_.vehicle_node(), road);
+    if (o_.disturbance.friction_factor_walk > 0.0)
+      plant_.set_engine_clutch_friction_factor(plant_.engine_clutch_friction_factor() +
+                                               o_.disturbance.friction_factor_walk * std::sqrt(disturbance_interval_) *
+                                                   (*disturbance_noise_)());
     ++disturbance_index_;
   }
 

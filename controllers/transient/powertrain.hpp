@@ -182,6 +182,13 @@ class Powertrain {
     external_.at(static_cast<std::size_t>(node)) = torque;
     invalidate();
   }
+  /// The engine clutch's friction coefficient relative to its [clutch] value (1; a process
+  /// disturbance lets it drift), constant until set again: set it at an event.
+  void set_engine_clutch_friction_factor(double factor) {
+    engine_clutch_factor_ = factor;
+    invalidate();
+  }
+  double engine_clutch_friction_factor() const { return engine_clutch_factor_; }
   const PowertrainOptions& options() const { return options_; }
   double gear_ratio() const;
   /// N·m of clutch capacity per N of normal force.
@@ -231,6 +238,7 @@ class Powertrain {
   int hpa_oil_ = 0;
   std::vector<double> torque_, capacity_, mech_dot_;
   std::vector<double> external_;  // N·m per node
+  double engine_clutch_factor_ = 1.0;
 };
 
 }  // namespace hhv::transient

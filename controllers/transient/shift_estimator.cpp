@@ -23,7 +23,8 @@ struct Truth {
   std::vector<Eigen::Vector3d> u_rate;  // over the last sample (0 at the first)
 };
 
-// φ_true: the clutch's torque per command is 1, the model's κ. b_h's value is the one that makes the
+// φ_true: the clutch's torque per command is its friction factor (1, or drifting with a disturbance),
+// the model's κ. b_h's value is the one that makes the
 // HPM's lag exact, T_h + τ_h Ṫ_h − T_h,ref (Ṫ_h by central differences of the 1 kHz samples).
 Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
   const auto& tr = run.trajectory;
@@ -33,7 +34,7 @@ Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
   for (const auto& name : m.shaft) twist.push_back(tr.column("twist_" + name + "_rad"));
   const auto te = tr.column("engine_torque_Nm"), tc = tr.column("torque_engine_clutch_Nm"), th = tr.column("hpm_torque_Nm");
   const auto ue = tr.column("engine_torque_command_Nm"), uc = tr.column("engine_clutch_torque_command_Nm"),
-             uh = tr.column("hpm_torque_reference_Nm");
+             uh = tr.column("hpm_torque_reference_Nm"), factor = tr.column("engine_clutch_friction_factor");
   Truth t;
   for (std::size_t k = 0; k < tr.time.size(); ++k) {
     if (phase[k] != static_cast<double>(ShiftPhase::kClutchEngagement)) continue;
@@ -46,7 +47,7 @@ Truth truth_of(const GearShiftRun& run, const EngagementModel& m) {
     x(m.te) = te[k];
     x(m.tc) = tc[k];
     x(m.th) = th[k];
-    x(m.phi) = 1.0 / m.clutch_gain;
+    x(m.phi) = factor[k] / m.clutch_gain;
     const std::size_t before = k > 0 ? k - 1 : k, after = k + 1 < tr.time.size() ? k + 1 : k;
     x(m.hpm_bias) = th[k] + m.hpm_lag * (th[after] - th[before]) / (tr.time[after] - tr.time[before]) - uh[k];
     t.time.push_back(tr.time[k]);
@@ -275,6 +276,7 @@ ProcessDisturbance physical_disturbance(const VehicleConfig& vehicle, const Gear
   d.road_torque = weight_torque * std::sqrt(slope_density / (2.0 * v * dt));
   d.engine_torque = kCombustionVariation * indicated * std::sqrt(firing_interval / dt);
   d.clutch_torque = kClutchFrictionVariation * clutch * std::sqrt(kClutchFrictionCorrelation / dt);
+  d.friction_factor_walk = EstimatorOptions{}.friction_factor_noise;
   return d;
 }
 

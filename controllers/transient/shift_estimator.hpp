@@ -82,6 +82,9 @@ EstimationResult model_consistency(const VehicleConfig& vehicle, const GearShift
 ///    wear, clutch_model_error); 2 % of the engagement's mean clutch torque T̄_c, correlated over one
 ///    sample (our choice: its correlation time is not known to us), σ_c = 0.02 T̄_c, from the engine
 ///    to the clutch disc.
+///  - the clutch's friction drifting: the random walk of the filter's φ, 0.005/√s, argued from the
+///    facings' warming over an engagement (≈ 2 K, μ's 0.1 %/K: EstimatorOptions::friction_factor_noise),
+///    whose sign is not known: a walk of the simulated clutch's friction coefficient per run.
 /// @throws InputError if the shift did not complete or has no engagement.
 ProcessDisturbance physical_disturbance(const VehicleConfig& vehicle, const GearShiftRun& shift);
 

@@ -144,6 +144,7 @@ void run_gearshift(const GearShiftCommand& c) {
                                {"disturbance_engine_torque_Nm", disturbance.engine_torque},
                                {"disturbance_road_torque_Nm", disturbance.road_torque},
                                {"disturbance_clutch_torque_Nm", disturbance.clutch_torque},
+                               {"disturbance_friction_factor_walk_per_sqrt_s", disturbance.friction_factor_walk},
                                {"nees_mean", stochastic->nees_mean},
                                {"nis_mean", stochastic->nis_mean},
                                {"nees_in_bounds_share", stochastic->nees_in_bounds},

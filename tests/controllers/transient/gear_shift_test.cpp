@@ -65,6 +65,7 @@ TEST(GearShift, ProcessDisturbancesChangeTheShiftByTheirSeedAndTheirWorkBalances
   o.disturbance.engine_torque = 10.0;  // N·m per 1 ms sample
   o.disturbance.road_torque = 500.0;
   o.disturbance.clutch_torque = 5.0;
+  o.disturbance.friction_factor_walk = 0.05;  // 1/√s
   const VehicleConfig phhv = load_vehicle("phhv");
   const GearShiftRun a = simulate_gear_shift(phhv, o), again = simulate_gear_shift(phhv, o);
   o.disturbance_seed = 2;
@@ -75,6 +76,11 @@ TEST(GearShift, ProcessDisturbancesChangeTheShiftByTheirSeedAndTheirWorkBalances
   EXPECT_LT(std::abs(a.metrics.energy_residual_relative), 1e-6);
   EXPECT_EQ(a.trajectory.values, again.trajectory.values);
   EXPECT_NE(a.metrics.clutch_work, b.metrics.clutch_work);
+  // The clutch's friction factor walks over the engagement only: 1 before it, constant after.
+  const auto factor = a.trajectory.column("engine_clutch_friction_factor");
+  EXPECT_EQ(factor.front(), 1.0);
+  EXPECT_NE(factor.back(), 1.0);
+  EXPECT_EQ(factor.back(), factor[factor.size() - 100]);
 }
 
 TEST(GearShift, TheLqrFedByTheEkfShiftsAsWellAsWithTheTrueState) {

@@ -2,7 +2,7 @@
 // consistent, its NEES never above its bounds but conservative (not consistent step by step), the
 // clutch's friction factor and the HPM's torque bias learnt, better than the model alone; on 50
 // truths of their own, simulated with physical process disturbances, its NEES and NIS means within
-// their bounds (half the NEES's steps); deterministic for any thread count.
+// their bounds (71 % of the NEES's steps); deterministic for any thread count.
 #include "controllers/transient/shift_estimator.hpp"
 
 #include <gtest/gtest.h>
@@ -117,13 +117,14 @@ TEST(ShiftEstimator, TheDisturbancesFollowFromTheRoadClassTheCombustionsAndTheCl
   // 2 % of the indicated torque, over the firing interval of 4 cylinders: 4π/(4 · 193.4 rad/s).
   EXPECT_NEAR(d.engine_torque, 0.02 * 17.77 * std::sqrt(std::numbers::pi / 193.4 / 1e-3), 0.01);  // 1.43 N·m
   EXPECT_NEAR(d.clutch_torque, 0.02 * 135.0, 0.01);                                               // 2.70 N·m
+  EXPECT_EQ(d.friction_factor_walk, EstimatorOptions{}.friction_factor_noise);                     // 0.005/√s
 }
 
 TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNeesAndNisMeansLieWithinTheirBounds) {
-  // Measured: NEES 14.72 in [14.47, 17.61], 50.0 % of the steps within, 5.3 % above (the first
-  // 60 ms, up to 17.5); NIS 5.98, 97.2 % within. Conservative still over the last 80 ms (the NEES
-  // 12–13): the clutch torque's, the friction factor's and the engine torque's white noises, which no
-  // disturbance of the truth matches, keep their P up (docs/transient-control.md).
+  // Measured: NEES 15.28 in [14.47, 17.61], 71.2 % of the steps within, 4.6 % above; NIS 5.98,
+  // 97.8 % within. Conservative still over the last 40 ms (the NEES 11–13): the mechanics' 12 states
+  // at 10–11 and the engine torque's at 0.4–0.6, where the disturbances do not outweigh the filter's
+  // white noises (docs/transient-control.md).
   const EstimationResult& r = on_stochastic_truths();
   ASSERT_EQ(r.runs, 50);
   EXPECT_GT(r.samples, 300);  // the shortest of the 50 engagements
@@ -131,11 +132,11 @@ TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNeesAndNisMean
   EXPECT_LE(r.nees_mean, r.nees_bounds.high);
   EXPECT_GE(r.nis_mean, r.nis_bounds.low);
   EXPECT_LE(r.nis_mean, r.nis_bounds.high);
-  EXPECT_GE(r.nees_in_bounds, 0.45);
-  EXPECT_LE(r.nees_above_bounds, 0.08);
+  EXPECT_GE(r.nees_in_bounds, 0.65);
+  EXPECT_LE(r.nees_above_bounds, 0.07);
   EXPECT_GE(r.nis_in_bounds, 0.93);
-  EXPECT_LT(r.rms_clutch_speed, 0.25);   // rad/s: 0.169
-  EXPECT_LT(r.rms_clutch_torque, 5.0);   // N·m: 4.50
+  EXPECT_LT(r.rms_clutch_speed, 0.25);   // rad/s: 0.170
+  EXPECT_LT(r.rms_clutch_torque, 5.0);   // N·m: 4.49
 }
 
 TEST(ShiftEstimator, TheSameFilterOnTheOneDeterministicShiftFailsTheTest) {
