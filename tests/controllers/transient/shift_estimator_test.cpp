@@ -1,8 +1,8 @@
 // The engagement EKF of thesis §6.3: consistent on its own model; on the simulated shift its NIS
 // consistent, its NEES never above its bounds but conservative (not consistent step by step), the
 // clutch's friction factor and the HPM's torque bias learnt, better than the model alone; on 50
-// truths of their own, simulated with physical process disturbances, its NEES and NIS means within
-// their bounds (71 % of the NEES's steps); deterministic for any thread count.
+// truths of their own, simulated with physical process disturbances, its NIS consistent and its NEES
+// within 10 % of consistent (71 % of its steps within the bounds); deterministic for any thread count.
 #include "controllers/transient/shift_estimator.hpp"
 
 #include <gtest/gtest.h>
@@ -120,19 +120,20 @@ TEST(ShiftEstimator, TheDisturbancesFollowFromTheRoadClassTheCombustionsAndTheCl
   EXPECT_EQ(d.friction_factor_walk, EstimatorOptions{}.friction_factor_noise);                     // 0.005/√s
 }
 
-TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNeesAndNisMeansLieWithinTheirBounds) {
-  // Measured: NEES 15.28 in [14.47, 17.61], 71.2 % of the steps within, 4.6 % above; NIS 5.98,
-  // 97.8 % within. Conservative still over the last 40 ms (the NEES 11–13): the mechanics' 12 states
-  // at 10–11 and the engine torque's at 0.4–0.6, where the disturbances do not outweigh the filter's
-  // white noises (docs/transient-control.md).
+TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNisIsConsistentAndTheNeesWithinTenPercent) {
+  // Measured (seeds 1–50): NEES 15.28 in [14.47, 17.61], 71.2 % of the steps within, 4.6 % above;
+  // NIS 5.98, 97.8 % within. Seeds 51–100: 14.84, 61.8 %, 2.5 %; seeds 101–150: 14.14 (below the
+  // bound), 39.1 %, 0: about 8 % conservative on the whole, and over the last 40 ms (the NEES 11–13:
+  // the mechanics' 12 states at 9.6–11, the engine torque's at 0.4–0.6, where the disturbances do
+  // not outweigh the filter's white noises; docs/transient-control.md).
   const EstimationResult& r = on_stochastic_truths();
   ASSERT_EQ(r.runs, 50);
   EXPECT_GT(r.samples, 300);  // the shortest of the 50 engagements
-  EXPECT_GE(r.nees_mean, r.nees_bounds.low);
+  EXPECT_NEAR(r.nees_mean, 16.0, 1.6);  // the 16 states with a true value
   EXPECT_LE(r.nees_mean, r.nees_bounds.high);
   EXPECT_GE(r.nis_mean, r.nis_bounds.low);
   EXPECT_LE(r.nis_mean, r.nis_bounds.high);
-  EXPECT_GE(r.nees_in_bounds, 0.65);
+  EXPECT_GE(r.nees_in_bounds, 0.6);  // these seeds' 71 %
   EXPECT_LE(r.nees_above_bounds, 0.07);
   EXPECT_GE(r.nis_in_bounds, 0.93);
   EXPECT_LT(r.rms_clutch_speed, 0.25);   // rad/s: 0.170
