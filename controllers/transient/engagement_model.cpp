@@ -12,9 +12,10 @@
 namespace hhv::transient {
 
 void ProcessDisturbance::validate() const {
-  for (auto [name, v] : {std::pair{"disturbance.engine_torque", engine_torque}, std::pair{"disturbance.road_torque", road_torque},
-                         std::pair{"disturbance.clutch_torque", clutch_torque},
-                         std::pair{"disturbance.friction_factor_walk", friction_factor_walk}})
+  for (auto [name, v] :
+       {std::pair{"disturbance.engine_torque", engine_torque}, std::pair{"disturbance.road_torque", road_torque},
+        std::pair{"disturbance.clutch_torque", clutch_torque},
+        std::pair{"disturbance.friction_factor_walk", friction_factor_walk}})
     if (!(v >= 0.0) || !std::isfinite(v)) throw ParameterError(name, format_printf("%s = %g must be >= 0", name, v));
 }
 

@@ -75,7 +75,9 @@ struct ProcessDisturbance {
   /// 1/√s: the clutch's friction coefficient drifting, a random walk (its factor's increments
   /// σ √Δt at each sample; the filter's φ is the same walk, friction_factor_noise)
   double friction_factor_walk = 0.0;
-  bool any() const { return engine_torque > 0.0 || road_torque > 0.0 || clutch_torque > 0.0 || friction_factor_walk > 0.0; }
+  bool any() const {
+    return engine_torque > 0.0 || road_torque > 0.0 || clutch_torque > 0.0 || friction_factor_walk > 0.0;
+  }
   void validate() const;  ///< @throws ParameterError naming the field (each ≥ 0)
 };
 
@@ -163,7 +165,8 @@ struct EngagementModel {
   double friction_factor_sigma = 0.15;  ///< φ's initial 1σ
   double hpm_bias_sigma = 10.0;         ///< N·m, b_h's initial 1σ
   Eigen::MatrixXd H, R, Qc;    ///< measurement matrix, its noise, the continuous process noise
-  Eigen::Vector3d disturbance_sigma = Eigen::Vector3d::Zero();  ///< N·m per sample: engine, road, clutch (ProcessDisturbance)
+  Eigen::Vector3d disturbance_sigma =
+      Eigen::Vector3d::Zero();        ///< N·m per sample: engine, road, clutch (ProcessDisturbance)
   std::vector<std::string> dof_node;  ///< the simulator's node for each DOF speed
   std::vector<std::string> shaft;     ///< element names, in state order
 

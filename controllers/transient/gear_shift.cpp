@@ -186,7 +186,9 @@ class GearShiftSystem final : public HybridSystem {
                          phase_ == ShiftPhase::kClutchEngagement;
     g[nf + 2] = limited ? phase_start_ + o_.max_phase_time - t : 1.0;
     g[nf + 3] = ekf_ && phase_ == ShiftPhase::kClutchEngagement ? next_sample_ - t : 1.0;
-    g[nf + 4] = disturbance_noise_ && phase_ == ShiftPhase::kClutchEngagement ? disturbance_index_ * disturbance_interval_ - t : 1.0;
+    g[nf + 4] = disturbance_noise_ && phase_ == ShiftPhase::kClutchEngagement
+                    ? disturbance_index_ * disturbance_interval_ - t
+                    : 1.0;
   }
   int event_direction(int i) const override {
     const int nf = plant_.event_count();
@@ -199,7 +201,8 @@ class GearShiftSystem final : public HybridSystem {
     // The estimator's and the disturbances' samples alone change only the right-hand side's value (the
     // LQR's input, constant torques on nodes).
     const long samples = (found[nf + 3] != 0) + (found[nf + 4] != 0);
-    sample_only_ = samples > 0 && std::count(found.begin(), found.end(), 0) + samples == static_cast<long>(found.size());
+    sample_only_ =
+        samples > 0 && std::count(found.begin(), found.end(), 0) + samples == static_cast<long>(found.size());
     if (found[nf + 1])
       return stop(t, format_printf("the HPA reaches its minimum pressure %g MPa at t = %.3f s (%s)",
                                    plant_.vehicle().hpa.pressure_min / 1e6, t, shift_phase_name(phase_)));
@@ -534,7 +537,7 @@ class GearShiftSystem final : public HybridSystem {
   Eigen::MatrixXd Qd_, R_chol_;
   Eigen::Vector3d u_ = Eigen::Vector3d::Zero(), u_rate_ = Eigen::Vector3d::Zero();  // the held commands, their last rate
   double next_sample_ = 0.0;
-  std::optional<control::NormalNoise> disturbance_noise_;  // with disturbances, from the engagement on
+  std::optional<control::NormalNoise> disturbance_noise_;         // with disturbances, from the engagement on
   double disturbance_interval_ = 1e-3, disturbance_index_ = 0.0;  // the next draw at index × interval
   bool sample_only_ = false;  // the last event was the estimator's sample alone
   std::vector<ShiftPhaseRecord> phases_;

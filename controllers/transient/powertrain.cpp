@@ -224,8 +224,8 @@ void Powertrain::loads(std::span<const double> y, std::span<double> torque, std:
                                   : synchronizer_gain() * std::max(y[synchronizer_force_], 0.0);
   const auto& v = vehicle_.vehicle;
   const double speed = y[vehicle_node_] * v.wheel_radius;
-  torque[vehicle_node_] += -0.5 * v.air_density * v.frontal_area * v.drag_coefficient * speed * std::abs(speed) *
-                          v.wheel_radius;
+  torque[vehicle_node_] +=
+      -0.5 * v.air_density * v.frontal_area * v.drag_coefficient * speed * std::abs(speed) * v.wheel_radius;
   capacity[engine_clutch_] = engine_clutch_factor_ * engine_clutch_gain() * std::max(y[engine_clutch_force_], 0.0);
   drag_ = engine_.drag_torque(std::abs(we));
   capacity[engine_friction_] = -drag_;

@@ -135,16 +135,16 @@ RunFigures filter_run(const EngagementModel& m, Truth truth, std::uint64_t seed,
 
 // The runs over their truths: one shared by all (the simulated shift, or the filter's own model's
 // draws from it) or one each (the stochastic truths); the per-step means over the steps all runs have.
-EstimationResult run_filters(const EngagementModel& m, const std::vector<Truth>& truths, const EstimatorOptions& options,
-                             bool synthetic) {
+EstimationResult run_filters(const EngagementModel& m, const std::vector<Truth>& truths,
+                             const EstimatorOptions& options, bool synthetic) {
   const Truth& first = truths.front();
   const double dt = first.time[1] - first.time[0];
   const Eigen::MatrixXd Qd = m.discrete_noise(first.x[0], first.u[0], dt);
   std::vector<RunFigures> figures(options.runs);
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < options.runs; ++r)
-    figures[r] = filter_run(m, truths[truths.size() == 1 ? 0 : r], options.seed + static_cast<std::uint64_t>(r), synthetic, Qd,
-                            r == 0);
+    figures[r] = filter_run(m, truths[truths.size() == 1 ? 0 : r], options.seed + static_cast<std::uint64_t>(r),
+                            synthetic, Qd, r == 0);
   EstimationResult out;
   out.runs = options.runs;
   std::size_t samples = figures.front().nees.size();

@@ -184,12 +184,13 @@ void run_gearshift(const GearShiftCommand& c) {
                   ekf->open_loop_rms_clutch_torque, ekf->nees_mean, ekf->nis_mean, ekf->friction_factor_mean,
                   ekf->friction_factor_true);
     if (stochastic)
-      std::printf("EKF on %d truths of their own (disturbances per 1 ms sample: engine %.2f, road %.0f, clutch %.2f "
-                  "N·m): NEES %.2f in [%.2f, %.2f] (%.0f %% of the steps within, %.0f %% above), NIS %.2f (%.0f %% within)\n",
-                  stochastic->runs, disturbance.engine_torque, disturbance.road_torque, disturbance.clutch_torque,
-                  stochastic->nees_mean, stochastic->nees_bounds.low, stochastic->nees_bounds.high,
-                  100.0 * stochastic->nees_in_bounds, 100.0 * stochastic->nees_above_bounds, stochastic->nis_mean,
-                  100.0 * stochastic->nis_in_bounds);
+      std::printf(
+          "EKF on %d truths of their own (disturbances per 1 ms sample: engine %.2f, road %.0f, clutch %.2f "
+          "N·m): NEES %.2f in [%.2f, %.2f] (%.0f %% of the steps within, %.0f %% above), NIS %.2f (%.0f %% within)\n",
+          stochastic->runs, disturbance.engine_torque, disturbance.road_torque, disturbance.clutch_torque,
+          stochastic->nees_mean, stochastic->nees_bounds.low, stochastic->nees_bounds.high,
+          100.0 * stochastic->nees_in_bounds, 100.0 * stochastic->nees_above_bounds, stochastic->nis_mean,
+          100.0 * stochastic->nis_in_bounds);
   }
   if (!c.out.output.empty()) {
     ResultFile file(c.out.output, command_line(), to_toml(vehicles[0].second));

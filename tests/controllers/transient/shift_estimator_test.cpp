@@ -117,7 +117,7 @@ TEST(ShiftEstimator, TheDisturbancesFollowFromTheRoadClassTheCombustionsAndTheCl
   // 2 % of the indicated torque, over the firing interval of 4 cylinders: 4π/(4 · 193.4 rad/s).
   EXPECT_NEAR(d.engine_torque, 0.02 * 17.77 * std::sqrt(std::numbers::pi / 193.4 / 1e-3), 0.01);  // 1.43 N·m
   EXPECT_NEAR(d.clutch_torque, 0.02 * 135.0, 0.01);                                               // 2.70 N·m
-  EXPECT_EQ(d.friction_factor_walk, EstimatorOptions{}.friction_factor_noise);                     // 0.005/√s
+  EXPECT_EQ(d.friction_factor_walk, EstimatorOptions{}.friction_factor_noise);                    // 0.005/√s
 }
 
 TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNisIsConsistentAndTheNeesWithinTenPercent) {
@@ -128,7 +128,7 @@ TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNisIsConsisten
   // not outweigh the filter's white noises; docs/transient-control.md).
   const EstimationResult& r = on_stochastic_truths();
   ASSERT_EQ(r.runs, 50);
-  EXPECT_GT(r.samples, 300);  // the shortest of the 50 engagements
+  EXPECT_GT(r.samples, 300);            // the shortest of the 50 engagements
   EXPECT_NEAR(r.nees_mean, 16.0, 1.6);  // the 16 states with a true value
   EXPECT_LE(r.nees_mean, r.nees_bounds.high);
   EXPECT_GE(r.nis_mean, r.nis_bounds.low);
@@ -136,8 +136,8 @@ TEST(ShiftEstimator, OnTruthsOfTheirOwnWithPhysicalDisturbancesTheNisIsConsisten
   EXPECT_GE(r.nees_in_bounds, 0.6);  // these seeds' 71 %
   EXPECT_LE(r.nees_above_bounds, 0.07);
   EXPECT_GE(r.nis_in_bounds, 0.93);
-  EXPECT_LT(r.rms_clutch_speed, 0.25);   // rad/s: 0.170
-  EXPECT_LT(r.rms_clutch_torque, 5.0);   // N·m: 4.49
+  EXPECT_LT(r.rms_clutch_speed, 0.25);  // rad/s: 0.170
+  EXPECT_LT(r.rms_clutch_torque, 5.0);  // N·m: 4.49
 }
 
 TEST(ShiftEstimator, TheSameFilterOnTheOneDeterministicShiftFailsTheTest) {
