@@ -142,6 +142,7 @@ class GearShiftSystem final : public HybridSystem {
   }
 
   const Powertrain& plant() const { return plant_; }
+  void set_disturbance_seed(std::uint64_t seed) { o_.disturbance_seed = seed; }
   const std::vector<ShiftPhaseRecord>& phases() const { return phases_; }
   const std::vector<EventRecord>& events() const { return events_; }
   const std::string& stop_message() const { return stop_message_; }
@@ -607,6 +608,48 @@ GearShiftRun simulate_gear_shift(const VehicleConfig& vehicle, const GearShiftOp
                                 shift_phase_name(run.phases.back().phase), run.trajectory.end_time);
   }
   run.metrics = metrics_of(run.trajectory, sys, y0);
+  return run;
+}
+
+struct DisturbedEngagements::Start {
+  GearShiftSystem system;  // at `time`, before the engagement
+  std::vector<double> state;
+  double time = 0.0, end = 0.0;
+  GearShiftOptions options;
+};
+
+DisturbedEngagements::DisturbedEngagements(const VehicleConfig& vehicle, const GearShiftOptions& options,
+                                           const GearShiftRun& undisturbed, double window) {
+  const GearShiftOptions o = options.resolved(vehicle);
+  HHV_THROW_UNLESS(o.disturbance.any(), "disturbed engagements: the options have no disturbances");
+  double engagement = -1.0;
+  for (const auto& p : undisturbed.phases)
+    if (p.phase == ShiftPhase::kClutchEngagement) engagement = p.start;
+  HHV_THROW_UNLESS(engagement > 0.0, "disturbed engagements: the undisturbed shift has no clutch engagement");
+  const double dt = 1.0 / o.integrator.output_rate;
+  GearShiftSystem sys(vehicle, o);
+  const std::vector<double> y0 = sys.initial_state();
+  const double time = dt * (std::ceil(engagement / dt) - 1.0);  // the last recorded sample before it
+  const Trajectory before = integrate(sys, y0, 0.0, time, o.integrator);
+  HHV_THROW_UNLESS(sys.stop_message().empty(), "disturbed engagements: the shift before the engagement: " + sys.stop_message());
+  start_ = std::make_shared<const Start>(Start{sys, before.final_state, time, engagement + window, o});
+}
+
+DisturbedEngagements::~DisturbedEngagements() = default;
+
+GearShiftRun DisturbedEngagements::run(std::uint64_t disturbance_seed) const {
+  GearShiftSystem sys = start_->system;
+  sys.set_disturbance_seed(disturbance_seed);
+  GearShiftRun run;
+  run.options = start_->options;
+  run.options.disturbance_seed = disturbance_seed;
+  run.trajectory = integrate(sys, start_->state, start_->time, start_->end, run.options.integrator);
+  run.phases = sys.phases();
+  run.events = sys.events();
+  run.completed = sys.stop_message().empty() && run.phases.back().phase != ShiftPhase::kClutchEngagement;
+  if (!run.completed)
+    run.message = sys.stop_message().empty() ? format_printf("the clutch does not lock by t = %.3f s", start_->end)
+                                             : sys.stop_message();
   return run;
 }
 

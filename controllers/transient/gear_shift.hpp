@@ -25,6 +25,8 @@
 // and the finite-horizon Riccati ODE over the engagement window, as for the mode switch.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -127,5 +129,26 @@ struct GearShiftRun {
 
 /// @throws InputError for bad options.
 GearShiftRun simulate_gear_shift(const VehicleConfig& vehicle, const GearShiftOptions& options);
+
+/// A shift's clutch engagement simulated once per disturbance seed (GearShiftOptions::disturbance):
+/// the shift before the engagement is undisturbed, the same for every seed, so it is integrated once,
+/// up to the last recorded sample before the engagement's start, and each run continues from there
+/// (a copy of the hybrid system and its state) to `window` s after that start. A run's trajectory
+/// covers that stretch only, its metrics are not computed, and `completed` says whether its clutch
+/// locked within the window.
+class DisturbedEngagements {
+ public:
+  /// `undisturbed`: the shift simulated with `options` but no disturbances (its engagement's start).
+  /// @throws InputError if it has no engagement, or options has no disturbances.
+  DisturbedEngagements(const VehicleConfig& vehicle, const GearShiftOptions& options, const GearShiftRun& undisturbed,
+                       double window);
+  ~DisturbedEngagements();
+  /// One run with `disturbance_seed`; safe to call from several threads at once.
+  GearShiftRun run(std::uint64_t disturbance_seed) const;
+
+ private:
+  struct Start;
+  std::shared_ptr<const Start> start_;
+};
 
 }  // namespace hhv::transient

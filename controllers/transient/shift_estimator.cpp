@@ -217,6 +217,9 @@ constexpr double kRoadClassA = 16e-6, kIsoReferenceFrequency = 0.1, kCombustionV
 constexpr double kClutchFrictionVariation = 0.02, kClutchFrictionCorrelation = 1e-3;  // 1, s
 // The truths' disturbance streams are seeded apart from the filters' noise (seed + r).
 constexpr std::uint64_t kDisturbanceStream = std::uint64_t{1} << 32;
+// The disturbed runs go on to 1.5 × the undisturbed engagement's duration after its start: a run
+// whose clutch has not locked by then is scored up to there.
+constexpr double kTruthWindow = 1.5;
 }  // namespace
 
 IntegratorOptions estimation_truth_integrator(IntegratorOptions integrator) {
@@ -280,31 +283,31 @@ ProcessDisturbance physical_disturbance(const VehicleConfig& vehicle, const Gear
   return d;
 }
 
-EstimationResult stochastic_truth_consistency(const VehicleConfig& vehicle, const GearShiftOptions& shift,
+EstimationResult stochastic_truth_consistency(const VehicleConfig& vehicle, const GearShiftRun& undisturbed,
                                               const EstimatorOptions& options) {
   HHV_THROW_UNLESS(options.disturbance.any(), "estimator: a stochastic truth needs process disturbances");
+  const EngagementModel m = shift_model(vehicle, undisturbed, options);
+  GearShiftOptions o = undisturbed.options;
+  o.integrator = estimation_truth_integrator(o.integrator);
+  o.disturbance = options.disturbance;
+  double duration = 0.0;
+  for (const auto& p : undisturbed.phases)
+    if (p.phase == ShiftPhase::kClutchEngagement) duration = p.end - p.start;
+  const DisturbedEngagements engagements(vehicle, o, undisturbed, kTruthWindow * duration);
   std::vector<GearShiftRun> runs(options.runs);
   std::vector<std::exception_ptr> failed(options.runs);
 #pragma omp parallel for schedule(dynamic)
   for (int r = 0; r < options.runs; ++r) {
     try {
-      GearShiftOptions o = shift;
-      o.integrator = estimation_truth_integrator(o.integrator);
-      o.disturbance = options.disturbance;
-      o.disturbance_seed = options.seed + static_cast<std::uint64_t>(r) + kDisturbanceStream;
-      runs[r] = simulate_gear_shift(vehicle, o);
+      runs[r] = engagements.run(options.seed + static_cast<std::uint64_t>(r) + kDisturbanceStream);
     } catch (...) {
       failed[r] = std::current_exception();
     }
   }
   for (const auto& e : failed)
     if (e) std::rethrow_exception(e);
-  const EngagementModel m = shift_model(vehicle, runs.front(), options);
   std::vector<Truth> truths;
-  for (const auto& run : runs) {
-    HHV_THROW_UNLESS(run.completed, "estimator: a disturbed shift did not complete: " + run.message);
-    truths.push_back(truth_of(run, m));
-  }
+  for (const auto& run : runs) truths.push_back(truth_of(run, m));
   return run_filters(m, truths, options, false);
 }
 

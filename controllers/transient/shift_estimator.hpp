@@ -88,14 +88,15 @@ EstimationResult model_consistency(const VehicleConfig& vehicle, const GearShift
 /// @throws InputError if the shift did not complete or has no engagement.
 ProcessDisturbance physical_disturbance(const VehicleConfig& vehicle, const GearShiftRun& shift);
 
-/// Bar-Shalom's Monte-Carlo consistency test with a truth of its own per run: `options.runs` shifts
-/// simulated with `shift`'s options and the process disturbances `options.disturbance` (their seeds
-/// seed + r + 2³², apart from the filters' seed + r), integrated as estimation_truth_integrator()
-/// asks, each filtered once by the EKF that knows those disturbances' intensities; the per-step means
-/// over the samples all runs' engagements have (their lengths differ by a few samples). In parallel;
-/// the result does not depend on the thread count. @throws InputError without disturbances, or if a
-/// shift fails.
-EstimationResult stochastic_truth_consistency(const VehicleConfig& vehicle, const GearShiftOptions& shift,
+/// Bar-Shalom's Monte-Carlo consistency test with a truth of its own per run: `options.runs`
+/// engagements of the `undisturbed` shift simulated with the process disturbances
+/// `options.disturbance` (DisturbedEngagements: the shift before the engagement once, undisturbed;
+/// the disturbances' seeds seed + r + 2³², apart from the filters' seed + r), integrated as
+/// estimation_truth_integrator() asks, each filtered once by the EKF that knows those disturbances'
+/// intensities; the per-step means over the samples all runs' engagements have (their lengths differ
+/// by a few samples). In parallel; the result does not depend on the thread count. @throws
+/// InputError without disturbances, or if the shift has no engagement.
+EstimationResult stochastic_truth_consistency(const VehicleConfig& vehicle, const GearShiftRun& undisturbed,
                                               const EstimatorOptions& options);
 
 }  // namespace hhv::transient

@@ -108,7 +108,7 @@ void run_gearshift(const GearShiftCommand& c) {
     // Bar-Shalom's test done with a truth per run: the shift simulated with physical disturbances.
     transient::EstimatorOptions disturbed = eo;
     disturbance = disturbed.disturbance = transient::physical_disturbance(vehicles[0].second, truth);
-    stochastic = transient::stochastic_truth_consistency(vehicles[0].second, runs[0].options, disturbed);
+    stochastic = transient::stochastic_truth_consistency(vehicles[0].second, truth, disturbed);
     transient::GearShiftOptions o = runs[0].options;
     o.estimated_feedback = true;
     o.estimator = eo;

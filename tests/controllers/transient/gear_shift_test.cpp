@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.hpp"
 #include "core/vehicle_config.hpp"
 
@@ -81,6 +84,40 @@ TEST(GearShift, ProcessDisturbancesChangeTheShiftByTheirSeedAndTheirWorkBalances
   EXPECT_EQ(factor.front(), 1.0);
   EXPECT_NE(factor.back(), 1.0);
   EXPECT_EQ(factor.back(), factor[factor.size() - 100]);
+}
+
+TEST(GearShift, ADisturbedEngagementBranchedFromTheSharedShiftIsTheWholeDisturbedShifts) {
+  const VehicleConfig phhv = load_vehicle("phhv");
+  GearShiftOptions o;
+  o.integrator.relative_tolerance = 1e-8;
+  o.integrator.absolute_tolerance = 1e-10;
+  const GearShiftRun undisturbed = simulate_gear_shift(phhv, o);
+  o.disturbance.engine_torque = 10.0;
+  o.disturbance.road_torque = 500.0;
+  o.disturbance.clutch_torque = 5.0;
+  o.disturbance.friction_factor_walk = 0.05;
+  o.disturbance_seed = 7;
+  const GearShiftRun whole = simulate_gear_shift(phhv, o);
+  const GearShiftRun branch = DisturbedEngagements(phhv, o, undisturbed, 0.5).run(7);
+  ASSERT_TRUE(branch.completed) << branch.message;
+  // The same engagement: the lock at the same time, the same clutch disc speed at every sample
+  // (to CVODE's tolerance: the branch starts with a fresh Jacobian).
+  auto engagement = [](const GearShiftRun& r) {
+    for (const auto& p : r.phases)
+      if (p.phase == ShiftPhase::kClutchEngagement) return p;
+    return ShiftPhaseRecord{};
+  };
+  EXPECT_NEAR(engagement(branch).start, engagement(whole).start, 1e-8);  // s, 8e-10: the event located anew
+  EXPECT_NEAR(engagement(branch).end, engagement(whole).end, 1e-8);  // 8e-10 s
+  const auto t = branch.trajectory.time, w = branch.trajectory.column("speed_clutch_rad_per_s");
+  const auto tw = whole.trajectory.time, ww = whole.trajectory.column("speed_clutch_rad_per_s");
+  const std::size_t offset = static_cast<std::size_t>(std::lround(t.front() * 1000.0));
+  double largest = 0.0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    ASSERT_NEAR(t[k], tw[offset + k], 1e-12);
+    largest = std::max(largest, std::abs(w[k] - ww[offset + k]));
+  }
+  EXPECT_LT(largest, 1e-5);  // rad/s: 3.9e-6, rtol 1e-8 of the disc's 130 rad/s
 }
 
 TEST(GearShift, TheLqrFedByTheEkfShiftsAsWellAsWithTheTrueState) {

@@ -105,7 +105,7 @@ EstimatorOptions disturbed() {
 
 // The consistency test with a truth per run: 50 disturbed shifts (seeds 1–50), each filtered once.
 const EstimationResult& on_stochastic_truths() {
-  static const EstimationResult r = stochastic_truth_consistency(phhv(), upshift().options, disturbed());
+  static const EstimationResult r = stochastic_truth_consistency(phhv(), upshift(), disturbed());
   return r;
 }
 
@@ -161,9 +161,9 @@ TEST(ShiftEstimator, TheSameSeedGivesTheSameBitsOnOneThreadAndOnTwo) {
   EstimatorOptions d = disturbed();
   d.runs = 3;
   omp_set_num_threads(1);
-  const EstimationResult c = stochastic_truth_consistency(phhv(), upshift().options, d);
+  const EstimationResult c = stochastic_truth_consistency(phhv(), upshift(), d);
   omp_set_num_threads(2);
-  const EstimationResult e = stochastic_truth_consistency(phhv(), upshift().options, d);
+  const EstimationResult e = stochastic_truth_consistency(phhv(), upshift(), d);
   EXPECT_EQ(c.nees_mean, e.nees_mean);
   EXPECT_EQ(c.nis_mean, e.nis_mean);
   EXPECT_EQ(c.clutch_torque_estimate, e.clutch_torque_estimate);
