@@ -108,7 +108,7 @@ TEST(GearShift, ADisturbedEngagementBranchedFromTheSharedShiftIsTheWholeDisturbe
     return ShiftPhaseRecord{};
   };
   EXPECT_NEAR(engagement(branch).start, engagement(whole).start, 1e-8);  // s, 8e-10: the event located anew
-  EXPECT_NEAR(engagement(branch).end, engagement(whole).end, 1e-8);  // 8e-10 s
+  EXPECT_NEAR(engagement(branch).end, engagement(whole).end, 1e-8);      // 8e-10 s
   const auto t = branch.trajectory.time, w = branch.trajectory.column("speed_clutch_rad_per_s");
   const auto tw = whole.trajectory.time, ww = whole.trajectory.column("speed_clutch_rad_per_s");
   const std::size_t offset = static_cast<std::size_t>(std::lround(t.front() * 1000.0));
