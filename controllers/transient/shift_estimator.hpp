@@ -62,26 +62,27 @@ EstimationResult estimate_engagement(const VehicleConfig& vehicle, const GearShi
 EstimationResult model_consistency(const VehicleConfig& vehicle, const GearShiftRun& truth, const EstimatorOptions& options);
 
 /// The process disturbances of a shift's engagement, from physics at its operating point (the
-/// engagement's mean vehicle speed v, engine speed ω_e, indicated torque T_i and clutch torque), each a torque held
-/// over one output sample Δt (ProcessDisturbance: its low-frequency spectral density σ² Δt two-sided
-/// matched to the physical one's):
+/// engagement's mean vehicle speed v, engine speed ω_e, indicated torque T_i and clutch torque T̄_c),
+/// each a torque held over one output sample Δt (ProcessDisturbance: its low-frequency spectral
+/// density σ² Δt two-sided matched to the physical one's):
 ///  - the road: ISO 8608's class A ("very good") road, displacement density G_d(n) = G_d(n₀)(n/n₀)⁻²,
 ///    G_d(n₀) = 16·10⁻⁶ m³ at n₀ = 0.1 cycle/m; its slope's density (2π n₀)² G_d(n₀) = 6.3·10⁻⁶ m
 ///    is white in space, G_s/v in time, one-sided, and the vehicle's weight on the slope gives the
 ///    wheels the torque M g R_w s: σ_r = M g R_w √(G_s/(2 v Δt)). (Wavelengths shorter than the
 ///    wheelbase reach the axles apart and partly average out, and the tyre's contact patch, 0.2 m,
 ///    filters those below it, above v/0.2 m = 40 Hz: a white sample overstates the road there.)
-///  - the combustion: a diesel's indicated work varies from cycle to cycle by a COV of 1–3 %
-///    (Heywood, Internal Combustion Engine Fundamentals, §9.4: far less than a spark-ignition
-///    engine's); 2 % of T_i per firing event, held over the firing interval Δt_f = 4π/(z ω_e) (z
+///  - the combustion: a diesel's indicated work varies from cycle to cycle by a COV of the order of
+///    1–3 % (far less than a spark-ignition engine's, whose drivability limit is ≈ 10 %: Heywood,
+///    Internal Combustion Engine Fundamentals, §9.4; the diesel's figure is our estimate, not a cited
+///    one); 2 % of T_i per firing event, held over the firing interval Δt_f = 4π/(z ω_e) (z
 ///    cylinders, four-stroke), has the density (0.02 T_i)² Δt_f: σ_e = 0.02 T_i √(Δt_f/Δt). (Its
 ///    firing-frequency harmonics are deterministic and at 60 Hz and up, above the engagement's
 ///    dynamics; neither the simulation nor the filter has them.)
-///  - the clutch: a dry facing's friction coefficient in slip scatters by 1–3 % about its mean at a
-///    given slip speed, pressure and temperature (besides its ±15–25 % drift with temperature and
-///    wear, clutch_model_error); 2 % of the engagement's mean clutch torque T̄_c, correlated over one
-///    sample (our choice: its correlation time is not known to us), σ_c = 0.02 T̄_c, from the engine
-///    to the clutch disc.
+///  - the clutch: a dry facing's friction coefficient in slip scatters by a few % about its mean at a
+///    given slip speed, pressure and temperature (our estimate, not a cited figure; besides its
+///    ±15–25 % drift with temperature and wear, clutch_model_error); 2 % of T̄_c, correlated over
+///    one sample (our choice: its correlation time is not known to us), σ_c = 0.02 T̄_c, from the
+///    engine to the clutch disc.
 ///  - the clutch's friction drifting: the random walk of the filter's φ, 0.005/√s, argued from the
 ///    facings' warming over an engagement (≈ 2 K, μ's 0.1 %/K: EstimatorOptions::friction_factor_noise),
 ///    whose sign is not known: a walk of the simulated clutch's friction coefficient per run.
