@@ -175,7 +175,7 @@ double Powertrain::stored_energy(std::span<const double> y) const {
 
 double Powertrain::energy_residual_relative(std::span<const double> y_start, std::span<const double> y_end,
                                             std::span<const double> q) const {
-  const double input = q[kCombustion] + q[kHpmShaft] + q[kExternal];
+  const double input = q[kCombustion] + q[kHpmShaft] + (options_.external_torques ? q[external_work()] : 0.0);
   double losses = q[kAero] + q[kDamping];
   for (int f = 0; f < driveline_.frictions(); ++f) losses += q[kFriction0 + f];
   const double stored = stored_energy(y_end) - stored_energy(y_start);
@@ -292,9 +292,12 @@ void Powertrain::quadratures(std::span<const double> y, const PowertrainCommand&
   q[kDamping] = forces_.damping_power;
   const double brake = y[engine_torque_] + drag_;
   q[kFuel] = cmd.engine_fuelled && we > 0.0 ? engine_.fuel_rate(we, brake) : 0.0;
-  q[kExternal] = 0.0;
-  for (std::size_t n = 0; n < external_.size(); ++n) q[kExternal] += external_[n] * y[n];
   for (int f = 0; f < driveline_.frictions(); ++f) q[kFriction0 + f] = forces_.friction_power[f];
+  if (options_.external_torques) {
+    double& work = q[external_work()];
+    work = 0.0;
+    for (std::size_t n = 0; n < external_.size(); ++n) work += external_[n] * y[n];
+  }
 }
 
 PowertrainMeasurement Powertrain::measure(std::span<const double> y) {

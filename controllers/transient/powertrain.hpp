@@ -37,6 +37,7 @@
 #include "controllers/transient/hpm_actuator.hpp"
 #include "core/accumulator.hpp"
 #include "core/engine.hpp"
+#include "core/error.hpp"
 #include "core/hpm.hpp"
 #include "core/vehicle_config.hpp"
 
@@ -59,6 +60,9 @@ struct PowertrainOptions {
   double synchronizer_actuator_lag = 0.02;  ///< s
   double static_friction_ratio = 1.0;   ///< static / kinetic capacity of every friction element
   HpmActuatorParams hpm_actuator;
+  /// Whether external torques may act on the nodes (set_external_torque): their work is then one more
+  /// quadrature (without them the run's quadratures, and its steps, are as before).
+  bool external_torques = false;
   void validate() const;  ///< @throws ParameterError naming the field
 };
 
@@ -120,10 +124,11 @@ class Powertrain {
   int actuator_state() const { return actuator_; }
   int hpa_oil_state() const { return hpa_oil_; }
   /// The quadratures, J (fuel in kg), in this order (kHpmShaft: the HPM's ideal torque's work; its
-  /// losses are in the friction terms; kExternal: the external torques' work; kFriction0 + f:
-  /// friction element f's work):
-  enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kExternal, kFriction0 };
-  int quadrature_count() const { return kFriction0 + driveline_.frictions(); }
+  /// losses are in the friction terms; kFriction0 + f: friction element f's work), then, with
+  /// options().external_torques, the external torques' work (external_work()):
+  enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kFriction0 };
+  int quadrature_count() const { return external_work() + (options_.external_torques ? 1 : 0); }
+  int external_work() const { return kFriction0 + driveline_.frictions(); }
   void quadratures(std::span<const double> y, const PowertrainCommand& cmd, std::span<double> qdot);
 
   /// The state at `start`: the HPM clutch (and the synchronizer) stuck, the engine clutch as asked.
@@ -177,8 +182,10 @@ class Powertrain {
   }
   /// An external torque on a node (N·m, in the node's coordinates; a process disturbance such as the
   /// road's or the combustion's), constant until set again: a change of the discrete state, so set it
-  /// at an event. Its work is a quadrature (kExternal), an input of the energy balance.
+  /// at an event. Its work is a quadrature (external_work()), an input of the energy balance.
+  /// @throws InputError unless options().external_torques.
   void set_external_torque(int node, double torque) {
+    HHV_THROW_UNLESS(options_.external_torques, "powertrain: external torques need options.external_torques");
     external_.at(static_cast<std::size_t>(node)) = torque;
     invalidate();
   }

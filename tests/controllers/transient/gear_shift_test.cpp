@@ -75,7 +75,7 @@ TEST(GearShift, ProcessDisturbancesChangeTheShiftByTheirSeedAndTheirWorkBalances
   const GearShiftRun b = simulate_gear_shift(phhv, o);
   ASSERT_TRUE(a.completed) << a.message;
   ASSERT_TRUE(b.completed) << b.message;
-  // Their work is an input of the balance (Powertrain::kExternal).
+  // Their work is an input of the balance (Powertrain::external_work()).
   EXPECT_LT(std::abs(a.metrics.energy_residual_relative), 1e-6);
   EXPECT_EQ(a.trajectory.values, again.trajectory.values);
   EXPECT_NE(a.metrics.clutch_work, b.metrics.clutch_work);
