@@ -632,8 +632,9 @@ DisturbedEngagements::DisturbedEngagements(const VehicleConfig& vehicle, const G
   const std::vector<double> y0 = sys.initial_state();
   const double time = dt * (std::ceil(engagement / dt) - 1.0);  // the last recorded sample before it
   const Trajectory before = integrate(sys, y0, 0.0, time, o.integrator);
-  HHV_THROW_UNLESS(sys.phases().back().phase != ShiftPhase::kClutchEngagement,
-                   "disturbed engagements: the disturbed shift's engagement starts before the undisturbed one's sample");
+  HHV_THROW_UNLESS(
+      sys.phases().back().phase != ShiftPhase::kClutchEngagement,
+      "disturbed engagements: the disturbed shift's engagement starts before the undisturbed one's sample");
   HHV_THROW_UNLESS(sys.stop_message().empty(),
                    "disturbed engagements: the shift before the engagement: " + sys.stop_message());
   start_ = std::make_shared<const Start>(Start{sys, before.final_state, time, engagement + window, o});

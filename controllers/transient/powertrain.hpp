@@ -33,8 +33,8 @@
 #include <vector>
 
 #include "controllers/transient/driveline.hpp"
-#include "controllers/transient/hybrid_system.hpp"
 #include "controllers/transient/hpm_actuator.hpp"
+#include "controllers/transient/hybrid_system.hpp"
 #include "core/accumulator.hpp"
 #include "core/engine.hpp"
 #include "core/error.hpp"
