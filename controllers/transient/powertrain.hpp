@@ -33,10 +33,11 @@
 #include <vector>
 
 #include "controllers/transient/driveline.hpp"
-#include "controllers/transient/hybrid_system.hpp"
 #include "controllers/transient/hpm_actuator.hpp"
+#include "controllers/transient/hybrid_system.hpp"
 #include "core/accumulator.hpp"
 #include "core/engine.hpp"
+#include "core/error.hpp"
 #include "core/hpm.hpp"
 #include "core/vehicle_config.hpp"
 
@@ -59,6 +60,9 @@ struct PowertrainOptions {
   double synchronizer_actuator_lag = 0.02;  ///< s
   double static_friction_ratio = 1.0;   ///< static / kinetic capacity of every friction element
   HpmActuatorParams hpm_actuator;
+  /// Whether external torques may act on the nodes (set_external_torque): their work is then one more
+  /// quadrature (without them the run's quadratures, and its steps, are as before).
+  bool external_torques = false;
   void validate() const;  ///< @throws ParameterError naming the field
 };
 
@@ -120,9 +124,11 @@ class Powertrain {
   int actuator_state() const { return actuator_; }
   int hpa_oil_state() const { return hpa_oil_; }
   /// The quadratures, J (fuel in kg), in this order (kHpmShaft: the HPM's ideal torque's work; its
-  /// losses are in the friction terms; kFriction0 + f: friction element f's work):
+  /// losses are in the friction terms; kFriction0 + f: friction element f's work), then, with
+  /// options().external_torques, the external torques' work (external_work()):
   enum EnergyTerm { kCombustion, kHpmShaft, kAero, kDamping, kHydraulic, kFuel, kFriction0 };
-  int quadrature_count() const { return kFriction0 + driveline_.frictions(); }
+  int quadrature_count() const { return external_work() + (options_.external_torques ? 1 : 0); }
+  int external_work() const { return kFriction0 + driveline_.frictions(); }
   void quadratures(std::span<const double> y, const PowertrainCommand& cmd, std::span<double> qdot);
 
   /// The state at `start`: the HPM clutch (and the synchronizer) stuck, the engine clutch as asked.
@@ -174,6 +180,22 @@ class Powertrain {
     if (driveline_.contact(friction) == Contact::kStuck) driveline_.set_contact(friction, Contact::kSlipping, 0);
     invalidate();
   }
+  /// An external torque on a node (N·m, in the node's coordinates; a process disturbance such as the
+  /// road's or the combustion's), constant until set again: a change of the discrete state, so set it
+  /// at an event. Its work is a quadrature (external_work()), an input of the energy balance.
+  /// @throws InputError unless options().external_torques.
+  void set_external_torque(int node, double torque) {
+    HHV_THROW_UNLESS(options_.external_torques, "powertrain: external torques need options.external_torques");
+    external_.at(static_cast<std::size_t>(node)) = torque;
+    invalidate();
+  }
+  /// The engine clutch's friction coefficient relative to its [clutch] value (1; a process
+  /// disturbance lets it drift), constant until set again: set it at an event.
+  void set_engine_clutch_friction_factor(double factor) {
+    engine_clutch_factor_ = factor;
+    invalidate();
+  }
+  double engine_clutch_friction_factor() const { return engine_clutch_factor_; }
   const PowertrainOptions& options() const { return options_; }
   double gear_ratio() const;
   /// N·m of clutch capacity per N of normal force.
@@ -222,6 +244,8 @@ class Powertrain {
   int engine_torque_ = 0, engine_clutch_force_ = 0, hpm_clutch_force_ = 0, synchronizer_force_ = 0, actuator_ = 0;
   int hpa_oil_ = 0;
   std::vector<double> torque_, capacity_, mech_dot_;
+  std::vector<double> external_;  // N·m per node
+  double engine_clutch_factor_ = 1.0;
 };
 
 }  // namespace hhv::transient
