@@ -1,8 +1,8 @@
 # The fuzz harnesses of fuzz/*_fuzzer.cpp, built with clang's libFuzzer under ASan + UBSan: a project
 # of its own (`make fuzz`: cmake -S fuzz -B build-fuzz -DCMAKE_CXX_COMPILER=clang++), which compiles
 # only the parsers' sources (all of core/, the driveline and quarter-car readers of vibration/, the
-# study and checkpoint readers of design/ with the shift schedules and the plant the study's reader
-# needs) with coverage instrumentation, not the whole project.
+# study and checkpoint readers of design/ with the shift schedules, the plant and the NLopt algorithm
+# names the study's reader needs) with coverage instrumentation, not the whole project.
 cmake_minimum_required(VERSION 3.25)
 project(hhv_fuzz LANGUAGES C CXX)
 
@@ -52,7 +52,11 @@ hhv_fuzz(map_csv)
 hhv_fuzz(vehicle_toml)
 hhv_fuzz(set_override)
 file(GLOB plant_sources ${HHV_ROOT}/core/plant/*.cpp)  # the shift schedules' force envelopes
-hhv_fuzz(study_toml SOURCES ${HHV_ROOT}/design/study.cpp ${HHV_ROOT}/controllers/shift_schedule.cpp ${plant_sources})
+# the study's reader names the NLopt algorithms it accepts (design/nlopt_minimize)
+find_package(NLopt REQUIRED)
+hhv_fuzz(study_toml SOURCES ${HHV_ROOT}/design/study.cpp ${HHV_ROOT}/design/nlopt_minimize.cpp
+         ${HHV_ROOT}/controllers/shift_schedule.cpp ${plant_sources})
+target_link_libraries(study_toml_fuzzer PRIVATE NLopt::nlopt)
 hhv_fuzz(checkpoint SOURCES ${HHV_ROOT}/design/checkpoint.cpp)
 hhv_fuzz(driveline_toml SOURCES ${HHV_ROOT}/vibration/network.cpp)
 hhv_fuzz(quarter_car_toml SOURCES ${HHV_ROOT}/vibration/quarter_car.cpp)
