@@ -50,7 +50,7 @@ bench: build
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 2
-FUZZERS ?= cycle_csv map_csv vehicle_toml set_override study_toml checkpoint driveline_toml quarter_car_toml
+FUZZERS ?= cycle_csv map_csv vehicle_toml set_override study_toml checkpoint driveline_toml quarter_car_toml rule_params_toml
 fuzz: deps
 	cmake -S fuzz -B $(FUZZ_BUILD) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
 	cmake --build $(FUZZ_BUILD) -j$(JOBS)

@@ -58,5 +58,7 @@ hhv_fuzz(study_toml SOURCES ${HHV_ROOT}/design/study.cpp ${HHV_ROOT}/design/nlop
          ${HHV_ROOT}/controllers/shift_schedule.cpp ${plant_sources})
 target_link_libraries(study_toml_fuzzer PRIVATE NLopt::nlopt)
 hhv_fuzz(checkpoint SOURCES ${HHV_ROOT}/design/checkpoint.cpp)
+hhv_fuzz(rule_params_toml SOURCES ${HHV_ROOT}/controllers/rule_parameters_file.cpp ${HHV_ROOT}/controllers/rule_based.cpp
+         ${HHV_ROOT}/controllers/shift_schedule.cpp ${plant_sources})
 hhv_fuzz(driveline_toml SOURCES ${HHV_ROOT}/vibration/network.cpp)
 hhv_fuzz(quarter_car_toml SOURCES ${HHV_ROOT}/vibration/quarter_car.cpp)

@@ -66,7 +66,7 @@ endif()
 get_filename_component(HHV_SHARED_DRIVE_CYCLES ${PROJECT_SOURCE_DIR}/../shared/data/drive_cycles ABSOLUTE)
 foreach(harness cycle_csv:hhv_core map_csv:hhv_core vehicle_toml:hhv_core set_override:hhv_core
                 study_toml:hhv_design checkpoint:hhv_design driveline_toml:hhv_vibration
-                quarter_car_toml:hhv_vibration)
+                quarter_car_toml:hhv_vibration rule_params_toml:hhv_controllers)
   string(REPLACE ":" ";" parts ${harness})
   list(GET parts 0 name)
   list(GET parts 1 library)
