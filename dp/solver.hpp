@@ -205,10 +205,11 @@ class DpSolver {
     std::vector<double> mode_best, line_jlo, line_jhi, new_jlo, new_jhi;
     std::vector<std::int32_t> mode_arg;
     // modes, 1-D state: J_{k+1} per mode extended by the line's end costs (M × (n+2)), and one
-    // stencil (a, b, f) per point of the row being folded
+    // stencil (a, b, f) per point of the row being folded, and which of the row's combinations are
+    // feasible at some point
     std::vector<double> extended, weight;
     std::vector<int> lo_index, hi_index;
-    std::vector<char> any_feasible;
+    std::vector<char> any_feasible, live;
   };
 
   static double seconds_since(std::chrono::steady_clock::time_point t) {
@@ -235,6 +236,7 @@ class DpSolver {
         b.lo_index.assign(S, 0);
         b.hi_index.assign(S, 0);
         b.any_feasible.assign(S, 0);
+        b.live.assign(nc_, 0);
       }
     }
     return b;
@@ -586,8 +588,6 @@ class DpSolver {
     }
   }
 
-  // mode_minimize for a 1-D state: per next-state row one stencil on the extended arrays of every
-  // mode (slab_kernels.hpp stencil_1d), then each combination of the row folds into its mode.
   // Modes, 1-D state: b.extended from J_{k+1} (Jn, M arrays of ns) and the line's end costs per
   // mode; once per step and buffer, before mode_minimize.
   template <class T>
@@ -602,6 +602,11 @@ class DpSolver {
     }
   }
 
+  // mode_minimize for a 1-D state: per next-state row one stencil on the extended arrays of every
+  // mode (slab_kernels.hpp stencil_1d), then each combination of the row folds into its mode. A
+  // combination infeasible at every point of the slab (a gear out of its speed range, a row the
+  // problem fills with +inf) is skipped whole, and so is the stencil of a row with none feasible:
+  // the same minimum, without the branches of a fold that would change nothing.
   // b.extended must hold J_{k+1} (prepare_extended).
   void mode_minimize_1d(const SlabView& v, const detail::Line& L1, Buffer& b, double* rmax, double* rmin,
                         double tol) const {
@@ -614,13 +619,24 @@ class DpSolver {
     int* ib = b.hi_index.data();
     double* fw = b.weight.data();
     char* any = b.any_feasible.data();
+    char* live = b.live.data();
     for (std::size_t r = 0; r < rows; ++r) {
       const double* nx = v.next[0] + r * v.stride;
+      bool row_live = false;
+      for (std::size_t j = 0; j < per_row; ++j) {
+        const double* cost = v.cost + (r + rows * j) * v.stride;
+        bool some = false;
+        for (std::size_t s = 0; s < S; ++s) some |= cost[s] < kInf;
+        live[j] = some;
+        row_live |= some;
+      }
+      if (!row_live) continue;
       for (std::size_t s = 0; s < S; ++s) {
         detail::stencil_1d(nx[s], axis, line, tol, ia[s], ib[s], fw[s]);
         any[s] = 0;
       }
       for (std::size_t j = 0; j < per_row; ++j) {
+        if (!live[j]) continue;
         const std::size_t c = r + rows * j;
         const std::size_t m = mode_of_[c];
         const double* cost = v.cost + c * v.stride;
