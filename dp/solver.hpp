@@ -625,10 +625,8 @@ class DpSolver {
       bool row_live = false;
       for (std::size_t j = 0; j < per_row; ++j) {
         const double* cost = v.cost + (r + rows * j) * v.stride;
-        bool some = false;
-        for (std::size_t s = 0; s < S; ++s) some |= cost[s] < kInf;
-        live[j] = some;
-        row_live |= some;
+        live[j] = std::any_of(cost, cost + S, [](double g) { return g < kInf; });
+        row_live |= live[j] != 0;
       }
       if (!row_live) continue;
       for (std::size_t s = 0; s < S; ++s) {
