@@ -156,8 +156,17 @@ EvaluatedRun simulate_rule(EmsCase& c, const EmsOptions& o, const ShiftSchedule&
   return simulate_rule(c, schedule, o.rule.parameters, "rule");
 }
 
+void require_strategy_name(const std::string& strategy) {
+  const std::vector<std::string>& names = strategy_names();
+  if (std::find(names.begin(), names.end(), strategy) != names.end()) return;
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("strategy = " + strategy + " must be one of " + list);
+}
+
 EvaluatedRun simulate_strategy(EmsCase& c, const EmsOptions& o, const std::string& strategy,
                                const ShiftSchedule* schedule) {
+  require_strategy_name(strategy);
   if (uses_schedule(strategy)) {
     HHV_THROW_UNLESS(schedule != nullptr, "strategy " + strategy + " needs a shift schedule");
     if (strategy == "rule") return simulate_rule(c, o, *schedule);
@@ -168,8 +177,6 @@ EvaluatedRun simulate_strategy(EmsCase& c, const EmsOptions& o, const std::strin
     MpcStrategy s(o.mpc, o.problem, o.threads);
     return simulate_evaluated(c, s);
   }
-  HHV_THROW_UNLESS(strategy == "ecms" || strategy == "aecms",
-                   "strategy = " + strategy + " must be one of rule, rule-opt, ecms, aecms, mpc");
   EcmsOptions eo = o.ecms;
   eo.adaptive = strategy == "aecms";
   EcmsStrategy s(eo);

@@ -105,6 +105,8 @@ inline const std::vector<std::string>& strategy_names() {
   static const std::vector<std::string> names{"rule", "rule-opt", "ecms", "aecms", "mpc"};
   return names;
 }
+/// @throws InputError unless `strategy` is one of strategy_names().
+void require_strategy_name(const std::string& strategy);
 /// Whether the strategy runs on the rule's shift schedule (make_schedule).
 inline bool uses_schedule(const std::string& strategy) { return strategy == "rule" || strategy == "rule-opt"; }
 /// o with o.rule.calibrated read from o.rule.calibrated_file unless given. @throws InputError as

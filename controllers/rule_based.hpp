@@ -39,7 +39,7 @@
 //                               HPM's losses are a large part of its work;
 //   engine_hold_s               once the engine has been needed (a traction step the HPM could not
 //                               drive alone), it stays coupled for this long: it drives alone where
-//                               the HPM alone could take over (a braking stops it, as in the thesis's rule);
+//                               the HPM alone could take over (a braking stops it, as in the thesis's rule).
 //                               An engine start costs about a gram of fuel, so HPM-only spells of
 //                               a few seconds between engine steps cost more than they save (0:
 //                               the thesis's rule, which restarts);

@@ -11,12 +11,6 @@ namespace hhv::experiments {
 namespace {
 
 // Before any run: an unknown strategy fails at once, not after the DP.
-void check_strategy(const std::string& strategy) {
-  const auto& names = ctl::strategy_names();
-  HHV_THROW_UNLESS(std::find(names.begin(), names.end(), strategy) != names.end(),
-                   "strategy = " + strategy + " must be one of rule, rule-opt, ecms, aecms, mpc");
-}
-
 // The options with rule-opt's frozen thresholds read, when a strategy needs them: a bad file
 // fails before any run too.
 ctl::EmsOptions resolve_calibrated(const ctl::EmsOptions& o, const std::vector<std::string>& strategies) {
@@ -92,7 +86,7 @@ void write_dp_report(ResultFile& f, const DpReport& report, const DriveCycle& cy
 
 SimulateReport simulate_report(const VehicleConfig& vehicle, const DriveCycle& cycle,
                                const ctl::EmsOptions& given_options, const std::string& strategy) {
-  check_strategy(strategy);
+  ctl::require_strategy_name(strategy);
   const ctl::EmsOptions options = resolve_calibrated(given_options, {strategy});
   SimulateReport r;
   r.ems_case = std::make_unique<ctl::EmsCase>(vehicle, cycle, options);
@@ -129,7 +123,7 @@ CompareReport compare_report(const VehicleConfig& phhv, const VehicleConfig& ori
   HHV_THROW_UNLESS(phhv.has_hydraulics(), "compare: the vehicle '" + phhv.name + "' has no hydraulic drive");
   HHV_THROW_UNLESS(!original.has_hydraulics(),
                    "compare: the original vehicle '" + original.name + "' must be of kind 'original'");
-  for (const std::string& name : strategies) check_strategy(name);
+  for (const std::string& name : strategies) ctl::require_strategy_name(name);
   const ctl::EmsOptions options = resolve_calibrated(given_options, strategies);
   auto co = std::make_unique<ctl::EmsCase>(original, cycle, options);
   auto ch = std::make_unique<ctl::EmsCase>(phhv, cycle, options);
